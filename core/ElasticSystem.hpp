@@ -1,0 +1,39 @@
+#pragma once
+// The mechanism's elastic equations as one SecondOrderSystem: block-diagonal over the links
+// (rigid-reaction coupling makes the links independent given the rigid motion), each block
+// contributed by its element. The global pattern and the positions of every element entry in it
+// are built once; assemble() only writes values.
+#include <vector>
+
+#include "core/SecondOrderSystem.hpp"
+#include "mechanisms/Mechanism.hpp"
+
+namespace flexlink {
+
+class ElasticSystem final : public SecondOrderSystem {
+ public:
+  // Rayleigh damping C = a M + b K_e is passed to every element.
+  ElasticSystem(Mechanism& mechanism, double rayleigh_mass, double rayleigh_stiffness);
+
+  Eigen::Index size() const override { return mechanism_.dofs(); }
+  bool symmetric() const override { return symmetric_; }
+  void set_time(double t) override;
+  double time() const override { return rigid_.t; }
+  const SparseMatrix& pattern() const override { return pattern_; }
+  void assemble(double cM, double cC, double cK, SparseMatrix& H) const override;
+  void apply(double cM, double cC, double cK, const Vector& x, Vector& y) const override;
+  void load(Vector& F) const override;
+
+  const RigidState& rigid() const { return rigid_; }
+  const Mechanism& mechanism() const { return mechanism_; }
+
+ private:
+  Mechanism& mechanism_;
+  RigidState rigid_;
+  bool symmetric_ = true;
+  SparseMatrix pattern_;
+  std::vector<std::vector<int>> position_;  // per element: index into valuePtr per pattern entry
+  mutable std::vector<double> scratch_;
+};
+
+}  // namespace flexlink

@@ -1,0 +1,70 @@
+#pragma once
+// Output: CSV files streamed to disk under a temporary name and renamed into place only when the
+// run completes, so a directory never holds a half-written file that looks complete.
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "core/Scene.hpp"
+#include "core/SecondOrderSystem.hpp"
+#include "mechanisms/Mechanism.hpp"
+
+namespace flexlink {
+
+// A file written as "<dir>/.<name>.partial" and renamed to "<dir>/<name>" by commit(). Destroyed
+// without commit(), it removes the partial file.
+class AtomicFile {
+ public:
+  AtomicFile(const std::filesystem::path& dir, const std::string& name);
+  ~AtomicFile();
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+
+  fmt::memory_buffer& buffer() { return buffer_; }
+  void flush_if_large();  // writes the buffer out once it holds more than ~1 MiB
+  void commit();
+  const std::filesystem::path& path() const { return final_; }
+
+ private:
+  void write_out();
+  std::filesystem::path final_, partial_;
+  std::FILE* file_ = nullptr;
+  fmt::memory_buffer buffer_;
+};
+
+// Per-link extreme values seen at the recorded steps.
+struct LinkExtremes {
+  std::string name;
+  double max_deflection = 0, max_deflection_t = 0;
+  int max_deflection_point = 0;  // 1-based
+  bool has_stress = false;
+  double max_stress = 0, max_stress_t = 0;
+  int max_stress_point = 0;
+  double max_moment = 0;
+};
+
+// Writes the fields the scene asks for at each recorded step.
+class Recorder {
+ public:
+  Recorder(const Scene& scene, const Mechanism& mechanism, const std::filesystem::path& dir);
+  // u: deflections of all DOFs at rigid.t.
+  void record(const RigidState& rigid, const Vector& u);
+  void commit();
+  const std::vector<LinkExtremes>& extremes() const { return extremes_; }
+  std::vector<std::string> files() const;
+
+ private:
+  const Mechanism& mechanism_;
+  OutputSpec spec_;
+  bool need_moment_ = false;
+  std::vector<double> fibre_;  // per link: stress per moment c/I, 0 = unknown
+  std::vector<std::unique_ptr<AtomicFile>> files_;
+  AtomicFile *deflection_ = nullptr, *moment_ = nullptr, *stress_ = nullptr, *reactions_ = nullptr;
+  std::vector<LinkExtremes> extremes_;
+  Vector moment_values_;
+};
+
+}  // namespace flexlink

@@ -1,0 +1,144 @@
+#include "core/Scene.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+
+#include "core/Error.hpp"
+
+namespace flexlink {
+
+namespace {
+
+struct SectionProps {
+  double area = 0;            // m^2, 0 = unknown
+  double I = 0;               // m^4
+  double fibre_distance = 0;  // m, 0 = unknown
+};
+
+SectionProps parse_section(const SceneNode& s) {
+  s.allow({"I", "area", "fibre_distance", "circle", "rectangle"});
+  SectionProps p;
+  if (auto c = s.find("circle")) {
+    if (s.has("rectangle") || s.has("I") || s.has("area"))
+      s.fail("give either circle, rectangle, or I (with optional area)");
+    c->allow({"diameter"});
+    const double d = c->at("diameter").positive();
+    p.area = std::numbers::pi * d * d / 4;
+    p.I = std::numbers::pi * std::pow(d, 4) / 64;
+    p.fibre_distance = d / 2;
+  } else if (auto r = s.find("rectangle")) {
+    if (s.has("I") || s.has("area")) s.fail("give either rectangle or I (with optional area)");
+    r->allow({"width", "height"});
+    const double b = r->at("width").positive();
+    const double h = r->at("height").positive();
+    p.area = b * h;
+    p.I = b * h * h * h / 12;  // bending in the mechanism's plane: height is in-plane
+    p.fibre_distance = h / 2;
+  } else {
+    p.I = s.at("I").positive();
+    p.area = s.positive("area", 0);
+  }
+  if (s.has("fibre_distance")) p.fibre_distance = s.at("fibre_distance").positive();
+  return p;
+}
+
+}  // namespace
+
+LinkSpec parse_link(const SceneNode& mechanism, const std::string& name) {
+  const SceneNode links = mechanism.at("links");
+  const SceneNode l = links.at(name);
+  l.allow({"length", "mass", "mass_points", "material", "section"});
+  LinkSpec spec;
+  spec.name = name;
+  spec.where = l.where();
+  spec.length = l.at("length").positive();
+  spec.mass_points = static_cast<int>(l.at("mass_points").integer(1, 1000000));
+
+  auto material_node = l.find("material");
+  if (!material_node) material_node = mechanism.find("material");
+  if (!material_node) l.fail("no material: give mechanism.material or a material for this link");
+  material_node->allow({"E", "density"});
+  spec.E = material_node->at("E").positive();
+  const double density = material_node->positive("density", 0);
+
+  auto section_node = l.find("section");
+  if (!section_node) section_node = mechanism.find("section");
+  if (!section_node) l.fail("no section: give mechanism.section or a section for this link");
+  const SectionProps sec = parse_section(*section_node);
+  spec.I = sec.I;
+  spec.fibre_distance = sec.fibre_distance;
+
+  if (l.has("mass")) {
+    spec.mass = l.at("mass").positive();
+  } else {
+    if (density == 0 || sec.area == 0)
+      l.fail("no mass: give mass, or material.density with a section that has an area");
+    spec.mass = density * sec.area * spec.length;
+  }
+  return spec;
+}
+
+Scene load_scene(const std::string& file, const std::vector<std::string>& overrides) {
+  const SceneNode root = load_scene_tree(file, overrides);
+  root.allow({"schema", "mechanism", "model", "damping", "time", "integrator", "solver", "output"});
+  const long schema = root.at("schema").integer(1, 1000);
+  if (schema != 1) root.at("schema").fail("this flexlink reads schema 1");
+
+  Scene s{.file = file,
+          .name = std::filesystem::path(file).stem().string(),
+          .root = root,
+          .mechanism = root.at("mechanism"),
+          .integrator = root.find("integrator")};
+  if (!s.mechanism.is_map()) s.mechanism.fail("expected a map with a 'type'");
+
+  if (auto m = root.find("model")) {
+    m->allow({"form", "coriolis", "initial_acceleration", "torque_coupling"});
+    s.model.form = m->choice("form", "load", {"load", "moment"});
+    s.model.initial_acceleration =
+        m->choice("initial_acceleration", "consistent", {"consistent", "zero"});
+    if (m->boolean("coriolis", false))
+      m->at("coriolis").fail(
+          "the Coriolis force 2*m*omega*dv/dt acts along the link's chord; with rigid-reaction "
+          "coupling it enters the bending equations only multiplied by a deflection (second "
+          "order, dropped by the linearisation) or through the drive torque (elastic torque "
+          "coupling, refused), so it has no first-order effect; set coriolis: false");
+    if (m->choice("torque_coupling", "rigid", {"rigid", "elastic"}) == "elastic")
+      m->at("torque_coupling").fail(
+          "elastic torque coupling is refused: with the crank's chord prescribed by the drive, "
+          "feeding the coupler's and rocker's elastic inertia back into the drive torque makes "
+          "the mass matrix singular (a torque-free, chord-prescribed crank is ill-posed); use "
+          "torque_coupling: rigid");
+  }
+  if (auto d = root.find("damping")) {
+    d->allow({"rayleigh_mass", "rayleigh_stiffness"});
+    s.damping.mass = d->non_negative("rayleigh_mass", 0);
+    s.damping.stiffness = d->non_negative("rayleigh_stiffness", 0);
+  }
+  const SceneNode time = root.at("time");
+  time.allow({"end", "steps"});
+  s.t_end = time.at("end").positive();
+  s.steps = time.at("steps").integer(1, 2000000000L);
+
+  if (auto sol = root.find("solver")) {
+    sol->allow({"type"});
+    s.solver = sol->choice("type", "auto", {"auto", "cholmod", "umfpack", "sparse_lu", "dense"});
+  }
+  if (auto o = root.find("output")) {
+    o->allow({"fields", "every"});
+    if (auto f = o->find("fields")) {
+      s.output.deflection = s.output.moment = s.output.stress = s.output.reactions = false;
+      for (const SceneNode& item : f->items()) {
+        const std::string field = item.choice({"deflection", "moment", "stress", "reactions"});
+        if (field == "deflection") s.output.deflection = true;
+        if (field == "moment") s.output.moment = true;
+        if (field == "stress") s.output.stress = true;
+        if (field == "reactions") s.output.reactions = true;
+      }
+    }
+    s.output.every = o->integer("every", 1, 1, 2000000000L);
+  }
+  return s;
+}
+
+}  // namespace flexlink

@@ -1,0 +1,60 @@
+#pragma once
+// The validated scene: everything a run needs, in SI units, with every key of the YAML file
+// checked. The mechanism's own keys are read by the mechanism's factory (mechanisms/), which uses
+// parse_link() below for the keys every link shares.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/SceneReader.hpp"
+
+namespace flexlink {
+
+// One link's data after defaults are applied (scene-wide material/section, then link overrides).
+struct LinkSpec {
+  std::string name;
+  double length = 0;          // m, hinge to hinge
+  double mass = 0;            // kg; density*area*length unless given
+  int mass_points = 0;        // N >= 1
+  double E = 0;               // Pa
+  double I = 0;               // m^4, second moment of area about the bending axis
+  double fibre_distance = 0;  // m, outer-fibre distance for stress; 0 = not known
+  std::string where;          // file:line:col of the link's entry, for later errors
+};
+
+// Reads mechanism.links.<name> with the mechanism-wide material and section as defaults.
+LinkSpec parse_link(const SceneNode& mechanism, const std::string& name);
+
+struct ModelOptions {
+  std::string form = "load";                       // load (production) | moment (seed reference)
+  std::string initial_acceleration = "consistent"; // consistent | zero
+};
+
+struct DampingSpec {
+  double mass = 0;       // a in C = a M + b K_e, 1/s
+  double stiffness = 0;  // b, s
+};
+
+struct OutputSpec {
+  bool deflection = true, moment = true, stress = true, reactions = true;
+  long every = 1;  // record every k-th step (t = 0 always recorded)
+};
+
+struct Scene {
+  std::string file;
+  std::string name;  // file stem: default output directory out/<name>/
+  SceneNode root;
+  SceneNode mechanism;
+  std::optional<SceneNode> integrator;  // absent: Newmark average acceleration
+  ModelOptions model;
+  DampingSpec damping;
+  double t_end = 0;
+  long steps = 0;
+  std::string solver = "auto";
+  OutputSpec output;
+};
+
+// Reads and checks everything but the mechanism's and the integrator's own keys.
+Scene load_scene(const std::string& file, const std::vector<std::string>& overrides = {});
+
+}  // namespace flexlink

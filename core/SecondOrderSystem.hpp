@@ -1,0 +1,31 @@
+#pragma once
+// What an integrator sees of the model: M u'' + C u' + K(t) u = F(t), nothing about elements.
+//
+// Contract: set_time(t) evaluates every time-varying coefficient at t (and may throw
+// KinematicsError); until the next set_time, assemble/apply/load use the coefficients at time().
+// H = cM M + cC C + cK K always has the sparsity of pattern().
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+
+namespace flexlink {
+
+using Vector = Eigen::VectorXd;
+using SparseMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
+
+class SecondOrderSystem {
+ public:
+  virtual ~SecondOrderSystem() = default;
+  virtual Eigen::Index size() const = 0;
+  // True when H is symmetric for all coefficients (then a Cholesky solver may be tried).
+  virtual bool symmetric() const = 0;
+  virtual void set_time(double t) = 0;
+  virtual double time() const = 0;
+  virtual const SparseMatrix& pattern() const = 0;
+  // Writes the values of H into H, which must have pattern()'s structure.
+  virtual void assemble(double cM, double cC, double cK, SparseMatrix& H) const = 0;
+  // y = (cM M + cC C + cK K) x; y is resized if needed.
+  virtual void apply(double cM, double cC, double cK, const Vector& x, Vector& y) const = 0;
+  virtual void load(Vector& F) const = 0;
+};
+
+}  // namespace flexlink

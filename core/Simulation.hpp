@@ -1,0 +1,46 @@
+#pragma once
+// One run of a scene: mechanism -> elastic system -> integrator -> recorder.
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/ElasticSystem.hpp"
+#include "core/LinearSolver.hpp"
+#include "core/Recorder.hpp"
+#include "core/Scene.hpp"
+#include "integrators/Integrator.hpp"
+#include "mechanisms/Mechanism.hpp"
+
+namespace flexlink {
+
+struct RunSummary {
+  std::string scene, mechanism, integrator, solver;
+  long steps = 0, recorded = 0, factorizations = 0;
+  int dofs = 0;
+  double dt = 0, t_end = 0, wall_seconds = 0;
+  std::vector<LinkExtremes> links;
+  std::vector<std::string> files;
+};
+
+// Everything built from a scene, ready to step. Exposed for tests and benchmarks.
+struct Model {
+  std::unique_ptr<Mechanism> mechanism;
+  std::unique_ptr<ElasticSystem> system;
+  std::unique_ptr<Integrator> integrator;
+  std::unique_ptr<LinearSolver> solver;
+};
+Model build_model(const Scene& scene);
+
+// Runs the scene to its end, writing the requested outputs into out_dir (created if needed) and
+// summary.json. `on_step(n)` is called after every committed step (progress display).
+RunSummary run_scene(const Scene& scene, const std::filesystem::path& out_dir,
+                     const std::function<void(long)>& on_step = {});
+
+// Steps the model through the scene's motion without writing anything; calls visit(state, rigid)
+// at t = 0 and after every step. Used by tests to read trajectories in memory.
+void simulate(const Scene& scene, Model& model,
+              const std::function<void(const State&, const RigidState&)>& visit);
+
+}  // namespace flexlink

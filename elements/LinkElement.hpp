@@ -1,0 +1,69 @@
+#pragma once
+// A flexible link as the global system sees it: a block of DOFs that contributes its part of
+// M, C, K(t) and F(t). The element never knows which integrator runs; it is told the rigid motion
+// of its chord frame and the rigid hinge loads that couple it to its neighbours.
+//
+// Frame: origin at the link's start hinge, x along the chord to the far hinge, y = x turned +90 deg.
+// Deflections v_i are along y; v = 0 at both hinges.
+#include <Eigen/Core>
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace flexlink {
+
+// Rigid motion of a link's chord frame at one instant.
+struct LinkMotion {
+  double theta = 0, omega = 0, alpha = 0;  // chord angle (rad), its rate and acceleration
+  Eigen::Vector2d origin = Eigen::Vector2d::Zero();      // start hinge, global frame (m)
+  Eigen::Vector2d origin_acc = Eigen::Vector2d::Zero();  // its acceleration (m/s^2)
+};
+
+// Rigid-body hinge loads acting on the link (rigid-reaction coupling).
+struct LinkCoupling {
+  double axial_start = 0;   // Q_O: chord-x component of the hinge force on the link at its start (N)
+  double start_moment = 0;  // bending moment at the start hinge, seed sign convention (N m);
+                            // the crank carries the drive torque T there: M(0) = -T
+};
+
+class LinkElement {
+ public:
+  virtual ~LinkElement() = default;
+
+  virtual const std::string& name() const = 0;
+  virtual int dofs() const = 0;
+  virtual double length() const = 0;
+
+  // Rigid inertia of the element's mass distribution about its start hinge, along the chord:
+  // mass, first moment sum(m_j x_j), second moment sum(m_j x_j^2).
+  virtual double mass() const = 0;
+  virtual double first_moment() const = 0;
+  virtual double second_moment() const = 0;
+  // Positions x_j of the DOFs along the chord (m), for output and for rigid loads.
+  virtual const Eigen::VectorXd& stations() const = 0;
+
+  // Rayleigh damping C = a M + b K_e, with K_e the constant elastic stiffness. Set once.
+  virtual void set_damping(double a, double b) = 0;
+  virtual bool is_symmetric() const = 0;  // its H block is symmetric for any coefficients
+
+  // Evaluates the time-varying part (centrifugal and axial-force stiffness, loads).
+  virtual void update(const LinkMotion& motion, const LinkCoupling& coupling) = 0;
+
+  // Local sparsity pattern of H = cM M + cC C + cK K (row, col), fixed for the element's life.
+  virtual const std::vector<std::pair<int, int>>& pattern() const = 0;
+  // Values of H in pattern() order, written to out[0 .. pattern().size()).
+  virtual void values(double cM, double cC, double cK, double* out) const = 0;
+  // y = (cM M + cC C + cK K) x on the element's block.
+  virtual void apply(double cM, double cC, double cK, Eigen::Ref<const Eigen::VectorXd> x,
+                     Eigen::Ref<Eigen::VectorXd> y) const = 0;
+  // F(t) on the element's block.
+  virtual void load(Eigen::Ref<Eigen::VectorXd> f) const = 0;
+
+  // Outer-fibre bending stress per unit moment, c / I (1/m^3); 0 when the section gives no c.
+  virtual double stress_per_moment() const = 0;
+  // Bending moment (N m) at the DOF stations for the deflection v: EI times the curvature.
+  virtual void moment(Eigen::Ref<const Eigen::VectorXd> v, Eigen::Ref<Eigen::VectorXd> out) const = 0;
+};
+
+}  // namespace flexlink

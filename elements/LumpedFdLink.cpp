@@ -1,0 +1,197 @@
+#include "elements/LumpedFdLink.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace flexlink {
+
+// ---------------------------------------------------------------- shared grid and rigid loads
+
+LumpedFdGeometry::LumpedFdGeometry(const LinkSpec& spec)
+    : name_(spec.name),
+      n_(spec.mass_points),
+      length_(spec.length),
+      mass_(spec.mass),
+      half_spacing_(spec.length / (2.0 * spec.mass_points)),
+      point_mass_(spec.mass / spec.mass_points),
+      EI_(spec.E * spec.I),
+      stress_factor_(spec.fibre_distance / spec.I),
+      x_(spec.mass_points),
+      ay_(spec.mass_points),
+      axial_(spec.mass_points + 1),
+      dx_(spec.mass_points) {
+  for (int p = 0; p < n_; ++p) x_[p] = (2 * p + 1) * half_spacing_;
+}
+
+void LumpedFdGeometry::rigid_loads(const LinkMotion& motion, const LinkCoupling& coupling) {
+  const double c = std::cos(motion.theta), s = std::sin(motion.theta);
+  const double acc_x = motion.origin_acc.x() * c + motion.origin_acc.y() * s;   // R''.e_x
+  const double acc_y = -motion.origin_acc.x() * s + motion.origin_acc.y() * c;  // R''.e_y
+  omega2_ = motion.omega * motion.omega;
+  start_moment_ = coupling.start_moment;
+  axial_[0] = coupling.axial_start;
+  for (int p = 0; p < n_; ++p) {
+    ay_[p] = acc_y + x_[p] * motion.alpha;
+    dx_[p] = -point_mass_ * (acc_x - x_[p] * omega2_);
+    axial_[p + 1] = axial_[p] + dx_[p];
+  }
+}
+
+namespace {
+// First and second moments of N equal masses at (2j-1) l about the start hinge.
+double lumped_first_moment(double m, double L) { return m * L / 2; }
+double lumped_second_moment(double m, double L, int n) {
+  return m * L * L * (4.0 * n * n - 1.0) / (12.0 * n * n);
+}
+}  // namespace
+
+// ---------------------------------------------------------------- load form (production)
+
+LumpedFdLink::LumpedFdLink(const LinkSpec& spec)
+    : LumpedFdGeometry(spec), kt_diag_(n_), kt_upper_(n_), ke_(n_, 5) {
+  // B (difference of slopes, symmetric tridiagonal) at row p: lower, diagonal, upper.
+  auto B = [&](int p, int q) -> double {
+    if (q == p) return -(1.0 / h(p + 1) + 1.0 / h(p + 2));
+    if (q == p + 1) return 1.0 / h(p + 2);
+    if (q == p - 1) return 1.0 / h(p + 1);
+    return 0.0;
+  };
+  ke_.setZero();
+  for (int k = 0; k < n_; ++k) {  // K_e = EI sum_k B(:,k) w_k B(k,:)
+    const double wk = EI_ * w(k + 1);
+    for (int p = std::max(0, k - 1); p <= std::min(n_ - 1, k + 1); ++p)
+      for (int q = std::max(0, k - 1); q <= std::min(n_ - 1, k + 1); ++q)
+        ke_(p, q - p + 2) += B(p, k) * wk * B(k, q);
+  }
+  for (int p = 0; p < n_; ++p)
+    for (int q = std::max(0, p - 2); q <= std::min(n_ - 1, p + 2); ++q) pattern_.emplace_back(p, q);
+  kt_diag_.setZero();
+  kt_upper_.setZero();
+  ay_.setZero();
+}
+
+double LumpedFdLink::first_moment() const { return lumped_first_moment(mass_, length_); }
+double LumpedFdLink::second_moment() const { return lumped_second_moment(mass_, length_, n_); }
+
+void LumpedFdLink::update(const LinkMotion& motion, const LinkCoupling& coupling) {
+  rigid_loads(motion, coupling);
+  // Axial-force (P-delta) stiffness G(N) and centrifugal softening -m omega^2.
+  for (int p = 0; p < n_; ++p) {
+    const double right = axial_[p + 1] / h(p + 2);
+    const double left = axial_[p] / h(p + 1);
+    kt_diag_[p] = -right - left - point_mass_ * omega2_;
+    kt_upper_[p] = right;  // (p, p+1); unused for the last row
+  }
+}
+
+void LumpedFdLink::values(double cM, double cC, double cK, double* out) const {
+  const double cm = (cM + cC * damp_a_) * point_mass_;
+  const double ce = cC * damp_b_ + cK;
+  std::size_t k = 0;
+  for (int p = 0; p < n_; ++p) {
+    for (int q = std::max(0, p - 2); q <= std::min(n_ - 1, p + 2); ++q, ++k) {
+      double v = ce * ke_(p, q - p + 2);
+      if (q == p) v += cm + cK * kt_diag_[p];
+      if (q == p + 1) v += cK * kt_upper_[p];
+      if (q == p - 1) v += cK * kt_upper_[q];
+      out[k] = v;
+    }
+  }
+}
+
+void LumpedFdLink::apply(double cM, double cC, double cK, Eigen::Ref<const Eigen::VectorXd> x,
+                         Eigen::Ref<Eigen::VectorXd> y) const {
+  const double cm = (cM + cC * damp_a_) * point_mass_;
+  const double ce = cC * damp_b_ + cK;
+  for (int p = 0; p < n_; ++p) {
+    double e = 0;
+    for (int q = std::max(0, p - 2); q <= std::min(n_ - 1, p + 2); ++q) e += ke_(p, q - p + 2) * x[q];
+    double t = kt_diag_[p] * x[p];
+    if (p + 1 < n_) t += kt_upper_[p] * x[p + 1];
+    if (p > 0) t += kt_upper_[p - 1] * x[p - 1];
+    y[p] = cm * x[p] + ce * e + cK * t;
+  }
+}
+
+void LumpedFdLink::load(Eigen::Ref<Eigen::VectorXd> f) const {
+  for (int p = 0; p < n_; ++p) f[p] = -point_mass_ * ay_[p];
+  f[0] -= start_moment_ / h(1);  // moment M(0) at the start hinge enters the first row only
+}
+
+void LumpedFdLink::moment(Eigen::Ref<const Eigen::VectorXd> v, Eigen::Ref<Eigen::VectorXd> out) const {
+  for (int p = 0; p < n_; ++p) {
+    const double left = p > 0 ? v[p - 1] : 0.0;
+    const double right = p + 1 < n_ ? v[p + 1] : 0.0;
+    out[p] = EI_ * w(p + 1) * ((right - v[p]) / h(p + 2) - (v[p] - left) / h(p + 1));
+  }
+}
+
+// ---------------------------------------------------------------- moment form (reference)
+
+LumpedFdMomentLink::LumpedFdMomentLink(const LinkSpec& spec)
+    : LumpedFdGeometry(spec),
+      green_(n_, n_),
+      M_(n_, n_),
+      Ke_(n_, n_),
+      Kt_(n_, n_),
+      F_(n_) {
+  for (int i = 0; i < n_; ++i)
+    for (int j = 0; j < n_; ++j)
+      green_(i, j) = x_[i] * (x_[j] / length_ - 1.0) + std::max(x_[i] - x_[j], 0.0);
+  M_ = green_ * point_mass_;
+  Ke_.setZero();  // EI D2: seed (35)-(37)
+  for (int p = 0; p < n_; ++p) {
+    Ke_(p, p) = -EI_ * w(p + 1) * (1.0 / h(p + 1) + 1.0 / h(p + 2));
+    if (p + 1 < n_) Ke_(p, p + 1) = EI_ * w(p + 1) / h(p + 2);
+    if (p > 0) Ke_(p, p - 1) = EI_ * w(p + 1) / h(p + 1);
+  }
+  for (int p = 0; p < n_; ++p)
+    for (int q = 0; q < n_; ++q) pattern_.emplace_back(p, q);
+  Kt_.setZero();
+  F_.setZero();
+}
+
+double LumpedFdMomentLink::first_moment() const { return lumped_first_moment(mass_, length_); }
+double LumpedFdMomentLink::second_moment() const {
+  return lumped_second_moment(mass_, length_, n_);
+}
+
+void LumpedFdMomentLink::update(const LinkMotion& motion, const LinkCoupling& coupling) {
+  rigid_loads(motion, coupling);
+  // EI D2 v - M_i(v'', v) = 0 with M_i = x_i P_O - v_i Q_O + sum_{j<i} (x_i-x_j) D_yj
+  //   - sum_{j<i} (v_i - v_j) D_xj + M(0) (1 - x_i/L)   (seed 38-40, P_O from seed 11 corrected).
+  for (int i = 0; i < n_; ++i) {
+    for (int j = 0; j < n_; ++j) {
+      double k = -omega2_ * green_(i, j) * point_mass_ + x_[i] / length_ * dx_[j];
+      if (j < i) k -= dx_[j];
+      if (j == i) k += axial_[i];  // Q_O + sum_{j<i} D_xj
+      Kt_(i, j) = k;
+    }
+    F_[i] = start_moment_ * (1.0 - x_[i] / length_);
+  }
+  F_.noalias() -= M_ * ay_;
+}
+
+void LumpedFdMomentLink::values(double cM, double cC, double cK, double* out) const {
+  const double cm = cM + cC * damp_a_;
+  const double ce = cC * damp_b_ + cK;
+  std::size_t k = 0;
+  for (int p = 0; p < n_; ++p)
+    for (int q = 0; q < n_; ++q) out[k++] = cm * M_(p, q) + ce * Ke_(p, q) + cK * Kt_(p, q);
+}
+
+void LumpedFdMomentLink::apply(double cM, double cC, double cK, Eigen::Ref<const Eigen::VectorXd> x,
+                               Eigen::Ref<Eigen::VectorXd> y) const {
+  y.noalias() = (cM + cC * damp_a_) * (M_ * x);
+  y.noalias() += (cC * damp_b_ + cK) * (Ke_ * x);
+  y.noalias() += cK * (Kt_ * x);
+}
+
+void LumpedFdMomentLink::load(Eigen::Ref<Eigen::VectorXd> f) const { f = F_; }
+
+void LumpedFdMomentLink::moment(Eigen::Ref<const Eigen::VectorXd> v,
+                                Eigen::Ref<Eigen::VectorXd> out) const {
+  out.noalias() = Ke_ * v;
+}
+
+}  // namespace flexlink

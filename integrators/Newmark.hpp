@@ -1,0 +1,35 @@
+#pragma once
+// Newmark's beta-gamma family (N. M. Newmark, "A method of computation for structural dynamics",
+// J. Eng. Mech. Div. ASCE 85, 1959), equilibrium enforced at t_{n+1} with M, C, K, F evaluated
+// there, solved for the increment du = u_{n+1} - u_n (the total form loses digits to cancellation
+// at very small steps). Presets: average_acceleration (beta 1/4, gamma 1/2, default),
+// linear_acceleration (1/6, 1/2), fox_goodwin (1/12, 1/2).
+#include "core/SceneReader.hpp"
+#include "integrators/Integrator.hpp"
+
+namespace flexlink {
+
+class Newmark final : public Integrator {
+ public:
+  Newmark(double beta, double gamma);
+  explicit Newmark(const SceneNode& node);
+
+  std::string name() const override;
+  void start(SecondOrderSystem& sys, LinearSolver& solver, State& s, bool consistent) override;
+  void step(SecondOrderSystem& sys, LinearSolver& solver, double dt, State& s) override;
+
+  double beta() const { return beta_; }
+  double gamma() const { return gamma_; }
+
+ private:
+  double beta_, gamma_;
+  SparseMatrix H_;
+  bool analyzed_ = false;
+  Vector rhs_, work_, du_, F_;  // scratch kept between steps: the loop allocates nothing
+};
+
+// Consistent initial acceleration M a = F - K u - C v at the system's current time (shared by
+// every scheme that needs it).
+void consistent_acceleration(SecondOrderSystem& sys, State& s);
+
+}  // namespace flexlink

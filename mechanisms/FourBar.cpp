@@ -1,0 +1,156 @@
+#include "mechanisms/FourBar.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numbers>
+
+#include "core/Error.hpp"
+#include "elements/LumpedFdLink.hpp"
+
+namespace flexlink {
+
+namespace {
+double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
+Eigen::Vector2d unit(double angle) { return {std::cos(angle), std::sin(angle)}; }
+double deg(double rad) { return rad * 180.0 / std::numbers::pi; }
+// Below this |sin(theta3 - theta2)| the coupler and rocker are treated as aligned (toggle): the
+// rigid hinge forces grow as 1/sin and the linearised model loses meaning long before.
+constexpr double kToggleSine = 1e-6;
+}  // namespace
+
+InertiaResultant inertia_resultant(const LinkElement& e, const LinkMotion& m) {
+  const Eigen::Vector2d ex = unit(m.theta), ey(-ex.y(), ex.x());
+  const double S1 = e.first_moment(), S2 = e.second_moment();
+  // sum_j -m_j a_j with a_j = R'' + x_j (alpha e_y - omega^2 e_x)
+  const Eigen::Vector2d force = -(e.mass() * m.origin_acc + S1 * (m.alpha * ey - m.omega * m.omega * ex));
+  // sum_j (x_j e_x) x (-m_j a_j)
+  const double moment = -(S1 * cross(ex, m.origin_acc) + S2 * m.alpha);
+  return {force, moment};
+}
+
+std::string grashof_class(double crank, double coupler, double rocker, double ground) {
+  std::array<double, 4> l{crank, coupler, rocker, ground};
+  const double s = *std::min_element(l.begin(), l.end());
+  const double lmax = *std::max_element(l.begin(), l.end());
+  const double pq = crank + coupler + rocker + ground - s - lmax;
+  const double tol = 1e-12 * lmax;
+  if (std::abs(s + lmax - pq) <= tol) return "change-point";
+  if (s + lmax > pq) return "triple-rocker";
+  if (s == ground) return "double-crank";
+  if (s == crank) return "crank-rocker";
+  if (s == coupler) return "double-rocker";
+  return "rocker-crank";
+}
+
+FourBar::FourBar(const SceneNode& node, const std::string& form) {
+  node.allow({"type", "ground_length", "branch", "material", "section", "links", "drive"});
+  ground_ = node.at("ground_length").positive();
+  branch_ = node.choice("branch", "open", {"open", "crossed"}) == "open" ? Branch::open : Branch::crossed;
+  node.at("links").allow({"crank", "coupler", "rocker"});
+  const char* names[3] = {"crank", "coupler", "rocker"};
+  for (int k = 0; k < 3; ++k) {
+    const LinkSpec spec = parse_link(node, names[k]);
+    L_[k] = spec.length;
+    if (form == "moment")
+      add_element(std::make_unique<LumpedFdMomentLink>(spec));
+    else
+      add_element(std::make_unique<LumpedFdLink>(spec));
+  }
+  const SceneNode d = node.at("drive");
+  d.allow({"theta0_deg", "omega0", "alpha"});
+  drive_.theta0 = d.number("theta0_deg", 0) * std::numbers::pi / 180.0;
+  drive_.omega0 = d.number("omega0", 0);
+  drive_.alpha = d.number("alpha", 0);
+  // Assembly at the start: a scene that cannot even start is an error in the file.
+  try {
+    kinematics(drive_.theta0, drive_.omega0, drive_.alpha, 0.0);
+  } catch (const KinematicsError& e) {
+    node.fail(e.what());
+  }
+}
+
+std::string FourBar::describe() const {
+  return fmt::format("four_bar, {} (lengths crank {} m, coupler {} m, rocker {} m, ground {} m), {} branch",
+                     grashof_class(L_[0], L_[1], L_[2], ground_), L_[0], L_[1], L_[2], ground_,
+                     branch_ == Branch::open ? "open" : "crossed");
+}
+
+FourBarKinematics FourBar::kinematics(double th1, double w1, double a1, double t) const {
+  const double L1 = L_[0], L2 = L_[1], L3 = L_[2];
+  FourBarKinematics k{};
+  const Eigen::Vector2d O2(ground_, 0.0);
+  k.A = L1 * unit(th1);
+  const Eigen::Vector2d d = O2 - k.A;
+  const double dist = d.norm();
+  const double cos_phi = (L2 * L2 + dist * dist - L3 * L3) / (2 * L2 * dist);
+  if (!(std::abs(cos_phi) <= 1.0))
+    throw KinematicsError(fmt::format(
+        "the four-bar cannot assemble at crank angle {:.6g} deg (t = {:.6g} s): |A - O2| = {:.6g} m "
+        "is outside [|coupler - rocker|, coupler + rocker] = [{:.6g}, {:.6g}] m",
+        deg(th1), t, dist, std::abs(L2 - L3), L2 + L3));
+  const double phi = std::acos(cos_phi);  // angle at A between A->O2 and A->B
+  const double sign = branch_ == Branch::open ? 1.0 : -1.0;
+  const double th2 = std::atan2(d.y(), d.x()) + sign * phi;
+  k.B = k.A + L2 * unit(th2);
+  const double th3 = std::atan2(k.B.y() - O2.y(), k.B.x() - O2.x());
+  const double s32 = std::sin(th3 - th2);
+  if (std::abs(s32) < kToggleSine)
+    throw KinematicsError(fmt::format(
+        "the four-bar is at a toggle position at crank angle {:.6g} deg (t = {:.6g} s): coupler "
+        "and rocker are aligned (sin(theta3 - theta2) = {:.3g}), the hinge forces are unbounded",
+        deg(th1), t, s32));
+  const double s1 = std::sin(th1), c1 = std::cos(th1), s2 = std::sin(th2), c2 = std::cos(th2);
+  const double s3 = std::sin(th3), c3 = std::cos(th3);
+  // d/dt of L1 e1 + L2 e2 - L3 e3 = L4: [-L2 s2, L3 s3; L2 c2, -L3 c3] (w2, w3) = rhs
+  Eigen::Matrix2d J;
+  J << -L2 * s2, L3 * s3, L2 * c2, -L3 * c3;
+  const Eigen::Matrix2d Jinv = J.inverse();
+  const Eigen::Vector2d w = Jinv * Eigen::Vector2d(L1 * s1 * w1, -L1 * c1 * w1);
+  const double w2 = w[0], w3 = w[1];
+  const Eigen::Vector2d rhs(L1 * (a1 * s1 + w1 * w1 * c1) + L2 * w2 * w2 * c2 - L3 * w3 * w3 * c3,
+                            -L1 * (a1 * c1 - w1 * w1 * s1) + L2 * w2 * w2 * s2 - L3 * w3 * w3 * s3);
+  const Eigen::Vector2d a = Jinv * rhs;
+  k.theta[0] = th1, k.theta[1] = th2, k.theta[2] = th3;
+  k.omega[0] = w1, k.omega[1] = w2, k.omega[2] = w3;
+  k.alpha[0] = a1, k.alpha[1] = a[0], k.alpha[2] = a[1];
+  k.A_acc = L1 * (a1 * Eigen::Vector2d(-s1, c1) - w1 * w1 * Eigen::Vector2d(c1, s1));
+  return k;
+}
+
+void FourBar::evaluate(double t, RigidState& out) const {
+  const double th1 = drive_.theta0 + drive_.omega0 * t + 0.5 * drive_.alpha * t * t;
+  const double w1 = drive_.omega0 + drive_.alpha * t;
+  const FourBarKinematics k = kinematics(th1, w1, drive_.alpha, t);
+  out.t = t;
+  out.drive_angle = th1, out.drive_speed = w1, out.drive_acceleration = drive_.alpha;
+  out.motion.resize(3);
+  out.coupling.resize(3);
+  out.hinge_force.resize(4);
+  const Eigen::Vector2d origins[3] = {Eigen::Vector2d::Zero(), k.A, Eigen::Vector2d(ground_, 0)};
+  const Eigen::Vector2d origin_acc[3] = {Eigen::Vector2d::Zero(), k.A_acc, Eigen::Vector2d::Zero()};
+  InertiaResultant D[3];
+  for (int i = 0; i < 3; ++i) {
+    out.motion[i] = {k.theta[i], k.omega[i], k.alpha[i], origins[i], origin_acc[i]};
+    D[i] = inertia_resultant(element(i), out.motion[i]);
+  }
+  const Eigen::Vector2d e1 = unit(k.theta[0]), e2 = unit(k.theta[1]), e3 = unit(k.theta[2]);
+  // F_A: force of the crank on the coupler at A; F_B: force of the coupler on the rocker at B.
+  // Coupler about A: L2 e2 x F_B = D2.moment; rocker about O2: L3 e3 x F_B = -D3.moment.
+  Eigen::Matrix2d E;
+  E << -L_[1] * e2.y(), L_[1] * e2.x(), -L_[2] * e3.y(), L_[2] * e3.x();
+  const Eigen::Vector2d FB = E.inverse() * Eigen::Vector2d(D[1].moment_about_start, -D[2].moment_about_start);
+  const Eigen::Vector2d FA = FB - D[1].force;   // coupler: F_A - F_B + D2 = 0
+  const Eigen::Vector2d FO2 = -FB - D[2].force;  // rocker: F_O2 + F_B + D3 = 0
+  const Eigen::Vector2d FO1 = FA - D[0].force;   // crank: F_O1 - F_A + D1 = 0
+  const double T = L_[0] * cross(e1, FA) - D[0].moment_about_start;  // crank about O1
+  out.drive_torque = T;
+  out.hinge_force[0] = FO1, out.hinge_force[1] = FA, out.hinge_force[2] = FB, out.hinge_force[3] = FO2;
+  out.coupling[0] = {FO1.dot(e1), -T};
+  out.coupling[1] = {FA.dot(e2), 0.0};
+  out.coupling[2] = {FO2.dot(e3), 0.0};
+}
+
+}  // namespace flexlink

@@ -1,0 +1,52 @@
+#pragma once
+// The seed's four-bar: crank O1->A (link 1), coupler A->B (link 2), rocker O2->B (link 3),
+// ground O1 = (0,0), O2 = (L4, 0). Rigid kinematics by circle intersection on the chosen branch,
+// rigid hinge reactions from the three free bodies (seed 8-29, corrected), drive torque T.
+#include <Eigen/Core>
+
+#include "core/Scene.hpp"
+#include "mechanisms/Mechanism.hpp"
+
+namespace flexlink {
+
+enum class Branch { open, crossed };
+
+// Grashof classification of a four-bar with the given crank (input), coupler, rocker (output)
+// and ground lengths: "crank-rocker", "double-crank", "double-rocker", "rocker-crank" (Grashof),
+// "change-point" (s + l = p + q) or "triple-rocker" (non-Grashof).
+std::string grashof_class(double crank, double coupler, double rocker, double ground);
+
+// Drive law of the crank: theta(t) = theta0 + omega0 t + alpha t^2 / 2.
+struct ConstantAcceleration {
+  double theta0 = 0, omega0 = 0, alpha = 0;
+};
+
+struct FourBarKinematics {
+  double theta[3], omega[3], alpha[3];  // crank, coupler, rocker
+  Eigen::Vector2d A, B, A_acc;
+};
+
+class FourBar final : public Mechanism {
+ public:
+  FourBar(const SceneNode& node, const std::string& form);
+
+  std::string type() const override { return "four_bar"; }
+  std::string describe() const override;
+  std::vector<std::string> hinge_names() const override { return {"O1", "A", "B", "O2"}; }
+  void evaluate(double t, RigidState& out) const override;
+
+  // Kinematics at crank angle/speed/acceleration; throws KinematicsError on failure.
+  FourBarKinematics kinematics(double theta1, double omega1, double alpha1, double t) const;
+
+  double ground() const { return ground_; }
+  Branch branch() const { return branch_; }
+  const ConstantAcceleration& drive() const { return drive_; }
+
+ private:
+  double L_[3];  // crank, coupler, rocker
+  double ground_;
+  Branch branch_;
+  ConstantAcceleration drive_;
+};
+
+}  // namespace flexlink
