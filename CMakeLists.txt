@@ -25,20 +25,14 @@ endforeach()
 find_package(BLAS REQUIRED)
 find_package(LAPACK REQUIRED)
 
-add_library(flexlink
-  core/Error.cpp
-  core/SceneReader.cpp
-  core/Scene.cpp
-  core/LinearSolver.cpp
-  core/ElasticSystem.cpp
-  core/Recorder.cpp
-  core/Simulation.cpp
-  elements/LumpedFdLink.cpp
-  mechanisms/FourBar.cpp
-  mechanisms/MechanismRegistry.cpp
-  integrators/Newmark.cpp
-  integrators/IntegratorRegistry.cpp
-)
+# Every .cpp under the four model folders belongs to the library: adding an integrator, element or
+# mechanism needs no edit here.
+file(GLOB FLEXLINK_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/elements/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/integrators/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/mechanisms/*.cpp)
+add_library(flexlink ${FLEXLINK_SOURCES})
 add_library(flexlink::flexlink ALIAS flexlink)
 target_include_directories(flexlink PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
