@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# Installs flexlink's dependencies from Debian packages (only those missing), configures and
+# builds it in build/, then runs the seed scene into out/vesal_fourbar/.
+#   scripts/setup.sh            # everything
+#   scripts/setup.sh --no-run   # install and build only (used by scripts/test.sh)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+PACKAGES=(g++ cmake ninja-build pkg-config libeigen3-dev libsuitesparse-dev libyaml-cpp-dev
+          libgtest-dev libcli11-dev libfmt-dev libbenchmark-dev)
+missing=()
+for p in "${PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}"
+  SUDO=""; [ "$(id -u)" -eq 0 ] || SUDO="sudo"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build build --parallel
+
+if [ "${1:-}" != "--no-run" ]; then
+  build/flexlink run input/vesal_fourbar.yaml
+fi
