@@ -34,6 +34,7 @@ ElasticSystem::ElasticSystem(Mechanism& mechanism, double a, double b) : mechani
 
 void ElasticSystem::set_time(double t) {
   mechanism_.evaluate(t, rigid_);
+  ++revision_;  // the time-varying stiffness changes with the rigid motion
   for (int k = 0; k < mechanism_.link_count(); ++k)
     mechanism_.element(k).update(rigid_.motion[k], rigid_.coupling[k]);
 }

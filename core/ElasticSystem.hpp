@@ -23,6 +23,7 @@ class ElasticSystem final : public SecondOrderSystem {
   void assemble(double cM, double cC, double cK, SparseMatrix& H) const override;
   void apply(double cM, double cC, double cK, const Vector& x, Vector& y) const override;
   void load(Vector& F) const override;
+  std::uint64_t matrix_revision() const override { return revision_; }
 
   const RigidState& rigid() const { return rigid_; }
   const Mechanism& mechanism() const { return mechanism_; }
@@ -31,6 +32,7 @@ class ElasticSystem final : public SecondOrderSystem {
   Mechanism& mechanism_;
   RigidState rigid_;
   bool symmetric_ = true;
+  std::uint64_t revision_ = 0;
   SparseMatrix pattern_;
   std::vector<std::vector<int>> position_;  // per element: index into valuePtr per pattern entry
   mutable std::vector<double> scratch_;

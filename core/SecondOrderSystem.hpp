@@ -7,6 +7,8 @@
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 
+#include <cstdint>
+
 namespace flexlink {
 
 using Vector = Eigen::VectorXd;
@@ -26,6 +28,9 @@ class SecondOrderSystem {
   // y = (cM M + cC C + cK K) x; y is resized if needed.
   virtual void apply(double cM, double cC, double cK, const Vector& x, Vector& y) const = 0;
   virtual void load(Vector& F) const = 0;
+  // Changes whenever set_time() changed any value of M, C or K; equal revisions mean equal
+  // matrices, so a factorization of H may be reused.
+  virtual std::uint64_t matrix_revision() const = 0;
 };
 
 }  // namespace flexlink

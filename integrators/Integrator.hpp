@@ -20,6 +20,24 @@ struct State {
   Vector u, v, a;  // displacement, velocity, acceleration
 };
 
+// Keeps H = cM M + cC C + cK K assembled and factorized for the system's current matrices.
+// update() refactors only when the coefficients or the system's matrix_revision() changed, and
+// analyzes the pattern once. Every implicit scheme holds one per distinct H it needs.
+class FactoredOperator {
+ public:
+  void update(const SecondOrderSystem& sys, LinearSolver& solver, double cM, double cC, double cK);
+  void solve(LinearSolver& solver, const Vector& b, Vector& x) const { solver.solve(b, x); }
+
+ private:
+  SparseMatrix H_;
+  bool analyzed_ = false, valid_ = false;
+  double cM_ = 0, cC_ = 0, cK_ = 0;
+  std::uint64_t revision_ = 0;
+};
+
+// Consistent initial acceleration M a = F - K u - C v at the system's current time.
+void consistent_acceleration(SecondOrderSystem& sys, State& s);
+
 class Integrator {
  public:
   virtual ~Integrator() = default;

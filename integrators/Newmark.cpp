@@ -6,19 +6,6 @@
 
 namespace flexlink {
 
-void consistent_acceleration(SecondOrderSystem& sys, State& s) {
-  SparseMatrix M = sys.pattern();
-  sys.assemble(1.0, 0.0, 0.0, M);
-  Vector F, r, cv;
-  sys.load(F);
-  sys.apply(0.0, 0.0, 1.0, s.u, r);
-  sys.apply(0.0, 1.0, 0.0, s.v, cv);
-  auto mass_solver = make_linear_solver("auto", sys.symmetric());
-  mass_solver->analyze(M);
-  mass_solver->factorize(M);
-  mass_solver->solve(F - r - cv, s.a);
-}
-
 Newmark::Newmark(double beta, double gamma) : beta_(beta), gamma_(gamma) {}
 
 Newmark::Newmark(const SceneNode& node) {
@@ -48,13 +35,7 @@ void Newmark::step(SecondOrderSystem& sys, LinearSolver& solver, double dt, Stat
   const double a0 = 1.0 / (b * dt * dt), a1 = 1.0 / (b * dt), a2 = 1.0 / (2 * b) - 1.0;
   const double c0 = g / (b * dt), c1 = 1.0 - g / b, c2 = dt * (1.0 - g / (2 * b));
   sys.set_time(s.t + dt);
-  if (!analyzed_) {
-    H_ = sys.pattern();
-    solver.analyze(H_);
-    analyzed_ = true;
-  }
-  sys.assemble(a0, c0, 1.0, H_);
-  solver.factorize(H_);
+  H_.update(sys, solver, a0, c0, 1.0);
   // a_{n+1} = a0 du - a1 v_n - a2 a_n ;  v_{n+1} = c0 du + c1 v_n + c2 a_n
   // (a0 M + c0 C + K) du = F - K u_n + M (a1 v_n + a2 a_n) - C (c1 v_n + c2 a_n)
   sys.load(F_);
@@ -67,7 +48,7 @@ void Newmark::step(SecondOrderSystem& sys, LinearSolver& solver, double dt, Stat
   work_ = c1 * s.v + c2 * s.a;
   sys.apply(0.0, 1.0, 0.0, work_, mv);
   rhs_ -= mv;
-  solver.solve(rhs_, du_);
+  H_.solve(solver, rhs_, du_);
   s.u += du_;
   work_ = a0 * du_ - a1 * s.v - a2 * s.a;  // a_{n+1}
   s.v = c0 * du_ + c1 * s.v + c2 * s.a;

@@ -23,13 +23,8 @@ class Newmark final : public Integrator {
 
  private:
   double beta_, gamma_;
-  SparseMatrix H_;
-  bool analyzed_ = false;
+  FactoredOperator H_;
   Vector rhs_, work_, du_, F_;  // scratch kept between steps: the loop allocates nothing
 };
-
-// Consistent initial acceleration M a = F - K u - C v at the system's current time (shared by
-// every scheme that needs it).
-void consistent_acceleration(SecondOrderSystem& sys, State& s);
 
 }  // namespace flexlink
