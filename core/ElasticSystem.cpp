@@ -4,12 +4,14 @@
 
 namespace flexlink {
 
-ElasticSystem::ElasticSystem(Mechanism& mechanism, double a, double b) : mechanism_(mechanism) {
+ElasticSystem::ElasticSystem(Mechanism& mechanism, double a, double b, bool geometric_stiffness)
+    : mechanism_(mechanism), damped_(a != 0 || b != 0) {
   std::vector<Eigen::Triplet<double, int>> triplets;
   std::size_t largest = 0;
   for (int k = 0; k < mechanism_.link_count(); ++k) {
     LinkElement& e = mechanism_.element(k);
     e.set_damping(a, b);
+    e.set_geometric_stiffness(geometric_stiffness);
     symmetric_ = symmetric_ && e.is_symmetric();
     const int off = mechanism_.offset(k);
     for (const auto& [i, j] : e.pattern()) triplets.emplace_back(off + i, off + j, 0.0);
@@ -34,9 +36,10 @@ ElasticSystem::ElasticSystem(Mechanism& mechanism, double a, double b) : mechani
 
 void ElasticSystem::set_time(double t) {
   mechanism_.evaluate(t, rigid_);
-  ++revision_;  // the time-varying stiffness changes with the rigid motion
+  bool changed = false;
   for (int k = 0; k < mechanism_.link_count(); ++k)
-    mechanism_.element(k).update(rigid_.motion[k], rigid_.coupling[k]);
+    changed = mechanism_.element(k).update(rigid_.motion[k], rigid_.coupling[k]) || changed;
+  if (changed) ++revision_;
 }
 
 void ElasticSystem::assemble(double cM, double cC, double cK, SparseMatrix& H) const {

@@ -12,8 +12,9 @@ namespace flexlink {
 
 class ElasticSystem final : public SecondOrderSystem {
  public:
-  // Rayleigh damping C = a M + b K_e is passed to every element.
-  ElasticSystem(Mechanism& mechanism, double rayleigh_mass, double rayleigh_stiffness);
+  // Rayleigh damping C = a M + b K_e and the geometric-stiffness switch are passed to every element.
+  ElasticSystem(Mechanism& mechanism, double rayleigh_mass, double rayleigh_stiffness,
+                bool geometric_stiffness = true);
 
   Eigen::Index size() const override { return mechanism_.dofs(); }
   bool symmetric() const override { return symmetric_; }
@@ -24,6 +25,7 @@ class ElasticSystem final : public SecondOrderSystem {
   void apply(double cM, double cC, double cK, const Vector& x, Vector& y) const override;
   void load(Vector& F) const override;
   std::uint64_t matrix_revision() const override { return revision_; }
+  bool has_damping() const override { return damped_; }
 
   const RigidState& rigid() const { return rigid_; }
   const Mechanism& mechanism() const { return mechanism_; }
@@ -31,7 +33,7 @@ class ElasticSystem final : public SecondOrderSystem {
  private:
   Mechanism& mechanism_;
   RigidState rigid_;
-  bool symmetric_ = true;
+  bool symmetric_ = true, damped_ = false;
   std::uint64_t revision_ = 0;
   SparseMatrix pattern_;
   std::vector<std::vector<int>> position_;  // per element: index into valuePtr per pattern entry

@@ -5,11 +5,158 @@
 #include <Eigen/SparseLU>
 #include <Eigen/UmfPackSupport>
 
+#include <algorithm>
+#include <cstring>
+
 #include "core/Error.hpp"
+
+extern "C" {
+// LAPACK banded Cholesky and LU (reference LAPACK, Debian liblapack-dev).
+void dpbtrf_(const char* uplo, const int* n, const int* kd, double* ab, const int* ldab, int* info);
+void dpbtrs_(const char* uplo, const int* n, const int* kd, const int* nrhs, const double* ab, const int* ldab,
+             double* b, const int* ldb, int* info);
+void dgbtrf_(const int* m, const int* n, const int* kl, const int* ku, double* ab, const int* ldab, int* ipiv,
+             int* info);
+void dgbtrs_(const char* trans, const int* n, const int* kl, const int* ku, const int* nrhs, const double* ab,
+             const int* ldab, const int* ipiv, double* b, const int* ldb, int* info);
+}
 
 namespace flexlink {
 
+std::vector<BandBlock> band_blocks(const SparseMatrix& A) {
+  const int n = static_cast<int>(A.cols());
+  std::vector<int> lo(n), hi(n);  // row range of each column
+  for (int j = 0; j < n; ++j) {
+    lo[j] = j, hi[j] = j;
+    for (SparseMatrix::InnerIterator it(A, j); it; ++it) {
+      lo[j] = std::min(lo[j], static_cast<int>(it.row()));
+      hi[j] = std::max(hi[j], static_cast<int>(it.row()));
+    }
+  }
+  std::vector<int> lo_after(n + 1, n);  // min row of the columns after j
+  for (int j = n - 1; j >= 0; --j) lo_after[j] = std::min(lo_after[j + 1], lo[j]);
+  std::vector<BandBlock> blocks;
+  BandBlock b;
+  int reach = 0;
+  for (int j = 0; j < n; ++j) {
+    reach = std::max(reach, hi[j]);
+    b.lower = std::max(b.lower, hi[j] - j);
+    b.upper = std::max(b.upper, j - lo[j]);
+    if (reach <= j && lo_after[j + 1] > j) {  // nothing couples [.., j] with [j+1, ..]
+      b.size = j + 1 - b.start;
+      blocks.push_back(b);
+      b = BandBlock{j + 1, 0, 0, 0};
+    }
+  }
+  return blocks;
+}
+
 namespace {
+
+// LAPACK banded factorization of each diagonal block; see the header.
+class BandedSolver final : public LinearSolver {
+ public:
+  explicit BandedSolver(bool symmetric) : symmetric_(symmetric) {}
+  std::string name() const override { return "banded"; }
+  bool needs_spd() const override { return false; }
+
+  void analyze(const SparseMatrix& A) override {
+    blocks_.clear();
+    for (const BandBlock& b : band_blocks(A)) {
+      Block k;
+      k.b = b;
+      k.cholesky = symmetric_;
+      k.first_value = A.outerIndexPtr()[b.start];
+      k.last_value = A.outerIndexPtr()[b.start + b.size];
+      blocks_.push_back(std::move(k));
+    }
+    for (Block& k : blocks_) layout(k, A);
+  }
+
+  void factorize(const SparseMatrix& A) override {
+    bool any = false;
+    for (Block& k : blocks_) {
+      const double* v = A.valuePtr() + k.first_value;
+      const std::size_t count = static_cast<std::size_t>(k.last_value - k.first_value);
+      if (k.factored && std::memcmp(v, k.values.data(), count * sizeof(double)) == 0) continue;
+      k.values.assign(v, v + count);
+      any = true;
+      if (k.cholesky && !factor_cholesky(k)) {
+        k.cholesky = false;  // not positive definite: banded LU for this block from now on
+        layout(k, A);
+      }
+      if (!k.cholesky) factor_lu(k);
+      k.factored = true;
+    }
+    if (any) ++factorizations_;
+  }
+
+  void solve(const Vector& b, Vector& x) override {
+    x = b;
+    const int one = 1;
+    for (const Block& k : blocks_) {
+      int info = 0;
+      double* xb = x.data() + k.b.start;
+      if (k.cholesky)
+        dpbtrs_("L", &k.b.size, &k.b.lower, &one, k.band.data(), &k.ld, xb, &k.b.size, &info);
+      else
+        dgbtrs_("N", &k.b.size, &k.b.lower, &k.b.upper, &one, k.band.data(), &k.ld, k.pivots.data(), xb,
+                &k.b.size, &info);
+    }
+  }
+
+ private:
+  struct Block {
+    BandBlock b;
+    bool cholesky = true, factored = false;
+    int first_value = 0, last_value = 0;  // range of the block's entries in A's value array
+    int ld = 0;
+    std::vector<int> slot;       // per entry of the block: index into band, -1 = unused (upper part)
+    std::vector<double> band, values;
+    std::vector<int> pivots;
+  };
+
+  // Where each entry of the block goes in LAPACK's band storage (column-major).
+  void layout(Block& k, const SparseMatrix& A) {
+    const BandBlock& b = k.b;
+    k.ld = k.cholesky ? b.lower + 1 : 2 * b.lower + b.upper + 1;
+    k.band.assign(static_cast<std::size_t>(k.ld) * b.size, 0.0);
+    k.slot.clear();
+    for (int j = b.start; j < b.start + b.size; ++j)
+      for (SparseMatrix::InnerIterator it(A, j); it; ++it) {
+        const int i = static_cast<int>(it.row()) - b.start, c = j - b.start;
+        if (k.cholesky)
+          k.slot.push_back(i >= c ? (i - c) + c * k.ld : -1);
+        else
+          k.slot.push_back(b.lower + b.upper + i - c + c * k.ld);
+      }
+    if (!k.cholesky) k.pivots.resize(b.size);
+    k.factored = false;
+  }
+
+  void scatter(Block& k) {
+    std::fill(k.band.begin(), k.band.end(), 0.0);
+    for (std::size_t q = 0; q < k.slot.size(); ++q)
+      if (k.slot[q] >= 0) k.band[k.slot[q]] = k.values[q];
+  }
+
+  bool factor_cholesky(Block& k) {
+    scatter(k);
+    int info = 0;
+    dpbtrf_("L", &k.b.size, &k.b.lower, k.band.data(), &k.ld, &info);
+    return info == 0;
+  }
+
+  void factor_lu(Block& k) {
+    scatter(k);
+    int info = 0;
+    dgbtrf_(&k.b.size, &k.b.size, &k.b.lower, &k.b.upper, k.band.data(), &k.ld, k.pivots.data(), &info);
+    if (info != 0) throw NumericalError("banded: the matrix is singular");
+  }
+
+  bool symmetric_;
+  std::vector<Block> blocks_;
+};
 
 // Adapts one of Eigen's sparse factorizations (analyzePattern / factorize / solve / info).
 template <class Factorization>
@@ -56,19 +203,30 @@ using Cholmod = EigenSparseSolver<Eigen::CholmodSimplicialLLT<SparseMatrix, Eige
 using Umfpack = EigenSparseSolver<Eigen::UmfPackLU<SparseMatrix>>;
 using SparseLu = EigenSparseSolver<Eigen::SparseLU<SparseMatrix, Eigen::COLAMDOrdering<int>>>;
 
+// Picks in analyze(), from the pattern: banded when every diagonal block is narrow-banded, so
+// that band storage stays within 4x the entries (measured fastest at every size, bench/); else
+// CHOLMOD for symmetric systems (UMFPACK for good if CHOLMOD finds H not positive definite) and
+// UMFPACK otherwise.
 class AutoSolver final : public LinearSolver {
  public:
-  explicit AutoSolver(bool symmetric)
-      : active_(symmetric ? std::unique_ptr<LinearSolver>(new Cholmod("cholmod", true))
-                          : std::unique_ptr<LinearSolver>(new Umfpack("umfpack", false))) {}
-  std::string name() const override { return active_->name() + note_ + " (auto)"; }
+  explicit AutoSolver(bool symmetric) : symmetric_(symmetric) {}
+  std::string name() const override { return (active_ ? active_->name() : "undecided") + note_ + " (auto)"; }
   bool needs_spd() const override { return false; }
   void analyze(const SparseMatrix& A) override {
     pattern_ = A;
+    std::size_t band = 0;
+    for (const BandBlock& b : band_blocks(A))
+      band += static_cast<std::size_t>(b.size) * (2 * b.lower + b.upper + 1);
+    if (band <= 4 * static_cast<std::size_t>(A.nonZeros()))
+      active_ = std::make_unique<BandedSolver>(symmetric_);
+    else if (symmetric_)
+      active_ = std::make_unique<Cholmod>("cholmod", true);
+    else
+      active_ = std::make_unique<Umfpack>("umfpack", false);
     active_->analyze(A);
   }
   void factorize(const SparseMatrix& A) override {
-    ++factorizations_;
+    const long before = active_->factorizations();
     try {
       active_->factorize(A);
     } catch (const NumericalError&) {
@@ -78,10 +236,12 @@ class AutoSolver final : public LinearSolver {
       active_->analyze(pattern_);
       active_->factorize(A);
     }
+    if (active_->factorizations() != before) ++factorizations_;
   }
   void solve(const Vector& b, Vector& x) override { active_->solve(b, x); }
 
  private:
+  bool symmetric_;
   std::unique_ptr<LinearSolver> active_;
   std::string note_;
   SparseMatrix pattern_;
@@ -99,6 +259,7 @@ std::unique_ptr<LinearSolver> make_linear_solver(const std::string& type, bool s
   if (type == "umfpack") return std::make_unique<Umfpack>("umfpack", false);
   if (type == "sparse_lu") return std::make_unique<SparseLu>("sparse_lu", false);
   if (type == "dense") return std::make_unique<DenseSolver>();
+  if (type == "banded") return std::make_unique<BandedSolver>(symmetric);
   throw InputError("solver.type", "unknown solver '" + type + "'");
 }
 

@@ -5,11 +5,16 @@
 //   umfpack   - SuiteSparse UMFPACK (Eigen UmfPackSupport), general
 //   sparse_lu - Eigen's SparseLU, general, no external library
 //   dense     - Eigen's dense partial-pivoting LU, for tiny systems
-//   auto      - cholmod when the system says H is symmetric, falling back to umfpack for good the
-//               first time CHOLMOD finds H not positive definite; umfpack otherwise. name() says
-//               which one ran.
+//   banded    - LAPACK banded Cholesky (dpbtrf) per diagonal block of H, banded LU (dgbtrf) for a
+//               block that is not positive definite or not symmetric. The blocks are found from the
+//               pattern (under rigid-reaction coupling, one per link); a block whose values did not
+//               change since its last factorization is not factored again.
+//   auto      - banded when H is block-banded with narrow bands (the lumped_fd links in either form),
+//               otherwise cholmod for a symmetric system (umfpack for good the first time CHOLMOD
+//               finds H not positive definite) and umfpack for the rest. name() says which ran.
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "core/SecondOrderSystem.hpp"
 
@@ -24,14 +29,21 @@ class LinearSolver {
   // Throws NumericalError when A is singular (or not positive definite for needs_spd()).
   virtual void factorize(const SparseMatrix& A) = 0;
   virtual void solve(const Vector& b, Vector& x) = 0;
-  // Number of numeric factorizations done so far.
+  // Number of numeric factorizations done so far (calls that factored anything).
   long factorizations() const { return factorizations_; }
 
  protected:
   long factorizations_ = 0;
 };
 
-// type: auto | cholmod | umfpack | sparse_lu | dense. `symmetric` is the system's promise.
+// type: auto | banded | cholmod | umfpack | sparse_lu | dense. `symmetric` is the system's promise.
+// For auto the choice needs the pattern: it is made in analyze().
 std::unique_ptr<LinearSolver> make_linear_solver(const std::string& type, bool symmetric);
+
+// The diagonal blocks of a pattern and their bandwidths (used by banded and auto).
+struct BandBlock {
+  int start = 0, size = 0, lower = 0, upper = 0;  // rows/cols [start, start+size), bandwidths
+};
+std::vector<BandBlock> band_blocks(const SparseMatrix& pattern);
 
 }  // namespace flexlink

@@ -93,7 +93,8 @@ Scene load_scene(const std::string& file, const std::vector<std::string>& overri
   if (!s.mechanism.is_map()) s.mechanism.fail("expected a map with a 'type'");
 
   if (auto m = root.find("model")) {
-    m->allow({"form", "coriolis", "initial_acceleration", "torque_coupling"});
+    m->allow({"form", "coriolis", "initial_acceleration", "torque_coupling", "geometric_stiffness"});
+    s.model.geometric_stiffness = m->boolean("geometric_stiffness", true);
     s.model.form = m->choice("form", "load", {"load", "moment"});
     s.model.initial_acceleration =
         m->choice("initial_acceleration", "consistent", {"consistent", "zero"});
@@ -122,7 +123,7 @@ Scene load_scene(const std::string& file, const std::vector<std::string>& overri
 
   if (auto sol = root.find("solver")) {
     sol->allow({"type"});
-    s.solver = sol->choice("type", "auto", {"auto", "cholmod", "umfpack", "sparse_lu", "dense"});
+    s.solver = sol->choice("type", "auto", {"auto", "banded", "cholmod", "umfpack", "sparse_lu", "dense"});
   }
   if (auto o = root.find("output")) {
     o->allow({"fields", "every"});

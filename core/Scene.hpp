@@ -28,6 +28,7 @@ LinkSpec parse_link(const SceneNode& mechanism, const std::string& name);
 struct ModelOptions {
   std::string form = "load";                       // load (production) | moment (seed reference)
   std::string initial_acceleration = "consistent"; // consistent | zero
+  bool geometric_stiffness = true;                 // centrifugal and axial-force stiffness
 };
 
 struct DampingSpec {

@@ -31,6 +31,8 @@ class SecondOrderSystem {
   // Changes whenever set_time() changed any value of M, C or K; equal revisions mean equal
   // matrices, so a factorization of H may be reused.
   virtual std::uint64_t matrix_revision() const = 0;
+  // False when C = 0: schemes then skip every product with C.
+  virtual bool has_damping() const = 0;
 };
 
 }  // namespace flexlink

@@ -18,7 +18,8 @@ namespace fs = std::filesystem;
 Model build_model(const Scene& scene) {
   Model m;
   m.mechanism = mechanisms().make(scene.mechanism, scene.model.form);
-  m.system = std::make_unique<ElasticSystem>(*m.mechanism, scene.damping.mass, scene.damping.stiffness);
+  m.system = std::make_unique<ElasticSystem>(*m.mechanism, scene.damping.mass, scene.damping.stiffness,
+                                             scene.model.geometric_stiffness);
   m.integrator = scene.integrator ? integrators().make(*scene.integrator)
                                   : std::make_unique<Newmark>(0.25, 0.5);
   m.solver = make_linear_solver(scene.solver, m.system->symmetric());

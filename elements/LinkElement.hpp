@@ -47,8 +47,13 @@ class LinkElement {
   virtual void set_damping(double a, double b) = 0;
   virtual bool is_symmetric() const = 0;  // its H block is symmetric for any coefficients
 
-  // Evaluates the time-varying part (centrifugal and axial-force stiffness, loads).
-  virtual void update(const LinkMotion& motion, const LinkCoupling& coupling) = 0;
+  // Keeps (true, the default) or drops the centrifugal and axial-force stiffness. Set once.
+  virtual void set_geometric_stiffness(bool on) = 0;
+
+  // Evaluates the time-varying part (centrifugal and axial-force stiffness, loads) for the given
+  // rigid motion. Returns true when a value of M, C or K changed since the previous call (the
+  // first call returns true), so that a factorization of H can be reused when it did not.
+  virtual bool update(const LinkMotion& motion, const LinkCoupling& coupling) = 0;
 
   // Local sparsity pattern of H = cM M + cC C + cK K (row, col), fixed for the element's life.
   virtual const std::vector<std::pair<int, int>>& pattern() const = 0;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace flexlink {
 
@@ -73,15 +74,20 @@ LumpedFdLink::LumpedFdLink(const LinkSpec& spec)
 double LumpedFdLink::first_moment() const { return lumped_first_moment(mass_, length_); }
 double LumpedFdLink::second_moment() const { return lumped_second_moment(mass_, length_, n_); }
 
-void LumpedFdLink::update(const LinkMotion& motion, const LinkCoupling& coupling) {
+bool LumpedFdLink::update(const LinkMotion& motion, const LinkCoupling& coupling) {
   rigid_loads(motion, coupling);
+  bool changed = std::exchange(first_update_, false);
+  if (!geometric_) return changed;
   // Axial-force (P-delta) stiffness G(N) and centrifugal softening -m omega^2.
   for (int p = 0; p < n_; ++p) {
     const double right = axial_[p + 1] / h(p + 2);
     const double left = axial_[p] / h(p + 1);
-    kt_diag_[p] = -right - left - point_mass_ * omega2_;
+    const double diag = -right - left - point_mass_ * omega2_;
+    changed = changed || diag != kt_diag_[p] || right != kt_upper_[p];
+    kt_diag_[p] = diag;
     kt_upper_[p] = right;  // (p, p+1); unused for the last row
   }
+  return changed;
 }
 
 void LumpedFdLink::values(double cM, double cC, double cK, double* out) const {
@@ -156,20 +162,23 @@ double LumpedFdMomentLink::second_moment() const {
   return lumped_second_moment(mass_, length_, n_);
 }
 
-void LumpedFdMomentLink::update(const LinkMotion& motion, const LinkCoupling& coupling) {
+bool LumpedFdMomentLink::update(const LinkMotion& motion, const LinkCoupling& coupling) {
   rigid_loads(motion, coupling);
+  bool changed = std::exchange(first_update_, false);
   // EI D2 v - M_i(v'', v) = 0 with M_i = x_i P_O - v_i Q_O + sum_{j<i} (x_i-x_j) D_yj
   //   - sum_{j<i} (v_i - v_j) D_xj + M(0) (1 - x_i/L)   (seed 38-40, P_O from seed 11 corrected).
   for (int i = 0; i < n_; ++i) {
-    for (int j = 0; j < n_; ++j) {
+    for (int j = 0; geometric_ && j < n_; ++j) {
       double k = -omega2_ * green_(i, j) * point_mass_ + x_[i] / length_ * dx_[j];
       if (j < i) k -= dx_[j];
       if (j == i) k += axial_[i];  // Q_O + sum_{j<i} D_xj
+      changed = changed || k != Kt_(i, j);
       Kt_(i, j) = k;
     }
     F_[i] = start_moment_ * (1.0 - x_[i] / length_);
   }
   F_.noalias() -= M_ * ay_;
+  return changed;
 }
 
 void LumpedFdMomentLink::values(double cM, double cC, double cK, double* out) const {

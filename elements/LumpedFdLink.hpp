@@ -46,6 +46,8 @@ class LumpedFdGeometry {
   double omega2_ = 0;        // chord angular velocity squared
   double start_moment_ = 0;  // M(0)
   double damp_a_ = 0, damp_b_ = 0;
+  bool geometric_ = true;   // centrifugal and axial-force stiffness on
+  bool first_update_ = true;
 };
 
 class LumpedFdLink final : public LinkElement, private LumpedFdGeometry {
@@ -62,7 +64,8 @@ class LumpedFdLink final : public LinkElement, private LumpedFdGeometry {
   double stress_per_moment() const override { return stress_factor_; }
   void set_damping(double a, double b) override { damp_a_ = a, damp_b_ = b; }
   bool is_symmetric() const override { return true; }
-  void update(const LinkMotion& motion, const LinkCoupling& coupling) override;
+  void set_geometric_stiffness(bool on) override { geometric_ = on; }
+  bool update(const LinkMotion& motion, const LinkCoupling& coupling) override;
   const std::vector<std::pair<int, int>>& pattern() const override { return pattern_; }
   void values(double cM, double cC, double cK, double* out) const override;
   void apply(double cM, double cC, double cK, Eigen::Ref<const Eigen::VectorXd> x,
@@ -94,7 +97,8 @@ class LumpedFdMomentLink final : public LinkElement, private LumpedFdGeometry {
   double stress_per_moment() const override { return stress_factor_; }
   void set_damping(double a, double b) override { damp_a_ = a, damp_b_ = b; }
   bool is_symmetric() const override { return false; }
-  void update(const LinkMotion& motion, const LinkCoupling& coupling) override;
+  void set_geometric_stiffness(bool on) override { geometric_ = on; }
+  bool update(const LinkMotion& motion, const LinkCoupling& coupling) override;
   const std::vector<std::pair<int, int>>& pattern() const override { return pattern_; }
   void values(double cM, double cC, double cK, double* out) const override;
   void apply(double cM, double cC, double cK, Eigen::Ref<const Eigen::VectorXd> x,

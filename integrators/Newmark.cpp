@@ -45,9 +45,11 @@ void Newmark::step(SecondOrderSystem& sys, LinearSolver& solver, double dt, Stat
   Vector& mv = du_;  // reuse as scratch before the solve
   sys.apply(1.0, 0.0, 0.0, work_, mv);
   rhs_ += mv;
-  work_ = c1 * s.v + c2 * s.a;
-  sys.apply(0.0, 1.0, 0.0, work_, mv);
-  rhs_ -= mv;
+  if (sys.has_damping()) {
+    work_ = c1 * s.v + c2 * s.a;
+    sys.apply(0.0, 1.0, 0.0, work_, mv);
+    rhs_ -= mv;
+  }
   H_.solve(solver, rhs_, du_);
   s.u += du_;
   work_ = a0 * du_ - a1 * s.v - a2 * s.a;  // a_{n+1}

@@ -65,7 +65,7 @@ TEST(Output, SeedSceneFilesHaveTheDocumentedColumns) {
   for (std::size_t i = 1; i < moment.size(); ++i) EXPECT_DOUBLE_EQ(stress[i], moment[i] * (0.004 / 2e-10)) << i;
   EXPECT_TRUE(fs::exists(dir / "summary.json"));
   EXPECT_EQ(r.steps, 30);
-  EXPECT_EQ(r.solver, "cholmod (auto)");
+  EXPECT_EQ(r.solver, "banded (auto)");
   // Nothing partial is left behind.
   for (const auto& e : fs::directory_iterator(dir)) EXPECT_EQ(e.path().filename().string()[0] == '.', false);
 }

@@ -1,0 +1,57 @@
+// Linear solvers: every choice gives the same trajectory; factorizations happen only when needed.
+#include <gtest/gtest.h>
+
+#include "TestSupport.hpp"
+#include "core/LinearSolver.hpp"
+
+namespace flexlink {
+namespace {
+
+TEST(LinearSolver, EverySolverGivesTheSameTrajectory) {
+  for (const char* form : {"load", "moment"}) {
+    const auto reference = test::run_in_memory({"time.steps=200", std::string("model.form=") + form, "solver.type=dense"});
+    for (const char* solver : {"auto", "banded", "cholmod", "umfpack", "sparse_lu"}) {
+      if (std::string(form) == "moment" && std::string(solver) == "cholmod") continue;  // not symmetric
+      const auto r = test::run_in_memory(
+          {"time.steps=200", std::string("model.form=") + form, std::string("solver.type=") + solver});
+      EXPECT_LE(test::relative_difference(r, reference), 1e-11) << form << " " << solver;
+    }
+  }
+}
+
+TEST(LinearSolver, BlocksAreTheLinks) {
+  for (const char* form : {"load", "moment"}) {
+    const Scene s = load_scene(test::seed_scene_path(), {std::string("model.form=") + form});
+    Model m = build_model(s);
+    const auto blocks = band_blocks(m.system->pattern());
+    ASSERT_EQ(blocks.size(), 3u);
+    const int sizes[3] = {5, 13, 10};
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_EQ(blocks[k].size, sizes[k]);
+      const int band = std::string(form) == "load" ? 2 : sizes[k] - 1;  // pentadiagonal or dense
+      EXPECT_EQ(blocks[k].lower, band);
+      EXPECT_EQ(blocks[k].upper, band);
+    }
+  }
+}
+
+// With the centrifugal and axial-force terms off and a fixed step, M, C and K never change:
+// the whole run factors H exactly once (and the initial acceleration uses its own mass solve).
+TEST(LinearSolver, ConstantMatricesAreFactoredOnce) {
+  for (const char* solver : {"auto", "banded", "cholmod", "umfpack"}) {
+    const Scene s = load_scene(test::seed_scene_path(), {"model.geometric_stiffness=false", "time.steps=500",
+                                                         "damping.rayleigh_stiffness=1e-4",
+                                                         std::string("solver.type=") + solver});
+    Model m = build_model(s);
+    simulate(s, m, [](const State&, const RigidState&) {});
+    EXPECT_EQ(m.solver->factorizations(), 1) << solver;
+  }
+  // With the geometric terms on, H changes at every step.
+  const Scene s = load_scene(test::seed_scene_path(), {"time.steps=500"});
+  Model m = build_model(s);
+  simulate(s, m, [](const State&, const RigidState&) {});
+  EXPECT_EQ(m.solver->factorizations(), 500);
+}
+
+}  // namespace
+}  // namespace flexlink
