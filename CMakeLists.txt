@@ -10,6 +10,7 @@ endif()
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(FLEXLINK_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(FLEXLINK_BUILD_BENCH "Build the benchmarks in bench/" ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
@@ -49,4 +50,8 @@ target_link_libraries(flexlink_cli PRIVATE flexlink CLI11::CLI11)
 if(FLEXLINK_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(FLEXLINK_BUILD_BENCH)
+  add_subdirectory(bench)
 endif()

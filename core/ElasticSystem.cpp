@@ -30,6 +30,10 @@ ElasticSystem::ElasticSystem(Mechanism& mechanism, double a, double b, bool geom
       const int* end = pattern_.innerIndexPtr() + pattern_.outerIndexPtr()[col + 1];
       position_[k].push_back(static_cast<int>(std::lower_bound(begin, end, off + i) - pattern_.innerIndexPtr()));
     }
+    const std::vector<int>& pos = position_[k];
+    bool consecutive = !pos.empty();
+    for (std::size_t q = 1; q < pos.size() && consecutive; ++q) consecutive = pos[q] == pos[0] + static_cast<int>(q);
+    contiguous_.push_back(consecutive ? pos[0] : -1);
   }
   scratch_.resize(largest);
 }
@@ -45,6 +49,10 @@ void ElasticSystem::set_time(double t) {
 void ElasticSystem::assemble(double cM, double cC, double cK, SparseMatrix& H) const {
   double* values = H.valuePtr();
   for (int k = 0; k < mechanism_.link_count(); ++k) {
+    if (contiguous_[k] >= 0) {  // the element's block is a run of H's values
+      mechanism_.element(k).values(cM, cC, cK, values + contiguous_[k]);
+      continue;
+    }
     mechanism_.element(k).values(cM, cC, cK, scratch_.data());
     const std::vector<int>& pos = position_[k];
     for (std::size_t q = 0; q < pos.size(); ++q) values[pos[q]] = scratch_[q];

@@ -37,6 +37,8 @@ class ElasticSystem final : public SecondOrderSystem {
   std::uint64_t revision_ = 0;
   SparseMatrix pattern_;
   std::vector<std::vector<int>> position_;  // per element: index into valuePtr per pattern entry
+  std::vector<int> contiguous_;             // per element: first index if its entries are
+                                            // consecutive in valuePtr, else -1
   mutable std::vector<double> scratch_;
 };
 

@@ -6,6 +6,7 @@
 #include <Eigen/UmfPackSupport>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 
 #include "core/Error.hpp"
@@ -53,7 +54,42 @@ std::vector<BandBlock> band_blocks(const SparseMatrix& A) {
 
 namespace {
 
-// LAPACK banded factorization of each diagonal block; see the header.
+// Banded Cholesky for lower bandwidth 2 in LAPACK's lower band storage (ld = 3), the load form's
+// pentadiagonal links. Same arithmetic as dpbtrf, without its per-column BLAS calls, which cost
+// ~230 instructions per row at this bandwidth (docs/performance.md). The reciprocal diagonal is kept
+// for the solve. Returns false when a pivot is not positive.
+bool pentadiagonal_cholesky(int n, double* ab, double* inv_diag) {
+  for (int j = 0; j < n; ++j) {
+    double* c = ab + 3 * j;
+    const double l1 = j >= 1 ? ab[3 * (j - 1) + 1] : 0.0;  // L(j, j-1)
+    const double l2 = j >= 2 ? ab[3 * (j - 2) + 2] : 0.0;  // L(j, j-2)
+    const double d = c[0] - l1 * l1 - l2 * l2;
+    if (!(d > 0)) return false;
+    const double ljj = std::sqrt(d), inv = 1.0 / ljj;
+    c[0] = ljj;
+    inv_diag[j] = inv;
+    if (j + 1 < n) c[1] = (c[1] - (j >= 1 ? ab[3 * (j - 1) + 2] * l1 : 0.0)) * inv;  // L(j+1, j)
+    if (j + 2 < n) c[2] *= inv;                                                       // L(j+2, j)
+  }
+  return true;
+}
+
+void pentadiagonal_solve(int n, const double* ab, const double* inv_diag, double* x) {
+  for (int j = 0; j < n; ++j) {  // L y = b
+    double s = x[j];
+    if (j >= 1) s -= ab[3 * (j - 1) + 1] * x[j - 1];
+    if (j >= 2) s -= ab[3 * (j - 2) + 2] * x[j - 2];
+    x[j] = s * inv_diag[j];
+  }
+  for (int j = n - 1; j >= 0; --j) {  // L^T x = y
+    double s = x[j];
+    if (j + 1 < n) s -= ab[3 * j + 1] * x[j + 1];
+    if (j + 2 < n) s -= ab[3 * j + 2] * x[j + 2];
+    x[j] = s * inv_diag[j];
+  }
+}
+
+// Banded factorization of each diagonal block; see the header.
 class BandedSolver final : public LinearSolver {
  public:
   explicit BandedSolver(bool symmetric) : symmetric_(symmetric) {}
@@ -78,7 +114,8 @@ class BandedSolver final : public LinearSolver {
     for (Block& k : blocks_) {
       const double* v = A.valuePtr() + k.first_value;
       const std::size_t count = static_cast<std::size_t>(k.last_value - k.first_value);
-      if (k.factored && std::memcmp(v, k.values.data(), count * sizeof(double)) == 0) continue;
+      // Changing values usually differ at the first entry: the comparison exits early.
+      if (k.factored && std::equal(v, v + count, k.values.data())) continue;
       k.values.assign(v, v + count);
       any = true;
       if (k.cholesky && !factor_cholesky(k)) {
@@ -97,7 +134,9 @@ class BandedSolver final : public LinearSolver {
     for (const Block& k : blocks_) {
       int info = 0;
       double* xb = x.data() + k.b.start;
-      if (k.cholesky)
+      if (k.cholesky && k.b.lower == 2)
+        pentadiagonal_solve(k.b.size, k.band.data(), k.inv_diag.data(), xb);
+      else if (k.cholesky)
         dpbtrs_("L", &k.b.size, &k.b.lower, &one, k.band.data(), &k.ld, xb, &k.b.size, &info);
       else
         dgbtrs_("N", &k.b.size, &k.b.lower, &k.b.upper, &one, k.band.data(), &k.ld, k.pivots.data(), xb,
@@ -108,11 +147,11 @@ class BandedSolver final : public LinearSolver {
  private:
   struct Block {
     BandBlock b;
-    bool cholesky = true, factored = false;
+    bool cholesky = true, factored = false, full = false;
     int first_value = 0, last_value = 0;  // range of the block's entries in A's value array
     int ld = 0;
     std::vector<int> slot;       // per entry of the block: index into band, -1 = unused (upper part)
-    std::vector<double> band, values;
+    std::vector<double> band, values, inv_diag;
     std::vector<int> pivots;
   };
 
@@ -131,17 +170,27 @@ class BandedSolver final : public LinearSolver {
           k.slot.push_back(b.lower + b.upper + i - c + c * k.ld);
       }
     if (!k.cholesky) k.pivots.resize(b.size);
+    std::size_t in_band = 0;  // entries of the band inside the matrix
+    for (int c = 0; c < b.size; ++c) in_band += std::min(b.lower, b.size - 1 - c) + 1;
+    k.full = k.cholesky && std::count_if(k.slot.begin(), k.slot.end(), [](int s) { return s >= 0; }) ==
+                               static_cast<std::ptrdiff_t>(in_band);
     k.factored = false;
   }
 
   void scatter(Block& k) {
-    std::fill(k.band.begin(), k.band.end(), 0.0);
+    // LAPACK overwrites the band with the factor: positions the pattern does not fill are reset.
+    // A full band (the pentadiagonal links) has none in Cholesky storage.
+    if (!k.full) std::fill(k.band.begin(), k.band.end(), 0.0);
     for (std::size_t q = 0; q < k.slot.size(); ++q)
       if (k.slot[q] >= 0) k.band[k.slot[q]] = k.values[q];
   }
 
   bool factor_cholesky(Block& k) {
     scatter(k);
+    if (k.b.lower == 2) {
+      k.inv_diag.resize(k.b.size);
+      return pentadiagonal_cholesky(k.b.size, k.band.data(), k.inv_diag.data());
+    }
     int info = 0;
     dpbtrf_("L", &k.b.size, &k.b.lower, k.band.data(), &k.ld, &info);
     return info == 0;

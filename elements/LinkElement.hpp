@@ -55,7 +55,9 @@ class LinkElement {
   // first call returns true), so that a factorization of H can be reused when it did not.
   virtual bool update(const LinkMotion& motion, const LinkCoupling& coupling) = 0;
 
-  // Local sparsity pattern of H = cM M + cC C + cK K (row, col), fixed for the element's life.
+  // Local sparsity pattern of H = cM M + cC C + cK K (row, col), fixed for the element's life, in
+  // column-major order with rows ascending (the order of a compressed-column matrix), so that the
+  // system can write values() straight into its matrix.
   virtual const std::vector<std::pair<int, int>>& pattern() const = 0;
   // Values of H in pattern() order, written to out[0 .. pattern().size()).
   virtual void values(double cM, double cC, double cK, double* out) const = 0;

@@ -65,7 +65,8 @@ LumpedFdLink::LumpedFdLink(const LinkSpec& spec)
         ke_(p, q - p + 2) += B(p, k) * wk * B(k, q);
   }
   for (int p = 0; p < n_; ++p)
-    for (int q = std::max(0, p - 2); q <= std::min(n_ - 1, p + 2); ++q) pattern_.emplace_back(p, q);
+    for (int q = std::max(0, p - 2); q <= std::min(n_ - 1, p + 2); ++q)
+      pattern_.emplace_back(q, p);  // column p, rows ascending; H is symmetric, so values() may run by rows
   kt_diag_.setZero();
   kt_upper_.setZero();
   ay_.setZero();
@@ -90,33 +91,60 @@ bool LumpedFdLink::update(const LinkMotion& motion, const LinkCoupling& coupling
   return changed;
 }
 
+// H is symmetric, so writing row p's band gives column p's entries in pattern order. Rows 2..n-3
+// have all five entries: that loop is straight-line; the two rows at each end take the general one.
 void LumpedFdLink::values(double cM, double cC, double cK, double* out) const {
   const double cm = (cM + cC * damp_a_) * point_mass_;
   const double ce = cC * damp_b_ + cK;
-  std::size_t k = 0;
-  for (int p = 0; p < n_; ++p) {
-    for (int q = std::max(0, p - 2); q <= std::min(n_ - 1, p + 2); ++q, ++k) {
+  auto row = [&](int p, double* o) {
+    for (int q = std::max(0, p - 2); q <= std::min(n_ - 1, p + 2); ++q) {
       double v = ce * ke_(p, q - p + 2);
       if (q == p) v += cm + cK * kt_diag_[p];
       if (q == p + 1) v += cK * kt_upper_[p];
       if (q == p - 1) v += cK * kt_upper_[q];
-      out[k] = v;
+      *o++ = v;
     }
+    return o;
+  };
+  double* o = out;
+  const int interior_end = n_ - 2;
+  for (int p = 0; p < std::min(2, n_); ++p) o = row(p, o);
+  for (int p = 2; p < interior_end; ++p, o += 5) {
+    const double* k = &ke_(p, 0);
+    o[0] = ce * k[0];
+    o[1] = ce * k[1] + cK * kt_upper_[p - 1];
+    o[2] = ce * k[2] + cm + cK * kt_diag_[p];
+    o[3] = ce * k[3] + cK * kt_upper_[p];
+    o[4] = ce * k[4];
   }
+  for (int p = std::max(2, interior_end); p < n_; ++p) o = row(p, o);
 }
 
 void LumpedFdLink::apply(double cM, double cC, double cK, Eigen::Ref<const Eigen::VectorXd> x,
                          Eigen::Ref<Eigen::VectorXd> y) const {
   const double cm = (cM + cC * damp_a_) * point_mass_;
   const double ce = cC * damp_b_ + cK;
-  for (int p = 0; p < n_; ++p) {
+  if (ce == 0 && cK == 0) {  // mass only: diagonal
+    y = cm * x;
+    return;
+  }
+  auto row = [&](int p) {
     double e = 0;
     for (int q = std::max(0, p - 2); q <= std::min(n_ - 1, p + 2); ++q) e += ke_(p, q - p + 2) * x[q];
     double t = kt_diag_[p] * x[p];
     if (p + 1 < n_) t += kt_upper_[p] * x[p + 1];
     if (p > 0) t += kt_upper_[p - 1] * x[p - 1];
     y[p] = cm * x[p] + ce * e + cK * t;
+  };
+  const int interior_end = n_ - 2;
+  for (int p = 0; p < std::min(2, n_); ++p) row(p);
+  for (int p = 2; p < interior_end; ++p) {
+    const double* k = &ke_(p, 0);
+    const double e = k[0] * x[p - 2] + k[1] * x[p - 1] + k[2] * x[p] + k[3] * x[p + 1] + k[4] * x[p + 2];
+    const double t = kt_upper_[p - 1] * x[p - 1] + kt_diag_[p] * x[p] + kt_upper_[p] * x[p + 1];
+    y[p] = cm * x[p] + ce * e + cK * t;
   }
+  for (int p = std::max(2, interior_end); p < n_; ++p) row(p);
 }
 
 void LumpedFdLink::load(Eigen::Ref<Eigen::VectorXd> f) const {
@@ -151,8 +179,8 @@ LumpedFdMomentLink::LumpedFdMomentLink(const LinkSpec& spec)
     if (p + 1 < n_) Ke_(p, p + 1) = EI_ * w(p + 1) / h(p + 2);
     if (p > 0) Ke_(p, p - 1) = EI_ * w(p + 1) / h(p + 1);
   }
-  for (int p = 0; p < n_; ++p)
-    for (int q = 0; q < n_; ++q) pattern_.emplace_back(p, q);
+  for (int q = 0; q < n_; ++q)
+    for (int p = 0; p < n_; ++p) pattern_.emplace_back(p, q);  // column-major
   Kt_.setZero();
   F_.setZero();
 }
@@ -185,8 +213,8 @@ void LumpedFdMomentLink::values(double cM, double cC, double cK, double* out) co
   const double cm = cM + cC * damp_a_;
   const double ce = cC * damp_b_ + cK;
   std::size_t k = 0;
-  for (int p = 0; p < n_; ++p)
-    for (int q = 0; q < n_; ++q) out[k++] = cm * M_(p, q) + ce * Ke_(p, q) + cK * Kt_(p, q);
+  for (int q = 0; q < n_; ++q)
+    for (int p = 0; p < n_; ++p) out[k++] = cm * M_(p, q) + ce * Ke_(p, q) + cK * Kt_(p, q);
 }
 
 void LumpedFdMomentLink::apply(double cM, double cC, double cK, Eigen::Ref<const Eigen::VectorXd> x,

@@ -53,5 +53,44 @@ TEST(LinearSolver, ConstantMatricesAreFactoredOnce) {
   EXPECT_EQ(m.solver->factorizations(), 500);
 }
 
+// Banded solves on block-diagonal matrices: SPD pentadiagonal blocks (own kernel), an indefinite
+// block (LU fallback), a wider block (LAPACK dpbtrf) and a non-symmetric one; residual to round-off.
+TEST(LinearSolver, BandedSolvesBlockDiagonalSystems) {
+  auto matrix = [](bool with_unsymmetric_block) {
+    std::vector<Eigen::Triplet<double, int>> t;
+    int start = 0;
+    auto block = [&](int n, int band, double shift, bool symmetric) {
+      for (int i = 0; i < n; ++i)
+        for (int j = std::max(0, i - band); j <= std::min(n - 1, i + band); ++j) {
+          const double off = symmetric ? std::cos(1.0 + std::min(i, j) + 2.0 * std::max(i, j))
+                                       : std::cos(1.0 + i + 2.0 * j);
+          t.emplace_back(start + i, start + j, i == j ? shift + 0.1 * i : off);
+        }
+      start += n;
+    };
+    block(50, 2, 6.0, true);   // SPD pentadiagonal: own kernel
+    block(40, 2, 0.3, true);   // symmetric indefinite: LU fallback
+    block(30, 4, 12.0, true);  // SPD, bandwidth 4: LAPACK dpbtrf
+    block(1, 0, 2.0, true);
+    if (with_unsymmetric_block) block(20, 3, 9.0, false);
+    SparseMatrix A(start, start);
+    A.setFromTriplets(t.begin(), t.end());
+    A.makeCompressed();
+    return A;
+  };
+  for (bool symmetric : {true, false}) {
+    const SparseMatrix A = matrix(!symmetric);
+    auto solver = make_linear_solver("banded", symmetric);
+    solver->analyze(A);
+    solver->factorize(A);
+    const Vector b = Vector::LinSpaced(A.rows(), -1.0, 2.0);
+    Vector x;
+    solver->solve(b, x);
+    EXPECT_LE((A * x - b).norm(), 1e-12 * b.norm()) << symmetric;
+    solver->factorize(A);  // same values: nothing is factored again
+    EXPECT_EQ(solver->factorizations(), 1);
+  }
+}
+
 }  // namespace
 }  // namespace flexlink
