@@ -58,35 +58,31 @@ namespace {
 // pentadiagonal links. Same arithmetic as dpbtrf, without its per-column BLAS calls, which cost
 // ~230 instructions per row at this bandwidth (docs/performance.md). The reciprocal diagonal is kept
 // for the solve. Returns false when a pivot is not positive.
+// n >= 3. Band entries beyond the matrix (the last columns' sub-diagonals) are read as written by
+// the caller (zero) and never used.
 bool pentadiagonal_cholesky(int n, double* ab, double* inv_diag) {
+  double l1 = 0, l2 = 0, l21 = 0;  // L(j, j-1), L(j, j-2), L(j+1, j-1) for the current j
   for (int j = 0; j < n; ++j) {
     double* c = ab + 3 * j;
-    const double l1 = j >= 1 ? ab[3 * (j - 1) + 1] : 0.0;  // L(j, j-1)
-    const double l2 = j >= 2 ? ab[3 * (j - 2) + 2] : 0.0;  // L(j, j-2)
     const double d = c[0] - l1 * l1 - l2 * l2;
     if (!(d > 0)) return false;
     const double ljj = std::sqrt(d), inv = 1.0 / ljj;
     c[0] = ljj;
     inv_diag[j] = inv;
-    if (j + 1 < n) c[1] = (c[1] - (j >= 1 ? ab[3 * (j - 1) + 2] * l1 : 0.0)) * inv;  // L(j+1, j)
-    if (j + 2 < n) c[2] *= inv;                                                       // L(j+2, j)
+    c[1] = (c[1] - l21 * l1) * inv;  // L(j+1, j)
+    c[2] *= inv;                     // L(j+2, j)
+    l2 = l21, l1 = c[1], l21 = c[2];
   }
   return true;
 }
 
 void pentadiagonal_solve(int n, const double* ab, const double* inv_diag, double* x) {
-  for (int j = 0; j < n; ++j) {  // L y = b
-    double s = x[j];
-    if (j >= 1) s -= ab[3 * (j - 1) + 1] * x[j - 1];
-    if (j >= 2) s -= ab[3 * (j - 2) + 2] * x[j - 2];
-    x[j] = s * inv_diag[j];
-  }
-  for (int j = n - 1; j >= 0; --j) {  // L^T x = y
-    double s = x[j];
-    if (j + 1 < n) s -= ab[3 * j + 1] * x[j + 1];
-    if (j + 2 < n) s -= ab[3 * j + 2] * x[j + 2];
-    x[j] = s * inv_diag[j];
-  }
+  x[0] *= inv_diag[0];  // L y = b
+  x[1] = (x[1] - ab[1] * x[0]) * inv_diag[1];
+  for (int j = 2; j < n; ++j) x[j] = (x[j] - ab[3 * j - 2] * x[j - 1] - ab[3 * j - 4] * x[j - 2]) * inv_diag[j];
+  x[n - 1] *= inv_diag[n - 1];  // L^T x = y
+  x[n - 2] = (x[n - 2] - ab[3 * (n - 2) + 1] * x[n - 1]) * inv_diag[n - 2];
+  for (int j = n - 3; j >= 0; --j) x[j] = (x[j] - ab[3 * j + 1] * x[j + 1] - ab[3 * j + 2] * x[j + 2]) * inv_diag[j];
 }
 
 // Banded factorization of each diagonal block; see the header.
@@ -116,13 +112,12 @@ class BandedSolver final : public LinearSolver {
       const std::size_t count = static_cast<std::size_t>(k.last_value - k.first_value);
       // Changing values usually differ at the first entry: the comparison exits early.
       if (k.factored && std::equal(v, v + count, k.values.data())) continue;
-      k.values.assign(v, v + count);
       any = true;
-      if (k.cholesky && !factor_cholesky(k)) {
+      if (k.cholesky && !factor_cholesky(k, v)) {
         k.cholesky = false;  // not positive definite: banded LU for this block from now on
         layout(k, A);
       }
-      if (!k.cholesky) factor_lu(k);
+      if (!k.cholesky) factor_lu(k, v);
       k.factored = true;
     }
     if (any) ++factorizations_;
@@ -134,7 +129,7 @@ class BandedSolver final : public LinearSolver {
     for (const Block& k : blocks_) {
       int info = 0;
       double* xb = x.data() + k.b.start;
-      if (k.cholesky && k.b.lower == 2)
+      if (k.cholesky && k.kernel)
         pentadiagonal_solve(k.b.size, k.band.data(), k.inv_diag.data(), xb);
       else if (k.cholesky)
         dpbtrs_("L", &k.b.size, &k.b.lower, &one, k.band.data(), &k.ld, xb, &k.b.size, &info);
@@ -148,6 +143,7 @@ class BandedSolver final : public LinearSolver {
   struct Block {
     BandBlock b;
     bool cholesky = true, factored = false, full = false;
+    bool kernel = false;  // Cholesky by pentadiagonal_cholesky (bandwidth 2, size >= 3)
     int first_value = 0, last_value = 0;  // range of the block's entries in A's value array
     int ld = 0;
     std::vector<int> slot;       // per entry of the block: index into band, -1 = unused (upper part)
@@ -174,20 +170,25 @@ class BandedSolver final : public LinearSolver {
     for (int c = 0; c < b.size; ++c) in_band += std::min(b.lower, b.size - 1 - c) + 1;
     k.full = k.cholesky && std::count_if(k.slot.begin(), k.slot.end(), [](int s) { return s >= 0; }) ==
                                static_cast<std::ptrdiff_t>(in_band);
+    k.kernel = k.cholesky && b.lower == 2 && b.size >= 3;
     k.factored = false;
   }
 
-  void scatter(Block& k) {
-    // LAPACK overwrites the band with the factor: positions the pattern does not fill are reset.
-    // A full band (the pentadiagonal links) has none in Cholesky storage.
+  // Copies the block's values (kept to detect changes) and scatters them into band storage. The
+  // factorization overwrites the band: positions the pattern does not fill are reset first; a full
+  // band (the pentadiagonal links) has none in Cholesky storage.
+  void scatter(Block& k, const double* v) {
     if (!k.full) std::fill(k.band.begin(), k.band.end(), 0.0);
-    for (std::size_t q = 0; q < k.slot.size(); ++q)
-      if (k.slot[q] >= 0) k.band[k.slot[q]] = k.values[q];
+    k.values.resize(k.slot.size());
+    for (std::size_t q = 0; q < k.slot.size(); ++q) {
+      k.values[q] = v[q];
+      if (k.slot[q] >= 0) k.band[k.slot[q]] = v[q];
+    }
   }
 
-  bool factor_cholesky(Block& k) {
-    scatter(k);
-    if (k.b.lower == 2) {
+  bool factor_cholesky(Block& k, const double* v) {
+    scatter(k, v);
+    if (k.kernel) {
       k.inv_diag.resize(k.b.size);
       return pentadiagonal_cholesky(k.b.size, k.band.data(), k.inv_diag.data());
     }
@@ -196,8 +197,8 @@ class BandedSolver final : public LinearSolver {
     return info == 0;
   }
 
-  void factor_lu(Block& k) {
-    scatter(k);
+  void factor_lu(Block& k, const double* v) {
+    scatter(k, v);
     int info = 0;
     dgbtrf_(&k.b.size, &k.b.size, &k.b.lower, &k.b.upper, k.band.data(), &k.ld, k.pivots.data(), &info);
     if (info != 0) throw NumericalError("banded: the matrix is singular");

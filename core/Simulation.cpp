@@ -28,19 +28,29 @@ Model build_model(const Scene& scene) {
 
 namespace {
 
+// One pass over u per link (a NaN fails every comparison) and one sum each over v and a.
 void check_state(const State& s, long step, const Mechanism& mech) {
-  if (!s.u.allFinite() || !s.v.allFinite() || !s.a.allFinite())
-    throw NumericalError(fmt::format("step {} (t = {:.9g} s): the state is not finite; the integration "
-                                     "broke down, nothing of this step was written",
-                                     step, s.t));
+  auto not_finite = [&] {
+    return NumericalError(fmt::format("step {} (t = {:.9g} s): the state is not finite; the integration "
+                                      "broke down, nothing of this step was written",
+                                      step, s.t));
+  };
+  if (!std::isfinite(s.v.sum() + s.a.sum())) throw not_finite();
   for (int k = 0; k < mech.link_count(); ++k) {
     const LinkElement& e = mech.element(k);
-    const double worst = s.u.segment(mech.offset(k), e.dofs()).cwiseAbs().maxCoeff();
-    if (worst > e.length())
-      throw NumericalError(fmt::format(
-          "step {} (t = {:.9g} s): the {}'s deflection {:.3g} m exceeds its length {:.3g} m; the "
-          "solution is exploding (unstable step or a linkage near its limits)",
-          step, s.t, e.name(), worst, e.length()));
+    const double* u = s.u.data() + mech.offset(k);
+    bool bounded = true;
+    for (int j = 0; j < e.dofs(); ++j) bounded &= std::abs(u[j]) <= e.length();
+    if (bounded) continue;
+    double worst = 0;
+    for (int j = 0; j < e.dofs(); ++j) {
+      if (!std::isfinite(u[j])) throw not_finite();
+      worst = std::max(worst, std::abs(u[j]));
+    }
+    throw NumericalError(fmt::format(
+        "step {} (t = {:.9g} s): the {}'s deflection {:.3g} m exceeds its length {:.3g} m; the "
+        "solution is exploding (unstable step or a linkage near its limits)",
+        step, s.t, e.name(), worst, e.length()));
   }
 }
 
