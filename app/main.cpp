@@ -72,7 +72,10 @@ int main(int argc, char** argv) {
       fmt::print("{}: {} steps of {:.6g} s, {} DOFs, {}, solver {}, {:.3f} s\n", scene_file, r.steps, r.dt, r.dofs,
                  r.integrator, r.solver, r.wall_seconds);
       for (const auto& l : r.links)
-        fmt::print("  {:<8} max |v| = {:.6e} m at point {} (t = {:.6g} s){}\n", l.name, l.max_deflection,
+        if (l.rigid)
+          fmt::print("  {:<8} rigid\n", l.name);
+        else
+          fmt::print("  {:<8} max |v| = {:.6e} m at point {} (t = {:.6g} s){}\n", l.name, l.max_deflection,
                    l.max_deflection_point, l.max_deflection_t,
                    l.has_stress ? fmt::format(", max |stress| = {:.6e} Pa", l.max_stress) : "");
       fmt::print("  wrote {}\n", dir.string());

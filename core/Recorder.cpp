@@ -67,6 +67,7 @@ Recorder::Recorder(const Scene& scene, const Mechanism& mechanism, const fs::pat
   extremes_.resize(links);
   for (int k = 0; k < links; ++k) {
     extremes_[k].name = mechanism.element(k).name();
+    extremes_[k].rigid = mechanism.element(k).dofs() == 0;
     fibre_.push_back(mechanism.element(k).stress_per_moment());
     stressed[k] = fibre_[k] > 0;
     extremes_[k].has_stress = stressed[k];

@@ -38,6 +38,7 @@ class AtomicFile {
 // Per-link extreme values seen at the recorded steps.
 struct LinkExtremes {
   std::string name;
+  bool rigid = false;  // no DOFs: no columns in the CSV files, nothing but the name in the summary
   double max_deflection = 0, max_deflection_t = 0;
   int max_deflection_point = 0;  // 1-based
   bool has_stress = false;

@@ -48,26 +48,38 @@ SectionProps parse_section(const SceneNode& s) {
 LinkSpec parse_link(const SceneNode& mechanism, const std::string& name) {
   const SceneNode links = mechanism.at("links");
   const SceneNode l = links.at(name);
-  l.allow({"length", "mass", "mass_points", "material", "section"});
+  l.allow({"length", "mass", "mass_points", "rigid", "material", "section"});
   LinkSpec spec;
   spec.name = name;
   spec.where = l.where();
   spec.length = l.at("length").positive();
-  spec.mass_points = static_cast<int>(l.at("mass_points").integer(1, 1000000));
+  spec.rigid = l.boolean("rigid", false);
+  if (spec.rigid && l.has("mass_points"))
+    l.at("mass_points").fail("a rigid link has no elastic degrees of freedom: remove mass_points or rigid");
+  if (!spec.rigid) spec.mass_points = static_cast<int>(l.at("mass_points").integer(1, 1000000));
+  if (spec.rigid && l.has("mass")) {  // nothing else is needed, but what is given is checked
+    spec.mass = l.at("mass").positive();
+    if (auto m = l.find("material")) m->allow({"E", "density"});
+    if (auto sec = l.find("section")) parse_section(*sec);
+    return spec;
+  }
 
   auto material_node = l.find("material");
   if (!material_node) material_node = mechanism.find("material");
   if (!material_node) l.fail("no material: give mechanism.material or a material for this link");
   material_node->allow({"E", "density"});
-  spec.E = material_node->at("E").positive();
+  const double E = material_node->at("E").positive();
   const double density = material_node->positive("density", 0);
 
   auto section_node = l.find("section");
   if (!section_node) section_node = mechanism.find("section");
   if (!section_node) l.fail("no section: give mechanism.section or a section for this link");
   const SectionProps sec = parse_section(*section_node);
-  spec.I = sec.I;
-  spec.fibre_distance = sec.fibre_distance;
+  if (!spec.rigid) {
+    spec.E = E;
+    spec.I = sec.I;
+    spec.fibre_distance = sec.fibre_distance;
+  }
 
   if (l.has("mass")) {
     spec.mass = l.at("mass").positive();

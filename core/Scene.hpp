@@ -15,14 +15,16 @@ struct LinkSpec {
   std::string name;
   double length = 0;          // m, hinge to hinge
   double mass = 0;            // kg; density*area*length unless given
-  int mass_points = 0;        // N >= 1
-  double E = 0;               // Pa
-  double I = 0;               // m^4, second moment of area about the bending axis
+  int mass_points = 0;        // N >= 1; 0 for a rigid link
+  bool rigid = false;         // rigid: true -> no elastic DOFs, only its mass in the reactions
+  double E = 0;               // Pa (0 for a rigid link)
+  double I = 0;               // m^4, second moment of area about the bending axis (0 if rigid)
   double fibre_distance = 0;  // m, outer-fibre distance for stress; 0 = not known
   std::string where;          // file:line:col of the link's entry, for later errors
 };
 
-// Reads mechanism.links.<name> with the mechanism-wide material and section as defaults.
+// Reads mechanism.links.<name> with the mechanism-wide material and section as defaults. A link
+// with `rigid: true` takes no mass_points and needs material and section only to compute its mass.
 LinkSpec parse_link(const SceneNode& mechanism, const std::string& name);
 
 struct ModelOptions {

@@ -18,6 +18,8 @@ namespace fs = std::filesystem;
 Model build_model(const Scene& scene) {
   Model m;
   m.mechanism = mechanisms().make(scene.mechanism, scene.model.form);
+  if (m.mechanism->dofs() == 0)
+    scene.mechanism.at("links").fail("every link is rigid: there is no elastic motion to compute");
   m.system = std::make_unique<ElasticSystem>(*m.mechanism, scene.damping.mass, scene.damping.stiffness);
   m.integrator = scene.integrator ? integrators().make(*scene.integrator)
                                   : std::make_unique<Newmark>(0.25, 0.5);
@@ -34,6 +36,7 @@ void check_state(const State& s, long step, const Mechanism& mech) {
                                      step, s.t));
   for (int k = 0; k < mech.link_count(); ++k) {
     const LinkElement& e = mech.element(k);
+    if (e.dofs() == 0) continue;  // a rigid link
     const double worst = s.u.segment(mech.offset(k), e.dofs()).cwiseAbs().maxCoeff();
     if (worst > e.length())
       throw NumericalError(fmt::format(
@@ -55,6 +58,10 @@ void write_summary(const RunSummary& r, const fs::path& dir) {
   fmt::format_to(out, "  \"links\": {{");
   for (std::size_t k = 0; k < r.links.size(); ++k) {
     const LinkExtremes& x = r.links[k];
+    if (x.rigid) {
+      fmt::format_to(out, "{}\n    \"{}\": {{\"rigid\": true}}", k ? "," : "", x.name);
+      continue;
+    }
     fmt::format_to(out, "{}\n    \"{}\": {{\"max_abs_deflection\": {:.17g}, \"point\": {}, \"t\": {:.17g}, ",
                    k ? "," : "", x.name, x.max_deflection, x.max_deflection_point, x.max_deflection_t);
     fmt::format_to(out, "\"max_abs_moment\": {:.17g}", x.max_moment);

@@ -25,6 +25,11 @@ struct LinkCoupling {
   double axial_start = 0;   // Q_O: chord-x component of the hinge force on the link at its start (N)
   double start_moment = 0;  // bending moment at the start hinge, seed sign convention (N m);
                             // the crank carries the drive torque T there: M(0) = -T
+  // One transverse point force between the hinges (a sliding block bearing on the link): its
+  // chord-y component (N) acting on the link at `point_station` (m from the start hinge,
+  // 0 <= station <= L). 0 = none. Its direction comes from the rigid motion (first order).
+  double point_force = 0;
+  double point_station = 0;
 };
 
 class LinkElement {

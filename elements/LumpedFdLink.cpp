@@ -29,12 +29,30 @@ void LumpedFdGeometry::rigid_loads(const LinkMotion& motion, const LinkCoupling&
   const double acc_y = -motion.origin_acc.x() * s + motion.origin_acc.y() * c;  // R''.e_y
   omega2_ = motion.omega * motion.omega;
   start_moment_ = coupling.start_moment;
+  point_force_ = coupling.point_force;
+  point_station_ = std::clamp(coupling.point_station, 0.0, length_);
   axial_[0] = coupling.axial_start;
   for (int p = 0; p < n_; ++p) {
     ay_[p] = acc_y + x_[p] * motion.alpha;
     dx_[p] = -point_mass_ * (acc_x - x_[p] * omega2_);
     axial_[p + 1] = axial_[p] + dx_[p];
   }
+}
+
+LumpedFdGeometry::PointShare LumpedFdGeometry::point_share() const {
+  PointShare s;
+  if (point_force_ == 0) return s;
+  // k: number of stations at or left of the point; the point lies in [grid k, grid k+1] of the grid
+  // 0, x_1..x_N, L (grid index 0 = start hinge, N+1 = far hinge).
+  const int k = static_cast<int>(std::upper_bound(x_.data(), x_.data() + n_, point_station_) - x_.data());
+  const double left_x = k == 0 ? 0.0 : x_[k - 1];
+  const double right_x = k == n_ ? length_ : x_[k];
+  const double lambda = (right_x - point_station_) / (right_x - left_x);
+  s.left = k - 1;  // -1: the start hinge takes it
+  s.right = k;     // n_: the far hinge takes it
+  s.left_force = lambda * point_force_;
+  s.right_force = (1.0 - lambda) * point_force_;
+  return s;
 }
 
 namespace {
@@ -116,6 +134,9 @@ void LumpedFdLink::apply(double cM, double cC, double cK, Eigen::Ref<const Eigen
 void LumpedFdLink::load(Eigen::Ref<Eigen::VectorXd> f) const {
   for (int p = 0; p < n_; ++p) f[p] = -point_mass_ * ay_[p];
   f[0] -= start_moment_ / h(1);  // moment M(0) at the start hinge enters the first row only
+  const PointShare ps = point_share();  // shares on the hinges go straight into the supports
+  if (ps.left >= 0) f[ps.left] += ps.left_force;
+  if (ps.right < n_) f[ps.right] += ps.right_force;
 }
 
 void LumpedFdLink::moment(Eigen::Ref<const Eigen::VectorXd> v, Eigen::Ref<Eigen::VectorXd> out) const {
@@ -168,6 +189,9 @@ void LumpedFdMomentLink::update(const LinkMotion& motion, const LinkCoupling& co
       Kt_(i, j) = k;
     }
     F_[i] = start_moment_ * (1.0 - x_[i] / length_);
+    // Point force W at a: its exact pinned-beam moment G(x_i, a) W.
+    const double a = point_station_;
+    F_[i] += point_force_ * (x_[i] * (a / length_ - 1.0) + std::max(x_[i] - a, 0.0));
   }
   F_.noalias() -= M_ * ay_;
 }

@@ -35,6 +35,15 @@ class LumpedFdGeometry {
   // Rigid chord-frame load data at the stations: transverse acceleration a_y and the axial force
   // N_k = Q_O + sum_{j<=k} D_xj of the segment right of station k (k = 0..N).
   void rigid_loads(const LinkMotion& motion, const LinkCoupling& coupling);
+  // Shares of the point force on the two grid points around its station: the station moments of a
+  // pinned beam are linear in the load position between two grid points, so W at a in
+  // [x_k, x_{k+1}] gives the same moments at every station as (x_{k+1}-a)/h W at x_k and
+  // (a-x_k)/h W at x_{k+1} (docs/mechanisms.md). Indices -1 and N stand for the hinges.
+  struct PointShare {
+    int left = -1, right = -1;
+    double left_force = 0, right_force = 0;
+  };
+  PointShare point_share() const;
 
   std::string name_;
   int n_;
@@ -45,6 +54,7 @@ class LumpedFdGeometry {
   Eigen::VectorXd dx_;       // rigid axial d'Alembert force D_xj at the stations (N)
   double omega2_ = 0;        // chord angular velocity squared
   double start_moment_ = 0;  // M(0)
+  double point_force_ = 0, point_station_ = 0;  // transverse point force (N) and its station (m)
   double damp_a_ = 0, damp_b_ = 0;
 };
 

@@ -54,19 +54,13 @@ FourBar::FourBar(const SceneNode& node, const std::string& form) {
   for (int k = 0; k < 3; ++k) {
     const LinkSpec spec = parse_link(node, names[k]);
     L_[k] = spec.length;
-    if (form == "moment")
-      add_element(std::make_unique<LumpedFdMomentLink>(spec));
-    else
-      add_element(std::make_unique<LumpedFdLink>(spec));
+    add_element(make_link_element(spec, form));
   }
-  const SceneNode d = node.at("drive");
-  d.allow({"theta0_deg", "omega0", "alpha"});
-  drive_.theta0 = d.number("theta0_deg", 0) * std::numbers::pi / 180.0;
-  drive_.omega0 = d.number("omega0", 0);
-  drive_.alpha = d.number("alpha", 0);
+  drive_ = make_drive_law(node.at("drive"));
   // Assembly at the start: a scene that cannot even start is an error in the file.
   try {
-    kinematics(drive_.theta0, drive_.omega0, drive_.alpha, 0.0);
+    const DriveValue d0 = drive_->at(0.0);
+    kinematics(d0.theta, d0.omega, d0.alpha, 0.0);
   } catch (const KinematicsError& e) {
     node.fail(e.what());
   }
@@ -121,11 +115,11 @@ FourBarKinematics FourBar::kinematics(double th1, double w1, double a1, double t
 }
 
 void FourBar::evaluate(double t, RigidState& out) const {
-  const double th1 = drive_.theta0 + drive_.omega0 * t + 0.5 * drive_.alpha * t * t;
-  const double w1 = drive_.omega0 + drive_.alpha * t;
-  const FourBarKinematics k = kinematics(th1, w1, drive_.alpha, t);
+  const DriveValue d = drive_->at(t);
+  const double th1 = d.theta, w1 = d.omega;
+  const FourBarKinematics k = kinematics(th1, w1, d.alpha, t);
   out.t = t;
-  out.drive_angle = th1, out.drive_speed = w1, out.drive_acceleration = drive_.alpha;
+  out.drive_angle = th1, out.drive_speed = w1, out.drive_acceleration = d.alpha;
   out.motion.resize(3);
   out.coupling.resize(3);
   out.hinge_force.resize(4);

@@ -4,7 +4,10 @@
 // rigid hinge reactions from the three free bodies (seed 8-29, corrected), drive torque T.
 #include <Eigen/Core>
 
+#include <memory>
+
 #include "core/Scene.hpp"
+#include "mechanisms/DriveLaw.hpp"
 #include "mechanisms/Mechanism.hpp"
 
 namespace flexlink {
@@ -15,11 +18,6 @@ enum class Branch { open, crossed };
 // and ground lengths: "crank-rocker", "double-crank", "double-rocker", "rocker-crank" (Grashof),
 // "change-point" (s + l = p + q) or "triple-rocker" (non-Grashof).
 std::string grashof_class(double crank, double coupler, double rocker, double ground);
-
-// Drive law of the crank: theta(t) = theta0 + omega0 t + alpha t^2 / 2.
-struct ConstantAcceleration {
-  double theta0 = 0, omega0 = 0, alpha = 0;
-};
 
 struct FourBarKinematics {
   double theta[3], omega[3], alpha[3];  // crank, coupler, rocker
@@ -40,13 +38,13 @@ class FourBar final : public Mechanism {
 
   double ground() const { return ground_; }
   Branch branch() const { return branch_; }
-  const ConstantAcceleration& drive() const { return drive_; }
+  const DriveLaw& drive() const { return *drive_; }
 
  private:
   double L_[3];  // crank, coupler, rocker
   double ground_;
   Branch branch_;
-  ConstantAcceleration drive_;
+  std::unique_ptr<DriveLaw> drive_;
 };
 
 }  // namespace flexlink

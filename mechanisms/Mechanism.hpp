@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "core/Scene.hpp"
 #include "elements/LinkElement.hpp"
 
 namespace flexlink {
@@ -62,5 +63,10 @@ struct InertiaResultant {
   double moment_about_start;
 };
 InertiaResultant inertia_resultant(const LinkElement& e, const LinkMotion& m);
+
+// The element a link spec asks for: RigidLink when spec.rigid, else the lumped_fd link in the
+// model form ("load" -> LumpedFdLink, "moment" -> LumpedFdMomentLink). Every mechanism builds its
+// links through this, so `rigid: true` works everywhere.
+std::unique_ptr<LinkElement> make_link_element(const LinkSpec& spec, const std::string& form);
 
 }  // namespace flexlink

@@ -1,6 +1,8 @@
 #include "mechanisms/MechanismRegistry.hpp"
 
 #include "mechanisms/FourBar.hpp"
+#include "mechanisms/QuickReturn.hpp"
+#include "mechanisms/SliderCrank.hpp"
 
 namespace flexlink {
 
@@ -9,6 +11,10 @@ const MechanismRegistry& mechanisms() {
     MechanismRegistry r;
     r.add("four_bar", "planar four-bar: crank, coupler, rocker on a ground link",
           [](const SceneNode& n, const std::string& form) { return std::make_unique<FourBar>(n, form); });
+    r.add("slider_crank", "slider-crank: crank, connecting rod, slider on a straight guide",
+          [](const SceneNode& n, const std::string& form) { return std::make_unique<SliderCrank>(n, form); });
+    r.add("quick_return", "crank-shaper quick-return: crank, sliding block in a slotted rocker, link, ram",
+          [](const SceneNode& n, const std::string& form) { return std::make_unique<QuickReturn>(n, form); });
     return r;
   }();
   return registry;

@@ -1,0 +1,135 @@
+#include "mechanisms/QuickReturn.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "core/Error.hpp"
+
+namespace flexlink {
+
+namespace {
+Eigen::Vector2d unit(double angle) { return {std::cos(angle), std::sin(angle)}; }
+double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+SliderDyad read_ram_dyad(const SceneNode& node) {
+  node.allow({"type", "pivot_distance", "ram_height", "branch", "material", "section", "links", "block", "ram",
+              "drive"});
+  node.at("links").allow({"crank", "rocker", "link"});
+  const int side = node.choice("branch", "right", {"right", "left"}) == "right" ? 1 : -1;
+  return SliderDyad(parse_link(node, "link").length, node.at("ram_height").number(), side);
+}
+
+double point_mass(const SceneNode& node, const char* key) {
+  const SceneNode n = node.at(key);
+  n.allow({"mass"});
+  return n.at("mass").non_negative();
+}
+}  // namespace
+
+QuickReturn::QuickReturn(const SceneNode& node, const std::string& form) : dyad_(read_ram_dyad(node)) {
+  d_ = node.at("pivot_distance").positive();
+  const LinkSpec crank = parse_link(node, "crank"), rocker = parse_link(node, "rocker");
+  r_ = crank.length;
+  rocker_ = rocker.length;
+  if (!(r_ < d_))
+    node.at("pivot_distance").fail(fmt::format(
+        "must exceed the crank length {:g} m: otherwise the rocker turns fully (a Whitworth drive), not a "
+        "crank-shaper",
+        r_));
+  if (!(d_ + r_ < rocker_))
+    node.at("links").at("rocker").at("length").fail(fmt::format(
+        "the block reaches {:g} m from O1 (pivot_distance + crank length): the rocker must be longer", d_ + r_));
+  add_element(make_link_element(crank, form));
+  add_element(make_link_element(rocker, form));
+  add_element(make_link_element(parse_link(node, "link"), form));
+  block_mass_ = point_mass(node, "block");
+  ram_mass_ = point_mass(node, "ram");
+  drive_ = make_drive_law(node.at("drive"));
+  try {
+    const DriveValue d0 = drive_->at(0.0);
+    kinematics(d0.theta, d0.omega, d0.alpha, 0.0);
+  } catch (const KinematicsError& e) {
+    node.fail(e.what());
+  }
+}
+
+double QuickReturn::time_ratio() const {
+  const double beta = std::asin(r_ / d_);
+  return (std::numbers::pi + 2 * beta) / (std::numbers::pi - 2 * beta);
+}
+
+std::string QuickReturn::describe() const {
+  return fmt::format(
+      "quick_return, crank-shaper (crank {} m, pivots {} m apart, rocker {} m, link {} m, ram at y = {} m, "
+      "time ratio {:.4g}), ram {} of the rocker",
+      r_, d_, rocker_, dyad_.rod_length(), dyad_.offset(), time_ratio(), dyad_.side() > 0 ? "right" : "left");
+}
+
+QuickReturnKinematics QuickReturn::kinematics(double th, double w, double a, double t) const {
+  QuickReturnKinematics k{};
+  const Eigen::Vector2d e1 = unit(th), n1(-e1.y(), e1.x());
+  k.A.p = Eigen::Vector2d(0.0, d_) + r_ * e1;
+  k.A.v = r_ * w * n1;
+  k.A.a = r_ * (a * n1 - w * w * e1);
+  // Rocker through O1 and A: p = A - O1 = s e_phi, p' = s' e + s phi' n, p'' = (s'' - s phi'^2) e
+  // + (2 s' phi' + s phi'') n.
+  const Eigen::Vector2d& p = k.A.p;
+  const double s = p.norm();  // >= d - r > 0
+  const double phi = std::atan2(p.y(), p.x());
+  const double s_rate = p.dot(k.A.v) / s;
+  const double phi_rate = cross(p, k.A.v) / (s * s);
+  const double phi_acc = (cross(p, k.A.a) - 2 * s * s_rate * phi_rate) / (s * s);
+  k.s = s, k.s_rate = s_rate;
+  const Eigen::Vector2d e2 = unit(phi), n2(-e2.y(), e2.x());
+  k.C.p = rocker_ * e2;
+  k.C.v = rocker_ * phi_rate * n2;
+  k.C.a = rocker_ * (phi_acc * n2 - phi_rate * phi_rate * e2);
+  const SliderDyadKinematics link =
+      dyad_.kinematics(k.C, fmt::format("crank angle {:.6g} deg (t = {:.6g} s)", th * 180 / std::numbers::pi, t));
+  k.D = link.slider;
+  k.theta[0] = th, k.omega[0] = w, k.alpha[0] = a;
+  k.theta[1] = phi, k.omega[1] = phi_rate, k.alpha[1] = phi_acc;
+  k.theta[2] = link.phi, k.omega[2] = link.omega, k.alpha[2] = link.alpha;
+  return k;
+}
+
+void QuickReturn::evaluate(double t, RigidState& out) const {
+  const DriveValue dv = drive_->at(t);
+  const QuickReturnKinematics k = kinematics(dv.theta, dv.omega, dv.alpha, t);
+  out.t = t;
+  out.drive_angle = dv.theta, out.drive_speed = dv.omega, out.drive_acceleration = dv.alpha;
+  out.motion.resize(3);
+  out.coupling.resize(3);
+  out.hinge_force.resize(7);
+  out.motion[0] = {k.theta[0], k.omega[0], k.alpha[0], Eigen::Vector2d(0.0, d_), Eigen::Vector2d::Zero()};
+  out.motion[1] = {k.theta[1], k.omega[1], k.alpha[1], Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
+  out.motion[2] = {k.theta[2], k.omega[2], k.alpha[2], k.C.p, k.C.a};
+  InertiaResultant D[3];
+  for (int i = 0; i < 3; ++i) D[i] = inertia_resultant(element(i), out.motion[i]);
+  const Eigen::Vector2d e1 = unit(k.theta[0]), e2 = unit(k.theta[1]), n2(-e2.y(), e2.x());
+  const Eigen::Vector2d e3 = unit(k.theta[2]);
+  // Link and ram.
+  SliderDyadKinematics link;
+  link.phi = k.theta[2], link.omega = k.omega[2], link.alpha = k.alpha[2], link.slider = k.D;
+  const SliderDyadReactions r = dyad_.reactions(link, D[2], ram_mass_);
+  const Eigen::Vector2d FC = r.pin;  // on the link by the rocker
+  // Rocker about O1: (L e2) x (-F_C) + (s e2) x (-P n2) + D.moment = 0, with P n2 the force on the
+  // block by the rocker (normal to the slot).
+  const double P = (D[1].moment_about_start - rocker_ * cross(e2, FC)) / k.s;
+  const Eigen::Vector2d FO1 = FC + P * n2 - D[1].force;  // rocker: F_O1 - F_C - P n2 + D = 0
+  // Block (point mass at A): F_A + P n2 - m_b a_A = 0.
+  const Eigen::Vector2d FA = block_mass_ * k.A.a - P * n2;
+  // Crank about O2: T - r e1 x F_A + D.moment = 0; forces F_O2 - F_A + D = 0.
+  const Eigen::Vector2d FO2 = FA - D[0].force;
+  const double T = r_ * cross(e1, FA) - D[0].moment_about_start;
+  out.drive_torque = T;
+  out.hinge_force[0] = FO2, out.hinge_force[1] = FA, out.hinge_force[2] = P * n2, out.hinge_force[3] = FO1;
+  out.hinge_force[4] = FC, out.hinge_force[5] = r.slider, out.hinge_force[6] = Eigen::Vector2d(0.0, r.guide);
+  out.coupling[0] = {FO2.dot(e1), -T};
+  out.coupling[1] = {FO1.dot(e2), 0.0, -P, k.s};  // the block pushes on the rocker with -P n2 at s
+  out.coupling[2] = {FC.dot(e3), 0.0};
+}
+
+}  // namespace flexlink

@@ -1,0 +1,49 @@
+#pragma once
+// Slider-crank: crank O -> A (link 0) turning about O = (0, 0), connecting rod A -> B (link 1),
+// slider at B running on the line y = offset, its mass lumped at B. Closed-form rigid kinematics on
+// either branch (slider right or left of the crank pin), rigid hinge, slider and guide reactions,
+// drive torque. Both links are lumped_fd elements pinned at both ends of their chords (or rigid);
+// the slider's mass enters the rod through the rigid hinge force at B (its axial force and the
+// reaction at A). docs/mechanisms.md derives every formula.
+#include <memory>
+
+#include "core/Scene.hpp"
+#include "mechanisms/DriveLaw.hpp"
+#include "mechanisms/Mechanism.hpp"
+#include "mechanisms/SliderDyad.hpp"
+
+namespace flexlink {
+
+struct SliderCrankKinematics {
+  double theta[2], omega[2], alpha[2];  // crank, rod
+  PointMotion A, B;                     // crank pin, slider
+};
+
+class SliderCrank final : public Mechanism {
+ public:
+  SliderCrank(const SceneNode& node, const std::string& form);
+
+  std::string type() const override { return "slider_crank"; }
+  std::string describe() const override;
+  // O: on the crank by the ground; A: on the rod by the crank; B: on the slider by the rod;
+  // guide: on the slider by its guide (x = 0).
+  std::vector<std::string> hinge_names() const override { return {"O", "A", "B", "guide"}; }
+  void evaluate(double t, RigidState& out) const override;
+
+  // Kinematics at crank angle/speed/acceleration; throws KinematicsError on failure.
+  SliderCrankKinematics kinematics(double theta1, double omega1, double alpha1, double t) const;
+
+  double crank_length() const { return crank_; }
+  double rod_length() const { return dyad_.rod_length(); }
+  double offset() const { return dyad_.offset(); }
+  double slider_mass() const { return slider_mass_; }
+  const DriveLaw& drive() const { return *drive_; }
+
+ private:
+  double crank_;
+  SliderDyad dyad_;
+  double slider_mass_;
+  std::unique_ptr<DriveLaw> drive_;
+};
+
+}  // namespace flexlink

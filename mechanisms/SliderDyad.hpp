@@ -1,0 +1,50 @@
+#pragma once
+// A rod from a moving pin P to a slider B that runs on a straight guide parallel to the global x
+// axis at height y = offset; the slider is a point mass, the guide frictionless. Closed-form rigid
+// kinematics on either assembly branch and the rod's and slider's rigid reactions. The slider-crank
+// is this dyad on a crank pin; the quick-return uses it for its ram.
+#include <Eigen/Core>
+
+#include "mechanisms/Mechanism.hpp"
+
+namespace flexlink {
+
+// Position, velocity and acceleration of a point in the global frame.
+struct PointMotion {
+  Eigen::Vector2d p = Eigen::Vector2d::Zero(), v = Eigen::Vector2d::Zero(), a = Eigen::Vector2d::Zero();
+};
+
+struct SliderDyadKinematics {
+  double phi = 0, omega = 0, alpha = 0;  // rod chord angle P -> B, its rate and acceleration
+  PointMotion slider;                    // B; slider.p.y() = offset
+};
+
+struct SliderDyadReactions {
+  Eigen::Vector2d pin;     // force on the rod at P by whatever carries P (N, global)
+  Eigen::Vector2d slider;  // force on the slider by the rod at B
+  double guide = 0;        // force on the slider by the guide, along global y
+};
+
+class SliderDyad {
+ public:
+  // side = +1: B to the right of P (cos phi > 0), -1: to the left.
+  SliderDyad(double rod_length, double offset, int side);
+
+  double rod_length() const { return l_; }
+  double offset() const { return e_; }
+  int side() const { return side_; }
+
+  // Throws KinematicsError naming `where` (e.g. "crank angle 90 deg (t = 0.1 s)") when the rod
+  // cannot reach the guide or stands perpendicular to it (the slider force is then unbounded).
+  SliderDyadKinematics kinematics(const PointMotion& pin, const std::string& where) const;
+
+  // Rigid reactions from the rod's inertia resultant about P (inertia_resultant of its element,
+  // with the rod's LinkMotion) and the slider's mass: rod about P, rod forces, slider forces.
+  SliderDyadReactions reactions(const SliderDyadKinematics& k, const InertiaResultant& rod, double slider_mass) const;
+
+ private:
+  double l_, e_;
+  int side_;
+};
+
+}  // namespace flexlink
