@@ -1,0 +1,45 @@
+#pragma once
+// Helpers shared by the mechanism tests: scenes from inline YAML, rigid kinetic energy of a link.
+#include <Eigen/Core>
+
+#include <atomic>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <string>
+#include <unistd.h>
+
+#include "core/Scene.hpp"
+#include "core/SceneReader.hpp"
+#include "elements/LinkElement.hpp"
+
+namespace flexlink::testkit {
+
+// A SceneNode for an inline YAML map, reported as "inline.yaml:line:col".
+inline SceneNode yaml_node(const std::string& text, const std::string& path = "mechanism") {
+  auto source = std::make_shared<SceneSource>();
+  source->file = "inline.yaml";
+  return SceneNode(YAML::Load(text), source, path);
+}
+
+// Writes the text to a fresh file in the temporary directory and returns its path.
+inline std::filesystem::path write_temp(const std::string& text, const std::string& stem) {
+  static std::atomic<int> counter{0};
+  const auto path = std::filesystem::temp_directory_path() /
+                    (stem + "_" + std::to_string(::getpid()) + "_" + std::to_string(counter++) + ".yaml");
+  std::ofstream(path) << text;
+  return path;
+}
+
+// Rigid kinetic energy of a link's mass distribution: point x along the chord moves with
+// R' + x omega e_y, so KE = m |R'|^2 / 2 + S1 omega (R' . e_y) + S2 omega^2 / 2.
+inline double kinetic_energy(const LinkElement& e, double theta, double omega, const Eigen::Vector2d& origin_vel) {
+  const Eigen::Vector2d ey(-std::sin(theta), std::cos(theta));
+  return 0.5 * e.mass() * origin_vel.squaredNorm() + e.first_moment() * omega * origin_vel.dot(ey) +
+         0.5 * e.second_moment() * omega * omega;
+}
+
+inline double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
+inline Eigen::Vector2d unit(double angle) { return {std::cos(angle), std::sin(angle)}; }
+
+}  // namespace flexlink::testkit
