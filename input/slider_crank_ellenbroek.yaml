@@ -1,6 +1,6 @@
-# In-line slider-crank with a rigid crank and a flexible connecting rod, the classic benchmark of
-# flexible-rod slider-cranks (Jasinski, Lee and Sandor 1971; Ellenbroek's flexible multibody
-# studies): crank 0.15 m turning at a constant 150 rad/s, rod 0.3 m, solid circular steel section
+# In-line slider-crank with a rigid crank and a flexible connecting rod, the flexible-rod
+# slider-crank benchmark in the form used by Ellenbroek: crank 0.15 m turning at a constant
+# 150 rad/s, rod 0.3 m, solid circular steel section
 # d = 6 mm, E = 2.0e11 Pa, rho = 7870 kg/m^3; slider mass = half the rod mass; the rod starts
 # undeformed (v = v' = 0 at t = 0). Rod mass = rho * pi d^2/4 * L = 0.0667557 kg.
 # First pinned-pinned bending frequency of the rod: (pi/L)^2 sqrt(EI/(rho A)) = 829.2 rad/s.
