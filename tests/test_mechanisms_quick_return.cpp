@@ -7,6 +7,7 @@
 
 #include "MechanismTestKit.hpp"
 #include "core/Error.hpp"
+#include "core/Simulation.hpp"
 #include "mechanisms/MechanismRegistry.hpp"
 #include "mechanisms/QuickReturn.hpp"
 
@@ -173,6 +174,34 @@ TEST(QuickReturn, RegisteredAndRefusesImpossibleProportions) {
   text = mechanism_yaml("right", kAccelerating);
   text.replace(text.find("rocker: {length: 0.5"), 20, "rocker: {length: 0.35");
   EXPECT_THROW(QuickReturn(testkit::yaml_node(text), "load"), InputError);  // block runs off the rocker
+}
+
+TEST(QuickReturn, LoadFormAndMomentFormGiveTheSameTrajectory) {
+  // The rocker carries the block's moving point load: both forms must agree to round-off.
+  std::string indented;
+  const std::string m = mechanism_yaml("right", "{law: spin_up, speed: 15, ramp_time: 0.2}");
+  for (std::size_t i = 0, j; i < m.size(); i = j + 1) {
+    j = m.find('\n', i);
+    indented += "  " + m.substr(i, j - i) + "\n";
+  }
+  std::vector<Vector> out[2];
+  int f = 0;
+  for (const char* form : {"load", "moment"}) {
+    const std::string text = "schema: 1\nmechanism:\n" + indented + "model: {form: " + form +
+                             "}\ntime: {end: 0.3, steps: 600}\noutput: {fields: [deflection]}\n";
+    const Scene scene = load_scene(testkit::write_temp(text, "quick_return").string());
+    Model model = build_model(scene);
+    simulate(scene, model, [&](const State& s, const RigidState&) { out[f].push_back(s.u); });
+    ++f;
+  }
+  ASSERT_EQ(out[0].size(), 601u);
+  double worst = 0, scale = 0;
+  for (std::size_t i = 0; i < out[0].size(); ++i) {
+    worst = std::max(worst, (out[0][i] - out[1][i]).cwiseAbs().maxCoeff());
+    scale = std::max(scale, out[0][i].cwiseAbs().maxCoeff());
+  }
+  EXPECT_GT(scale, 1e-5);
+  EXPECT_LE(worst, 1e-9 * scale) << "max |v| = " << scale << " m";
 }
 
 }  // namespace
