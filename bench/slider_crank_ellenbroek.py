@@ -40,7 +40,7 @@ def on_grid(series, stride):
 
 
 def svg(curves, path):
-    W, H, ml, mr, mt, mb = 760, 400, 80, 20, 30, 50
+    W, H, ml, mr, mt, mb = 760, 420, 80, 20, 50, 50
     vmax = max(max(abs(x) for x in v) for _, _, v, _ in curves)
     vmax = math.ceil(vmax * 1000 / 2) * 2 / 1000  # round up to 0.002
     tmax = TURNS * TURN
@@ -65,9 +65,9 @@ def svg(curves, path):
     for i, (label, t, v, colour) in enumerate(curves):
         pts = " ".join(f"{X(a):.2f},{Y(b):.2f}" for a, b in zip(t, v))
         s.append(f'<polyline fill="none" stroke="{colour}" stroke-width="1.2" points="{pts}"/>')
-        s.append(f'<line x1="{W - mr - 200}" y1="{mt + 14 + 16 * i}" x2="{W - mr - 175}" y2="{mt + 14 + 16 * i}" '
-                 f'stroke="{colour}" stroke-width="2"/>')
-        s.append(f'<text x="{W - mr - 170}" y="{mt + 18 + 16 * i}">{label}</text>')
+        lx = ml + 160 * i  # legend in the top margin, one entry after the other
+        s.append(f'<line x1="{lx}" y1="{mt - 22}" x2="{lx + 25}" y2="{mt - 22}" stroke="{colour}" stroke-width="2"/>')
+        s.append(f'<text x="{lx + 30}" y="{mt - 18}">{label}</text>')
     s.append("</svg>")
     with open(path, "w") as f:
         f.write("\n".join(s) + "\n")
