@@ -120,6 +120,32 @@ TEST(SliderCrank, EveryFreeBodyIsInEquilibrium) {
   }
 }
 
+TEST(SliderCrank, SliderMassEntersTheRodsEndLoadAndAxialForce) {
+  // The rod's axial force starts at Q_A = F_A . e2 and grows by the chord-x d'Alembert forces of
+  // its masses, D_xj = -m_j (a_A . e2 - x_j omega^2); past the last mass it must balance the
+  // slider, whose pull on the rod is -F_B: N_N = F_B . e2.
+  const SliderCrank sc = make("right");
+  const LinkElement& rod = sc.element(1);
+  RigidState s;
+  double worst = 0, scale = 0;
+  for (int i = 0; i <= 50; ++i) {
+    const double t = 0.04 * i;
+    sc.evaluate(t, s);
+    const LinkMotion& m = s.motion[1];
+    const Eigen::Vector2d e2 = unit(m.theta);
+    EXPECT_EQ(s.coupling[1].axial_start, s.hinge_force[1].dot(e2));
+    EXPECT_EQ(s.coupling[0].start_moment, -s.drive_torque);
+    double axial = s.coupling[1].axial_start;
+    const double mj = rod.mass() / rod.dofs();
+    for (int j = 0; j < rod.dofs(); ++j) axial -= mj * (m.origin_acc.dot(e2) - rod.stations()[j] * m.omega * m.omega);
+    const Eigen::Vector2d FB = s.hinge_force[2];
+    worst = std::max(worst, std::abs(axial - FB.dot(e2)));
+    scale = std::max(scale, FB.norm());
+  }
+  EXPECT_GT(scale, 1.0);  // the slider's inertia is a real load here
+  EXPECT_LE(worst, 1e-12 * scale);
+}
+
 TEST(SliderCrank, DrivePowerEqualsRateOfKineticEnergy) {
   const SliderCrank sc = make("right");
   auto energy = [&](double t) {
