@@ -3,7 +3,7 @@
 # the rocker's tip to the ram, ram on the guide y = 0.5 m. Rocker: rectangular bar 10 mm wide,
 # 20 mm deep in the plane of motion (I = 6.67e-9 m^4); link: round bar d = 10 mm. Block 0.1 kg,
 # ram 2 kg. The crank spins up smoothly to 20 rad/s (191 rpm) in 0.5 s, then runs 1 s at speed.
-# Forward/return time ratio (pi + 2 asin(1/3)) / (pi - 2 asin(1/3)) = 1.551.
+# Forward/return time ratio (pi + 2 asin(1/3)) / (pi - 2 asin(1/3)) = 1.552.
 schema: 1
 mechanism:
   type: quick_return

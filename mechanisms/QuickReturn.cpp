@@ -63,8 +63,9 @@ double QuickReturn::time_ratio() const {
 std::string QuickReturn::describe() const {
   return fmt::format(
       "quick_return, crank-shaper (crank {:.6g} m, pivots {:.6g} m apart, rocker {:.6g} m, link {:.6g} m, ram at y = {:.6g} m, "
-      "time ratio {:.4g}), ram {} of the rocker",
-      r_, d_, rocker_, dyad_.rod_length(), dyad_.offset(), time_ratio(), dyad_.side() > 0 ? "right" : "left");
+      "time ratio {:.4g}), ram {} of the rocker, drive {}",
+      r_, d_, rocker_, dyad_.rod_length(), dyad_.offset(), time_ratio(), dyad_.side() > 0 ? "right" : "left",
+      drive_->describe());
 }
 
 QuickReturnKinematics QuickReturn::kinematics(double th, double w, double a, double t) const {

@@ -41,8 +41,8 @@ SliderCrank::SliderCrank(const SceneNode& node, const std::string& form)
 std::string SliderCrank::describe() const {
   const double r = crank_, l = dyad_.rod_length(), e = std::abs(dyad_.offset());
   const char* turns = r + e < l ? "full-turning crank" : "crank cannot turn fully";
-  return fmt::format("slider_crank, {} (crank {:.6g} m, rod {:.6g} m, offset {:.6g} m, slider {:.6g} kg), slider {} of the crank",
-                     turns, r, l, dyad_.offset(), slider_mass_, dyad_.side() > 0 ? "right" : "left");
+  return fmt::format("slider_crank, {} (crank {:.6g} m, rod {:.6g} m, offset {:.6g} m, slider {:.6g} kg), slider {} of the crank, drive {}",
+                     turns, r, l, dyad_.offset(), slider_mass_, dyad_.side() > 0 ? "right" : "left", drive_->describe());
 }
 
 SliderCrankKinematics SliderCrank::kinematics(double th, double w, double a, double t) const {
