@@ -76,8 +76,8 @@ int main(int argc, char** argv) {
           fmt::print("  {:<8} rigid\n", l.name);
         else
           fmt::print("  {:<8} max |v| = {:.6e} m at point {} (t = {:.6g} s){}\n", l.name, l.max_deflection,
-                   l.max_deflection_point, l.max_deflection_t,
-                   l.has_stress ? fmt::format(", max |stress| = {:.6e} Pa", l.max_stress) : "");
+                     l.max_deflection_point, l.max_deflection_t,
+                     l.has_stress ? fmt::format(", max |stress| = {:.6e} Pa", l.max_stress) : "");
       fmt::print("  wrote {}\n", dir.string());
     }
     return 0;

@@ -68,7 +68,7 @@ LinkSpec parse_link(const SceneNode& mechanism, const std::string& name) {
   if (!material_node) material_node = mechanism.find("material");
   if (!material_node) l.fail("no material: give mechanism.material or a material for this link");
   material_node->allow({"E", "density"});
-  const double E = material_node->at("E").positive();
+  const double E = spec.rigid ? material_node->positive("E", 0) : material_node->at("E").positive();
   const double density = material_node->positive("density", 0);
 
   auto section_node = l.find("section");

@@ -47,6 +47,10 @@ TEST(RigidLink, HasNoDofsAndTheMomentsOfAUniformRod) {
   const SceneNode d = testkit::yaml_node(
       "material: {E: 1.0, density: 7870}\nsection: {circle: {diameter: 0.006}}\nlinks: {crank: {length: 0.15, rigid: true}}");
   EXPECT_NEAR(parse_link(d, "crank").mass, 7870 * std::numbers::pi * 9e-6 * 0.15, 1e-15);
+  // A rigid link's own material needs no E (nothing bends).
+  const SceneNode own = testkit::yaml_node(
+      "links: {crank: {length: 0.15, rigid: true, material: {density: 7870}, section: {circle: {diameter: 0.006}}}}");
+  EXPECT_NEAR(parse_link(own, "crank").mass, 7870 * std::numbers::pi * 9e-6 * 0.15, 1e-15);
 }
 
 TEST(RigidLink, MassPointsOnARigidLinkAreAnError) {
