@@ -22,13 +22,27 @@ inline SceneNode yaml_node(const std::string& text, const std::string& path = "m
   return SceneNode(YAML::Load(text), source, path);
 }
 
-// Writes the text to a fresh file in the temporary directory and returns its path.
-inline std::filesystem::path write_temp(const std::string& text, const std::string& stem) {
+// A scene file in the temporary directory, removed when this object goes.
+struct TempFile {
+  std::filesystem::path path;
+  explicit TempFile(std::filesystem::path p) : path(std::move(p)) {}
+  TempFile(const TempFile&) = delete;
+  TempFile& operator=(const TempFile&) = delete;
+  ~TempFile() {
+    std::error_code ec;
+    std::filesystem::remove(path, ec);
+  }
+  std::string string() const { return path.string(); }
+  std::filesystem::path stem() const { return path.stem(); }
+};
+
+// Writes the text to a fresh file in the temporary directory.
+inline TempFile write_temp(const std::string& text, const std::string& stem) {
   static std::atomic<int> counter{0};
   const auto path = std::filesystem::temp_directory_path() /
                     (stem + "_" + std::to_string(::getpid()) + "_" + std::to_string(counter++) + ".yaml");
   std::ofstream(path) << text;
-  return path;
+  return TempFile(path);
 }
 
 // Rigid kinetic energy of a link's mass distribution: point x along the chord moves with
