@@ -128,15 +128,20 @@ class TableLaw final : public DriveLaw {
 std::string check_continuity(const DriveLaw& law) {
   for (const double tb : law.breakpoints()) {
     if (tb <= 0) continue;
+    // Differences across tb over 2d and 4d: a continuous quantity changes in proportion to the
+    // width (2 D(d) - D(2d) -> 0 like d^2), a jump J does not (2 J - J = J). The extrapolated
+    // jump is compared with the size of the quantity, so steep but smooth laws pass.
     const double d = 1e-9 * std::max(1.0, std::abs(tb));
-    const DriveValue a = law.at(tb - d), b = law.at(tb + d);
-    // Over 2d a continuous quantity changes by its rate times 2d, which is far below these bounds.
+    const DriveValue a1 = law.at(tb - d), b1 = law.at(tb + d), a2 = law.at(tb - 2 * d), b2 = law.at(tb + 2 * d);
     const struct {
       const char* name;
-      double left, right;
-    } q[3] = {{"theta", a.theta, b.theta}, {"theta'", a.omega, b.omega}, {"theta''", a.alpha, b.alpha}};
+      double left, right, left2, right2;
+    } q[3] = {{"theta", a1.theta, b1.theta, a2.theta, b2.theta},
+              {"theta'", a1.omega, b1.omega, a2.omega, b2.omega},
+              {"theta''", a1.alpha, b1.alpha, a2.alpha, b2.alpha}};
     for (const auto& x : q) {
-      if (std::abs(x.right - x.left) > 1e-6 * (1.0 + std::abs(x.left) + std::abs(x.right)))
+      const double jump = 2 * (x.right - x.left) - (x.right2 - x.left2);
+      if (std::abs(jump) > 1e-6 * (1.0 + std::abs(x.left) + std::abs(x.right)))
         return fmt::format(
             "{} jumps at t = {:.9g} s (from {:.9g} to {:.9g}); the rigid inertia loads need theta, theta' and "
             "theta'' continuous in time",

@@ -118,6 +118,21 @@ TEST(DriveLaw, ContinuityCheckFindsAJumpInAcceleration) {
   EXPECT_NE(check_continuity(s).find("theta'' jumps at t = 1"), std::string::npos) << check_continuity(s);
 }
 
+TEST(DriveLaw, SteepButSmoothTableIsAccepted) {
+  // A fast spin-up to 300 rad/s in 20 ms sampled every 2 ms: the third derivative reaches
+  // ~5e6 rad/s^3, so theta'' changes visibly over any fixed window around a knot; the check must
+  // still see no jump.
+  std::string times = "[", theta = "[";
+  for (int i = 0; i <= 50; ++i) {
+    const double t = 0.002 * i, w = 2 * kPi / 0.02, k = 300.0 / 0.02;
+    const double th = t < 0.02 ? k * (0.5 * t * t + (std::cos(w * t) - 1) / (w * w)) : 300.0 * (t - 0.01);
+    times += (i ? ", " : "") + fmt::format("{:.17g}", t);
+    theta += (i ? ", " : "") + fmt::format("{:.17g}", th * 180 / kPi);
+  }
+  const auto d = law("{law: table, times: " + times + "], theta_deg: " + theta + "]}");
+  EXPECT_EQ(check_continuity(*d), "");
+}
+
 TEST(DriveLaw, BadKeysAreInputErrors) {
   EXPECT_THROW(law("{law: constant_sped, omega: 1}"), InputError);
   EXPECT_THROW(law("{law: constant_speed, omega0: 1}"), InputError);  // omega0 belongs to constant_acceleration
