@@ -88,7 +88,7 @@ QuickReturnKinematics QuickReturn::kinematics(double th, double w, double a, dou
   k.C.v = rocker_ * phi_rate * n2;
   k.C.a = rocker_ * (phi_acc * n2 - phi_rate * phi_rate * e2);
   const SliderDyadKinematics link =
-      dyad_.kinematics(k.C, fmt::format("crank angle {:.6g} deg (t = {:.6g} s)", th * 180 / std::numbers::pi, t));
+      dyad_.kinematics(k.C, th, t);
   k.D = link.slider;
   k.theta[0] = th, k.omega[0] = w, k.alpha[0] = a;
   k.theta[1] = phi, k.omega[1] = phi_rate, k.alpha[1] = phi_acc;

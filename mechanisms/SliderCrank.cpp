@@ -52,7 +52,7 @@ SliderCrankKinematics SliderCrank::kinematics(double th, double w, double a, dou
   k.A.v = crank_ * w * n1;
   k.A.a = crank_ * (a * n1 - w * w * e1);
   const SliderDyadKinematics rod =
-      dyad_.kinematics(k.A, fmt::format("crank angle {:.6g} deg (t = {:.6g} s)", th * 180 / std::numbers::pi, t));
+      dyad_.kinematics(k.A, th, t);
   k.theta[0] = th, k.omega[0] = w, k.alpha[0] = a;
   k.theta[1] = rod.phi, k.omega[1] = rod.omega, k.alpha[1] = rod.alpha;
   k.B = rod.slider;

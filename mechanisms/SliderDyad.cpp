@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <numbers>
 
 #include "core/Error.hpp"
 
@@ -16,18 +17,19 @@ constexpr double kToggleCosine = 1e-6;
 
 SliderDyad::SliderDyad(double rod_length, double offset, int side) : l_(rod_length), e_(offset), side_(side) {}
 
-SliderDyadKinematics SliderDyad::kinematics(const PointMotion& pin, const std::string& where) const {
+SliderDyadKinematics SliderDyad::kinematics(const PointMotion& pin, double input_angle, double t) const {
+  auto where = [&] { return fmt::format("crank angle {:.6g} deg (t = {:.6g} s)", input_angle * 180 / std::numbers::pi, t); };
   // l sin(phi) = offset - P.y  (B on the guide); cos(phi) from the branch.
   const double sin_phi = (e_ - pin.p.y()) / l_;
   if (!(std::abs(sin_phi) <= 1.0))
     throw KinematicsError(fmt::format("the rod cannot reach the slider guide at {}: the pin is {:.6g} m from the "
                                       "guide, the rod is {:.6g} m long",
-                                      where, std::abs(e_ - pin.p.y()), l_));
+                                      where(), std::abs(e_ - pin.p.y()), l_));
   const double cos_phi = side_ * std::sqrt(std::max(0.0, 1.0 - sin_phi * sin_phi));
   if (std::abs(cos_phi) < kToggleCosine)
     throw KinematicsError(fmt::format("the rod stands perpendicular to the slider guide at {} (cos phi = {:.3g}): the "
                                       "slider force is unbounded",
-                                      where, cos_phi));
+                                      where(), cos_phi));
   SliderDyadKinematics k;
   k.phi = std::atan2(sin_phi, cos_phi);
   const Eigen::Vector2d e(cos_phi, sin_phi), n(-sin_phi, cos_phi);

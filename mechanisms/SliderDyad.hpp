@@ -34,9 +34,9 @@ class SliderDyad {
   double offset() const { return e_; }
   int side() const { return side_; }
 
-  // Throws KinematicsError naming `where` (e.g. "crank angle 90 deg (t = 0.1 s)") when the rod
-  // cannot reach the guide or stands perpendicular to it (the slider force is then unbounded).
-  SliderDyadKinematics kinematics(const PointMotion& pin, const std::string& where) const;
+  // Throws KinematicsError naming the mechanism's input angle (rad) and t when the rod cannot
+  // reach the guide or stands perpendicular to it (the slider force is then unbounded).
+  SliderDyadKinematics kinematics(const PointMotion& pin, double input_angle, double t) const;
 
   // Rigid reactions from the rod's inertia resultant about P (inertia_resultant of its element,
   // with the rod's LinkMotion) and the slider's mass: rod about P, rod forces, slider forces.
