@@ -3,6 +3,8 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <algorithm>
+#include <cstdlib>
 #include <iterator>
 
 #include "core/Error.hpp"
@@ -44,12 +46,12 @@ void AtomicFile::commit() {
 }
 
 namespace {
-void header(fmt::memory_buffer& b, const Mechanism& m, const std::vector<bool>& include) {
+void header(fmt::memory_buffer& b, const Mechanism& m, const std::vector<int>& columns) {
   fmt::format_to(std::back_inserter(b), "t");
-  for (int k = 0; k < m.link_count(); ++k)
-    if (include[k])
-      for (int p = 1; p <= m.element(k).dofs(); ++p)
-        fmt::format_to(std::back_inserter(b), ",{}.{}", m.element(k).name(), p);
+  for (int dof : columns)
+    for (int k = 0; k < m.link_count(); ++k)
+      if (dof >= m.offset(k) && dof < m.offset(k + 1))
+        fmt::format_to(std::back_inserter(b), ",{}.{}", m.element(k).name(), dof - m.offset(k) + 1);
   b.push_back('\n');
 }
 inline void number(fmt::memory_buffer& b, double x) { fmt::format_to(std::back_inserter(b), ",{:.17g}", x); }
@@ -62,28 +64,30 @@ Recorder::Recorder(const Scene& scene, const Mechanism& mechanism, const fs::pat
   if (ec || !fs::is_directory(dir))
     throw Error(fmt::format("{}: cannot create the output directory: {}", dir.string(), ec.message()));
   const int links = mechanism.link_count();
-  std::vector<bool> all(links, true), stressed(links, false);
-  bool any_stress = false;
   extremes_.resize(links);
   for (int k = 0; k < links; ++k) {
     extremes_[k].name = mechanism.element(k).name();
     extremes_[k].rigid = mechanism.element(k).dofs() == 0;
     fibre_.push_back(mechanism.element(k).stress_per_moment());
-    stressed[k] = fibre_[k] > 0;
-    extremes_[k].has_stress = stressed[k];
-    any_stress = any_stress || stressed[k];
   }
-  if (spec_.stress && !any_stress)
-    throw InputError(scene.file, "output.fields asks for stress, but no link's section gives the outer-fibre "
-                                 "distance (section.fibre_distance, or a circle/rectangle section)");
-  need_moment_ = spec_.moment || spec_.stress || any_stress;
+  select_columns(scene.output);
+  for (int dof : columns_)
+    if (fibre_[column_link_[dof]] > 0) stress_columns_.push_back(dof);
+  if (spec_.stress && stress_columns_.empty())
+    throw InputError(scene.file, "output.fields asks for stress, but no selected link's section gives the "
+                                 "outer-fibre distance (section.fibre_distance, or a circle/rectangle section)");
+  need_moment_ = spec_.moment || spec_.stress;
+  moment_link_.assign(links, false);
+  for (int dof : columns_) moment_link_[column_link_[dof]] = need_moment_;
+  for (int k = 0; k < links; ++k) extremes_[k].has_moment = moment_link_[k];
+  for (int k = 0; k < links; ++k) extremes_[k].has_stress = moment_link_[k] && spec_.stress && fibre_[k] > 0;
   auto open = [&](const char* name) {
     files_.push_back(std::make_unique<AtomicFile>(dir, name));
     return files_.back().get();
   };
-  if (spec_.deflection) header((deflection_ = open("deflection.csv"))->buffer(), mechanism, all);
-  if (spec_.moment) header((moment_ = open("moment.csv"))->buffer(), mechanism, all);
-  if (spec_.stress) header((stress_ = open("stress.csv"))->buffer(), mechanism, stressed);
+  if (spec_.deflection) header((deflection_ = open("deflection.csv"))->buffer(), mechanism, columns_);
+  if (spec_.moment) header((moment_ = open("moment.csv"))->buffer(), mechanism, columns_);
+  if (spec_.stress) header((stress_ = open("stress.csv"))->buffer(), mechanism, stress_columns_);
   if (spec_.reactions) {
     reactions_ = open("reactions.csv");
     auto& b = reactions_->buffer();
@@ -105,7 +109,7 @@ void Recorder::record(const RigidState& rigid, const Vector& u) {
       const double d = std::abs(u[off + p]);
       if (d > x.max_deflection) x.max_deflection = d, x.max_deflection_point = p + 1, x.max_deflection_t = t;
     }
-    if (need_moment_) {
+    if (moment_link_[k]) {
       e.moment(u.segment(off, n), moment_values_.segment(off, n));
       for (int p = 0; p < n; ++p) {
         const double m = std::abs(moment_values_[off + p]);
@@ -117,21 +121,17 @@ void Recorder::record(const RigidState& rigid, const Vector& u) {
       }
     }
   }
-  auto row = [&](AtomicFile* f, auto value, bool only_stressed) {
+  auto row = [&](AtomicFile* f, const std::vector<int>& columns, auto value) {
     if (!f) return;
     auto& b = f->buffer();
     fmt::format_to(std::back_inserter(b), "{:.17g}", t);
-    for (int k = 0; k < links; ++k) {
-      if (only_stressed && fibre_[k] <= 0) continue;
-      const int off = mechanism_.offset(k);
-      for (int p = 0; p < mechanism_.element(k).dofs(); ++p) number(b, value(k, off + p));
-    }
+    for (int i : columns) number(b, value(i));
     b.push_back('\n');
     f->flush_if_large();
   };
-  row(deflection_, [&](int, int i) { return u[i]; }, false);
-  row(moment_, [&](int, int i) { return moment_values_[i]; }, false);
-  row(stress_, [&](int k, int i) { return moment_values_[i] * fibre_[k]; }, true);
+  row(deflection_, columns_, [&](int i) { return u[i]; });
+  row(moment_, columns_, [&](int i) { return moment_values_[i]; });
+  row(stress_, stress_columns_, [&](int i) { return moment_values_[i] * fibre_[column_link_[i]]; });
   if (reactions_) {
     auto& b = reactions_->buffer();
     fmt::format_to(std::back_inserter(b), "{:.17g}", t);
@@ -140,6 +140,45 @@ void Recorder::record(const RigidState& rigid, const Vector& u) {
     b.push_back('\n');
     reactions_->flush_if_large();
   }
+}
+
+void Recorder::select_columns(const OutputSpec& spec) {
+  const Mechanism& m = mechanism_;
+  std::vector<std::string> names;
+  for (int k = 0; k < m.link_count(); ++k) {
+    names.push_back(m.element(k).name());
+    for (int p = 0; p < m.element(k).dofs(); ++p) column_link_.push_back(k);
+  }
+  auto link_of = [&](const SceneNode& node, const std::string& name) {
+    const auto it = std::find(names.begin(), names.end(), name);
+    if (it == names.end()) {
+      std::string msg = "no link named '" + name + "'";
+      const std::string near = closest_match(name, names);
+      if (!near.empty()) msg += " (did you mean '" + near + "'?)";
+      node.fail(msg);
+    }
+    return static_cast<int>(it - names.begin());
+  };
+  if (spec.points) {
+    if (spec.links) spec.links->fail("give output.links or output.points, not both");
+    for (const SceneNode& item : spec.points->items()) {
+      const std::string text = item.text();
+      const auto dot = text.rfind('.');
+      if (dot == std::string::npos) item.fail("expected link.point, e.g. coupler.7");
+      const int k = link_of(item, text.substr(0, dot));
+      char* end = nullptr;
+      const long p = std::strtol(text.c_str() + dot + 1, &end, 10);
+      if (*end != '\0' || p < 1 || p > m.element(k).dofs())
+        item.fail(fmt::format("the {} has points 1 to {}", names[k], m.element(k).dofs()));
+      columns_.push_back(m.offset(k) + static_cast<int>(p) - 1);
+    }
+    return;
+  }
+  std::vector<bool> chosen(m.link_count(), !spec.links);
+  if (spec.links)
+    for (const SceneNode& item : spec.links->items()) chosen[link_of(item, item.text())] = true;
+  for (int k = 0; k < m.link_count(); ++k)
+    for (int p = 0; chosen[k] && p < m.element(k).dofs(); ++p) columns_.push_back(m.offset(k) + p);
 }
 
 void Recorder::commit() {

@@ -41,7 +41,7 @@ struct LinkExtremes {
   bool rigid = false;  // no DOFs: no columns in the CSV files, nothing but the name in the summary
   double max_deflection = 0, max_deflection_t = 0;
   int max_deflection_point = 0;  // 1-based
-  bool has_stress = false;
+  bool has_moment = false, has_stress = false;  // computed: moment or stress was asked for
   double max_stress = 0, max_stress_t = 0;
   int max_stress_point = 0;
   double max_moment = 0;
@@ -58,9 +58,15 @@ class Recorder {
   std::vector<std::string> files() const;
 
  private:
+  void select_columns(const OutputSpec& spec);
+
   const Mechanism& mechanism_;
   OutputSpec spec_;
-  bool need_moment_ = false;
+  bool need_moment_ = false;  // moment or stress asked for
+  std::vector<int> columns_;         // global DOF of each field column, in file order
+  std::vector<int> stress_columns_;  // the columns of links with a fibre distance
+  std::vector<int> column_link_;     // link of each global DOF
+  std::vector<bool> moment_link_;    // links whose moment is computed at recorded steps
   std::vector<double> fibre_;  // per link: stress per moment c/I, 0 = unknown
   std::vector<std::unique_ptr<AtomicFile>> files_;
   AtomicFile *deflection_ = nullptr, *moment_ = nullptr, *stress_ = nullptr, *reactions_ = nullptr;

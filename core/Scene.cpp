@@ -138,7 +138,9 @@ Scene load_scene(const std::string& file, const std::vector<std::string>& overri
     s.solver = sol->choice("type", "auto", {"auto", "banded", "cholmod", "umfpack", "sparse_lu", "dense"});
   }
   if (auto o = root.find("output")) {
-    o->allow({"fields", "every"});
+    o->allow({"fields", "every", "links", "points"});
+    s.output.links = o->find("links");
+    s.output.points = o->find("points");
     if (auto f = o->find("fields")) {
       s.output.deflection = s.output.moment = s.output.stress = s.output.reactions = false;
       for (const SceneNode& item : f->items()) {

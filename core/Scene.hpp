@@ -41,6 +41,9 @@ struct DampingSpec {
 struct OutputSpec {
   bool deflection = true, moment = true, stress = true, reactions = true;
   long every = 1;  // record every k-th step (t = 0 always recorded)
+  // Column selection, checked against the mechanism by the Recorder: link names, or "link.point"
+  // (1-based) columns. Absent: every point of every link.
+  std::optional<SceneNode> links, points;
 };
 
 struct Scene {

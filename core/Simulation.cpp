@@ -72,9 +72,9 @@ void write_summary(const RunSummary& r, const fs::path& dir) {
       fmt::format_to(out, "{}\n    \"{}\": {{\"rigid\": true}}", k ? "," : "", x.name);
       continue;
     }
-    fmt::format_to(out, "{}\n    \"{}\": {{\"max_abs_deflection\": {:.17g}, \"point\": {}, \"t\": {:.17g}, ",
+    fmt::format_to(out, "{}\n    \"{}\": {{\"max_abs_deflection\": {:.17g}, \"point\": {}, \"t\": {:.17g}",
                    k ? "," : "", x.name, x.max_deflection, x.max_deflection_point, x.max_deflection_t);
-    fmt::format_to(out, "\"max_abs_moment\": {:.17g}", x.max_moment);
+    if (x.has_moment) fmt::format_to(out, ", \"max_abs_moment\": {:.17g}", x.max_moment);
     if (x.has_stress)
       fmt::format_to(out, ", \"max_abs_stress\": {:.17g}, \"stress_point\": {}, \"stress_t\": {:.17g}",
                      x.max_stress, x.max_stress_point, x.max_stress_t);

@@ -82,6 +82,35 @@ TEST(Output, OnlyRequestedFieldsAndEveryKthStep) {
   EXPECT_EQ(lines.back().substr(0, 2), "3,");
 }
 
+TEST(Output, ChosenLinksAndPointsOnly) {
+  const fs::path dir = fresh_dir("points_output");
+  run_scene(load_scene(test::seed_scene_path(), {"output.points=[coupler.7, crank.3]"}), dir);
+  for (const char* f : {"deflection.csv", "moment.csv", "stress.csv"})
+    EXPECT_EQ(lines_of(dir / f)[0], "t,coupler.7,crank.3") << f;
+  const auto tr = test::run_in_memory(load_scene(test::seed_scene_path()));
+  std::stringstream row(lines_of(dir / "deflection.csv")[11]);
+  std::string t, c7, c3;
+  std::getline(row, t, ','), std::getline(row, c7, ','), std::getline(row, c3, ',');
+  EXPECT_EQ(std::stod(c7), tr.u[10][5 + 6]);
+  EXPECT_EQ(std::stod(c3), tr.u[10][2]);
+
+  const fs::path dir2 = fresh_dir("links_output");
+  run_scene(load_scene(test::seed_scene_path(), {"output.links=[rocker]", "output.fields=[deflection, moment]"}), dir2);
+  EXPECT_EQ(lines_of(dir2 / "moment.csv")[0], "t,rocker.1,rocker.2,rocker.3,rocker.4,rocker.5,rocker.6,rocker.7,"
+                                              "rocker.8,rocker.9,rocker.10");
+  EXPECT_FALSE(fs::exists(dir2 / "stress.csv"));
+  auto error = [](std::vector<std::string> o) {
+    try {
+      run_scene(load_scene(test::seed_scene_path(), o), fresh_dir("bad_points"));
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(error({"output.points=[coupler.14]"}), "--set output.points: 'output.points[0]': the coupler has points 1 to 13");
+  EXPECT_NE(error({"output.links=[copler]"}).find("did you mean 'coupler'"), std::string::npos);
+}
+
 TEST(Output, ExplodingStateStopsTheRunAndWritesNothing) {
   const fs::path dir = fresh_dir("exploding");
   // Newmark with gamma < 1/2 is refused; an unstable variant is forced through beta = 0 with a

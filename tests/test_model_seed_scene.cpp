@@ -23,6 +23,27 @@ TEST(SeedScene, LoadFormAndMomentFormGiveTheSameTrajectory) {
   }
 }
 
+// The fast path (load form, banded solver, in-place assembly, factorization reuse) equals the
+// reference path (the seed's dense moment form, dense LU) with every option on.
+TEST(SeedScene, FastPathEqualsReferencePathWithEveryOptionOn) {
+  const std::vector<std::string> options{"time.steps=400", "damping.rayleigh_mass=3", "damping.rayleigh_stiffness=2e-5",
+                                         "integrator.gamma=0.6", "integrator.beta=0.3025",
+                                         "model.initial_acceleration=zero", "mechanism.branch=crossed"};
+  auto with = [&](std::vector<std::string> extra) {
+    extra.insert(extra.end(), options.begin(), options.end());
+    return run_in_memory(extra);
+  };
+  const auto fast = with({"model.form=load", "solver.type=auto"});
+  const auto reference = with({"model.form=moment", "solver.type=dense"});
+  EXPECT_LE(relative_difference(fast, reference), 1e-10);
+  for (const char* scene : {"/input/quick_return_shaper.yaml", "/input/slider_crank_ellenbroek.yaml"}) {
+    const std::string file = std::string(FLEXLINK_SOURCE_DIR) + scene;
+    const auto a = run_in_memory(load_scene(file, {"time.steps=300", "model.form=load", "solver.type=auto"}));
+    const auto b = run_in_memory(load_scene(file, {"time.steps=300", "model.form=moment", "solver.type=dense"}));
+    EXPECT_LE(relative_difference(a, b), 1e-10) << scene;
+  }
+}
+
 // Newmark (average acceleration) converges at second order on a damped variant: halving dt
 // divides the difference between successive solutions by 4. The comparison starts at t = 0.5 s:
 // the load switched on at t = 0 excites the stiff, overdamped high modes in a layer a few ms thick,
