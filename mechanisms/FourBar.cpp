@@ -56,14 +56,8 @@ FourBar::FourBar(const SceneNode& node, const std::string& form) {
     L_[k] = spec.length;
     add_element(make_link_element(spec, form));
   }
-  drive_ = make_drive_law(node.at("drive"));
-  // Assembly at the start: a scene that cannot even start is an error in the file.
-  try {
-    const DriveValue d0 = drive_->at(0.0);
-    kinematics(d0.theta, d0.omega, d0.alpha, 0.0);
-  } catch (const KinematicsError& e) {
-    node.fail(e.what());
-  }
+  read_drive(node);
+  check_start(node);
 }
 
 std::string FourBar::describe() const {
@@ -115,14 +109,9 @@ FourBarKinematics FourBar::kinematics(double th1, double w1, double a1, double t
 }
 
 void FourBar::evaluate(double t, RigidState& out) const {
-  const DriveValue d = drive_->at(t);
+  const DriveValue d = begin_state(t, out, 4);
   const double th1 = d.theta, w1 = d.omega;
   const FourBarKinematics k = kinematics(th1, w1, d.alpha, t);
-  out.t = t;
-  out.drive_angle = th1, out.drive_speed = w1, out.drive_acceleration = d.alpha;
-  out.motion.resize(3);
-  out.coupling.resize(3);
-  out.hinge_force.resize(4);
   const Eigen::Vector2d origins[3] = {Eigen::Vector2d::Zero(), k.A, Eigen::Vector2d(ground_, 0)};
   const Eigen::Vector2d origin_acc[3] = {Eigen::Vector2d::Zero(), k.A_acc, Eigen::Vector2d::Zero()};
   InertiaResultant D[3];

@@ -38,13 +38,11 @@ class FourBar final : public Mechanism {
 
   double ground() const { return ground_; }
   Branch branch() const { return branch_; }
-  const DriveLaw& drive() const { return *drive_; }
 
  private:
   double L_[3];  // crank, coupler, rocker
   double ground_;
   Branch branch_;
-  std::unique_ptr<DriveLaw> drive_;
 };
 
 }  // namespace flexlink

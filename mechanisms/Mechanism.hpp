@@ -13,7 +13,9 @@
 #include <vector>
 
 #include "core/Scene.hpp"
+#include "core/SceneReader.hpp"
 #include "elements/LinkElement.hpp"
+#include "mechanisms/DriveLaw.hpp"
 
 namespace flexlink {
 
@@ -44,7 +46,18 @@ class Mechanism {
   int offset(int k) const { return offsets_[k]; }
   int dofs() const { return offsets_.empty() ? 0 : offsets_.back(); }
 
+ const DriveLaw& drive() const { return *drive_; }
+
  protected:
+  // Reads the input link's law from the mechanism's `drive` map.
+  void read_drive(const SceneNode& mechanism) { drive_ = make_drive_law(mechanism.at("drive")); }
+  // Evaluates the rigid state at t = 0: a linkage that cannot start is an error in the file, at `node`.
+  void check_start(const SceneNode& node) const;
+  // Starts filling `out` at time t: the drive's values and the sizes of its arrays.
+  DriveValue begin_state(double t, RigidState& out, int hinges) const;
+
+  std::unique_ptr<DriveLaw> drive_;
+
   void add_element(std::unique_ptr<LinkElement> e) {
     if (offsets_.empty()) offsets_.push_back(0);
     offsets_.push_back(offsets_.back() + e->dofs());

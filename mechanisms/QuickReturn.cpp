@@ -46,13 +46,8 @@ QuickReturn::QuickReturn(const SceneNode& node, const std::string& form) : dyad_
   add_element(make_link_element(parse_link(node, "link"), form));
   block_mass_ = point_mass(node, "block");
   ram_mass_ = point_mass(node, "ram");
-  drive_ = make_drive_law(node.at("drive"));
-  try {
-    const DriveValue d0 = drive_->at(0.0);
-    kinematics(d0.theta, d0.omega, d0.alpha, 0.0);
-  } catch (const KinematicsError& e) {
-    node.fail(e.what());
-  }
+  read_drive(node);
+  check_start(node);
 }
 
 double QuickReturn::time_ratio() const {
@@ -97,13 +92,8 @@ QuickReturnKinematics QuickReturn::kinematics(double th, double w, double a, dou
 }
 
 void QuickReturn::evaluate(double t, RigidState& out) const {
-  const DriveValue dv = drive_->at(t);
+  const DriveValue dv = begin_state(t, out, 7);
   const QuickReturnKinematics k = kinematics(dv.theta, dv.omega, dv.alpha, t);
-  out.t = t;
-  out.drive_angle = dv.theta, out.drive_speed = dv.omega, out.drive_acceleration = dv.alpha;
-  out.motion.resize(3);
-  out.coupling.resize(3);
-  out.hinge_force.resize(7);
   out.motion[0] = {k.theta[0], k.omega[0], k.alpha[0], Eigen::Vector2d(0.0, d_), Eigen::Vector2d::Zero()};
   out.motion[1] = {k.theta[1], k.omega[1], k.alpha[1], Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
   out.motion[2] = {k.theta[2], k.omega[2], k.alpha[2], k.C.p, k.C.a};

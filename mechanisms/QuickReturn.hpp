@@ -45,7 +45,6 @@ class QuickReturn final : public Mechanism {
   double block_mass() const { return block_mass_; }
   double ram_mass() const { return ram_mass_; }
   const SliderDyad& ram_dyad() const { return dyad_; }
-  const DriveLaw& drive() const { return *drive_; }
   // Forward-stroke to return-stroke time ratio at constant crank speed.
   double time_ratio() const;
 
@@ -53,7 +52,6 @@ class QuickReturn final : public Mechanism {
   double d_, r_, rocker_;
   SliderDyad dyad_;
   double block_mass_, ram_mass_;
-  std::unique_ptr<DriveLaw> drive_;
 };
 
 }  // namespace flexlink

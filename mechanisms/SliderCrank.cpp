@@ -29,13 +29,8 @@ SliderCrank::SliderCrank(const SceneNode& node, const std::string& form)
   const SceneNode slider = node.at("slider");
   slider.allow({"mass"});
   slider_mass_ = slider.at("mass").non_negative();
-  drive_ = make_drive_law(node.at("drive"));
-  try {
-    const DriveValue d0 = drive_->at(0.0);
-    kinematics(d0.theta, d0.omega, d0.alpha, 0.0);
-  } catch (const KinematicsError& e) {
-    node.fail(e.what());
-  }
+  read_drive(node);
+  check_start(node);
 }
 
 std::string SliderCrank::describe() const {
@@ -60,13 +55,8 @@ SliderCrankKinematics SliderCrank::kinematics(double th, double w, double a, dou
 }
 
 void SliderCrank::evaluate(double t, RigidState& out) const {
-  const DriveValue d = drive_->at(t);
+  const DriveValue d = begin_state(t, out, 4);
   const SliderCrankKinematics k = kinematics(d.theta, d.omega, d.alpha, t);
-  out.t = t;
-  out.drive_angle = d.theta, out.drive_speed = d.omega, out.drive_acceleration = d.alpha;
-  out.motion.resize(2);
-  out.coupling.resize(2);
-  out.hinge_force.resize(4);
   out.motion[0] = {k.theta[0], k.omega[0], k.alpha[0], Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
   out.motion[1] = {k.theta[1], k.omega[1], k.alpha[1], k.A.p, k.A.a};
   const InertiaResultant D0 = inertia_resultant(element(0), out.motion[0]);

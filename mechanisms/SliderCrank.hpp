@@ -37,13 +37,11 @@ class SliderCrank final : public Mechanism {
   double rod_length() const { return dyad_.rod_length(); }
   double offset() const { return dyad_.offset(); }
   double slider_mass() const { return slider_mass_; }
-  const DriveLaw& drive() const { return *drive_; }
 
  private:
   double crank_;
   SliderDyad dyad_;
   double slider_mass_;
-  std::unique_ptr<DriveLaw> drive_;
 };
 
 }  // namespace flexlink
