@@ -11,6 +11,8 @@
 
 #include "core/Error.hpp"
 
+#include <fmt/format.h>
+
 extern "C" {
 // LAPACK banded Cholesky and LU (reference LAPACK, Debian liblapack-dev).
 void dpbtrf_(const char* uplo, const int* n, const int* kd, double* ab, const int* ldab, int* info);
@@ -89,7 +91,12 @@ void pentadiagonal_solve(int n, const double* ab, const double* inv_diag, double
 class BandedSolver final : public LinearSolver {
  public:
   explicit BandedSolver(bool symmetric) : symmetric_(symmetric) {}
-  std::string name() const override { return "banded"; }
+  // "banded", or "banded (LU in k of m blocks)" once a block was found not positive definite.
+  std::string name() const override {
+    const auto lu = std::count_if(blocks_.begin(), blocks_.end(), [](const Block& k) { return !k.cholesky; });
+    if (!symmetric_ || lu == 0) return "banded";
+    return fmt::format("banded (LU in {} of {} blocks)", lu, blocks_.size());
+  }
   bool needs_spd() const override { return false; }
 
   void analyze(const SparseMatrix& A) override {
