@@ -1,22 +1,119 @@
-// flexlink command line. Exit codes: 0 success, 1 the run failed (kinematics or numerics),
-// 2 bad input (scene file, --set, command line), 3 output could not be written.
+// flexlink command line (docs/cli.md). Exit codes:
+//   0   success
+//   1   the run failed (the linkage cannot assemble or hits a toggle during the motion, or the
+//       numerical solution broke down)
+//   2   bad input (scene file, --set, command line)
+//   3   an output could not be written
+//   130 interrupted (SIGINT/SIGTERM): the run stopped after a whole step, no partial file was kept
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <unistd.h>
 
+#include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 
 #include "core/Error.hpp"
 #include "core/Simulation.hpp"
+#include "mechanisms/FourBar.hpp"
 
 namespace {
 
 using namespace flexlink;
 
+// Set by the signal handler, read between steps. A signal handler can only talk to the program
+// through such a flag; it is the CLI's only global.
+volatile std::sig_atomic_t g_stop_signal = 0;
+
+extern "C" void on_signal(int sig) {
+  g_stop_signal = sig;
+  // A second signal ends the process at once (the partial files keep their hidden .partial names).
+  std::signal(sig, SIG_DFL);
+}
+
+class Interrupted : public Error {
+ public:
+  using Error::Error;
+};
+
+void check_interrupt(long step, double t) {
+  if (g_stop_signal)
+    throw Interrupted(fmt::format("interrupted by {} at step {} (t = {:.6g} s); no output of this run was kept",
+                                  g_stop_signal == SIGINT ? "SIGINT" : "SIGTERM", step, t));
+}
+
 int report(const char* kind, const std::exception& e, int code) {
   std::fprintf(stderr, "flexlink: %s%s\n", kind, e.what());
   return code;
+}
+
+// Progress on stderr, only when stderr is a terminal and the run has taken more than a second:
+// steps, simulated time and the estimated time left. Erased when done.
+class Progress {
+ public:
+  Progress(long steps, double t_end, bool enabled)
+      : steps_(steps), t_end_(t_end), enabled_(enabled && isatty(STDERR_FILENO)),
+        start_(std::chrono::steady_clock::now()), last_(start_) {}
+  ~Progress() { clear(); }
+
+  void update(long step) {
+    if (!enabled_) return;
+    const auto now = std::chrono::steady_clock::now();
+    const double elapsed = std::chrono::duration<double>(now - start_).count();
+    if (elapsed < 1.0 || (shown_ && now - last_ < std::chrono::milliseconds(100))) return;
+    last_ = now;
+    shown_ = true;
+    const double fraction = steps_ > 0 ? static_cast<double>(step) / static_cast<double>(steps_) : 1.0;
+    const double eta = fraction > 0 ? elapsed * (1 - fraction) / fraction : 0.0;
+    constexpr int width = 30;
+    const int filled = static_cast<int>(fraction * width);
+    fmt::print(stderr, "\r[{}{}] step {}/{}  t = {:.4g}/{:.4g} s  ETA {:.0f} s   ", std::string(filled, '#'),
+               std::string(width - filled, '.'), step, steps_, fraction * t_end_, t_end_, eta);
+    std::fflush(stderr);
+  }
+  void clear() {
+    if (shown_) {
+      fmt::print(stderr, "\r{:80}\r", "");
+      std::fflush(stderr);
+      shown_ = false;
+    }
+  }
+
+ private:
+  long steps_;
+  double t_end_;
+  bool enabled_, shown_ = false;
+  std::chrono::steady_clock::time_point start_, last_;
+};
+
+// Walks the rigid motion at every step: assembly and toggle problems surface before any output.
+void walk_motion(const Scene& scene, Model& model) {
+  const double dt = scene.t_end / static_cast<double>(scene.steps);
+  for (long n = 0; n <= scene.steps; ++n) {
+    if (n % 1024 == 0) check_interrupt(n, dt * static_cast<double>(n));
+    model.system->set_time(dt * static_cast<double>(n));
+  }
+}
+
+void print_info(const std::string& scene_file, const Scene& scene, const Model& model) {
+  const double dt = scene.t_end / static_cast<double>(scene.steps);
+  const Mechanism& m = *model.mechanism;
+  fmt::print("scene        {}\n", scene_file);
+  fmt::print("mechanism    {}\n", m.describe());
+  if (const auto* fb = dynamic_cast<const FourBar*>(&m)) {
+    const double crank = fb->element(0).length(), coupler = fb->element(1).length(), rocker = fb->element(2).length();
+    fmt::print("grashof      {}\n", grashof_class(crank, coupler, rocker, fb->ground()));
+  }
+  fmt::print("form         {}\n", scene.model.form);
+  std::string per_link;
+  for (int k = 0; k < m.link_count(); ++k)
+    per_link += fmt::format("{}{} {}", k ? ", " : "", m.element(k).name(), m.element(k).dofs());
+  fmt::print("dofs         {} ({})\n", model.system->size(), per_link);
+  fmt::print("time         {} s in {} steps (dt = {:.6g} s)\n", scene.t_end, scene.steps, dt);
+  fmt::print("integrator   {}\n", model.integrator->name());
+  fmt::print("solver       {}\n", model.solver->name());
 }
 
 }  // namespace
@@ -25,21 +122,26 @@ int main(int argc, char** argv) {
   CLI::App app{"flexlink: kineto-elastodynamics of planar linkages with flexible links"};
   app.set_version_flag("--version", std::string("flexlink ") + FLEXLINK_VERSION);
   app.require_subcommand(1);
-  bool quiet = false;
+  app.footer("Exit codes: 0 ok, 1 run failed (kinematics, numerics), 2 bad input, 3 output not written, "
+             "130 interrupted. See docs/cli.md.");
+  bool quiet = false, write_report = false;
   app.add_flag("-q,--quiet", quiet, "print nothing but errors");
 
   std::string scene_file, out_dir;
   std::vector<std::string> overrides;
   auto add_scene_args = [&](CLI::App* sub) {
     sub->add_option("scene", scene_file, "scene file (YAML)")->required();
-    sub->add_option("--set", overrides, "override a scene key, e.g. --set time.steps=3000 (repeatable)");
+    sub->add_option("--set", overrides,
+                    "override a scene key, typed like the YAML: --set time.steps=3000 (repeatable)");
+    sub->add_flag("-q,--quiet", quiet, "print nothing but errors");
   };
   CLI::App* run = app.add_subcommand("run", "run a scene and write its results");
   add_scene_args(run);
   run->add_option("-o,--out", out_dir, "output directory (default out/<scene name>/)");
-  CLI::App* validate = app.add_subcommand("validate", "read and check a scene without running it");
+  run->add_flag("--report", write_report, "also write report.html (plots and an animation) into the output directory");
+  CLI::App* validate = app.add_subcommand("validate", "read and check a scene (and its whole rigid motion) without running it");
   add_scene_args(validate);
-  CLI::App* info = app.add_subcommand("info", "describe a scene: mechanism, DOFs, solver");
+  CLI::App* info = app.add_subcommand("info", "describe a scene: mechanism, Grashof class, DOFs, time step, solver");
   add_scene_args(info);
 
   try {
@@ -48,26 +150,32 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
 
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
   try {
     const Scene scene = load_scene(scene_file, overrides);
     if (*validate || *info) {
       Model model = build_model(scene);
-      // Walk the rigid motion once: assembly and toggle problems surface here, not mid-run.
-      const double dt = scene.t_end / static_cast<double>(scene.steps);
-      for (long n = 0; n <= scene.steps; ++n) model.system->set_time(dt * static_cast<double>(n));
+      walk_motion(scene, model);
       if (*validate) {
         if (!quiet) fmt::print("{}: ok ({})\n", scene_file, model.mechanism->describe());
         return 0;
       }
-      fmt::print("scene       {}\nmechanism   {}\nform        {}\nDOFs        {}\n", scene_file,
-                 model.mechanism->describe(), scene.model.form, model.system->size());
-      fmt::print("time        {} s in {} steps (dt = {:.6g} s)\nintegrator  {}\nsolver      {}\n", scene.t_end,
-                 scene.steps, dt, model.integrator->name(), model.solver->name());
+      print_info(scene_file, scene, model);
       return 0;
     }
     const std::filesystem::path dir =
         out_dir.empty() ? std::filesystem::path("out") / scene.name : std::filesystem::path(out_dir);
-    const RunSummary r = run_scene(scene, dir);
+    Progress progress(scene.steps, scene.t_end, !quiet);
+    const double dt = scene.t_end / static_cast<double>(scene.steps);
+    const RunSummary r = run_scene(
+        scene, dir,
+        [&](long step) {
+          check_interrupt(step, dt * static_cast<double>(step));
+          progress.update(step);
+        },
+        write_report);
+    progress.clear();
     if (!quiet) {
       fmt::print("{}: {} steps of {:.6g} s, {} DOFs, {}, solver {}, {:.3f} s\n", scene_file, r.steps, r.dt, r.dofs,
                  r.integrator, r.solver, r.wall_seconds);
@@ -78,6 +186,8 @@ int main(int argc, char** argv) {
       fmt::print("  wrote {}\n", dir.string());
     }
     return 0;
+  } catch (const Interrupted& e) {
+    return report("", e, 130);
   } catch (const InputError& e) {
     return report("", e, 2);
   } catch (const KinematicsError& e) {
@@ -86,6 +196,9 @@ int main(int argc, char** argv) {
     return report("", e, 1);
   } catch (const Error& e) {
     return report("", e, 3);
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "flexlink: out of memory (reduce mass_points or time.steps)\n");
+    return 1;
   } catch (const std::exception& e) {
     return report("internal error: ", e, 1);
   }

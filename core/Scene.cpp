@@ -125,7 +125,7 @@ Scene load_scene(const std::string& file, const std::vector<std::string>& overri
     s.solver = sol->choice("type", "auto", {"auto", "cholmod", "umfpack", "sparse_lu", "dense"});
   }
   if (auto o = root.find("output")) {
-    o->allow({"fields", "every"});
+    o->allow({"fields", "every", "report"});  // report: read by core/Report
     if (auto f = o->find("fields")) {
       s.output.deflection = s.output.moment = s.output.stress = s.output.reactions = false;
       for (const SceneNode& item : f->items()) {

@@ -7,6 +7,7 @@
 #include <iterator>
 
 #include "core/Error.hpp"
+#include "core/Report.hpp"
 #include "integrators/IntegratorRegistry.hpp"
 #include "integrators/Newmark.hpp"
 #include "mechanisms/MechanismRegistry.hpp"
@@ -88,10 +89,13 @@ void simulate(const Scene& scene, Model& model,
   }
 }
 
-RunSummary run_scene(const Scene& scene, const fs::path& out_dir, const std::function<void(long)>& on_step) {
+RunSummary run_scene(const Scene& scene, const fs::path& out_dir, const std::function<void(long)>& on_step,
+                     bool report) {
   const auto start = std::chrono::steady_clock::now();
   Model model = build_model(scene);
   Recorder recorder(scene, *model.mechanism, out_dir);
+  std::unique_ptr<Report> html;
+  if (report) html = std::make_unique<Report>(scene, *model.mechanism, out_dir);
   RunSummary r;
   r.scene = scene.file;
   r.mechanism = model.mechanism->describe();
@@ -104,6 +108,7 @@ RunSummary run_scene(const Scene& scene, const fs::path& out_dir, const std::fun
   simulate(scene, model, [&](const State& s, const RigidState& rigid) {
     if (step % scene.output.every == 0 || step == scene.steps) {
       recorder.record(rigid, s.u);
+      if (html) html->observe(rigid, s.u);
       ++r.recorded;
     }
     if (on_step) on_step(step);
@@ -115,6 +120,23 @@ RunSummary run_scene(const Scene& scene, const fs::path& out_dir, const std::fun
   r.links = recorder.extremes();
   r.files = recorder.files();
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (html) {
+    std::vector<std::pair<std::string, std::string>> lines{
+        {"scene", r.scene},
+        {"mechanism", r.mechanism},
+        {"DOFs", std::to_string(r.dofs)},
+        {"time", fmt::format("{:.6g} s in {} steps (dt = {:.6g} s)", r.t_end, r.steps, r.dt)},
+        {"integrator", r.integrator},
+        {"solver", r.solver}};
+    for (const auto& l : r.links)
+      lines.emplace_back(l.name, fmt::format("max |v| = {:.4e} m at point {} (t = {:.4g} s){}", l.max_deflection,
+                                             l.max_deflection_point, l.max_deflection_t,
+                                             l.has_stress ? fmt::format(", max |stress| = {:.4g} MPa (t = {:.4g} s)",
+                                                                        l.max_stress * 1e-6, l.max_stress_t)
+                                                          : ""));
+    html->commit(lines);
+    r.files.push_back((out_dir / "report.html").string());
+  }
   write_summary(r, out_dir);
   r.files.push_back((out_dir / "summary.json").string());
   return r;

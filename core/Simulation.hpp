@@ -34,9 +34,11 @@ struct Model {
 Model build_model(const Scene& scene);
 
 // Runs the scene to its end, writing the requested outputs into out_dir (created if needed) and
-// summary.json. `on_step(n)` is called after every committed step (progress display).
+// summary.json (always the last file written). `on_step(n)` is called after every committed step
+// (progress display; it may throw to abandon the run, which then leaves no output file behind).
+// With `report`, report.html (core/Report) is written too, before summary.json.
 RunSummary run_scene(const Scene& scene, const std::filesystem::path& out_dir,
-                     const std::function<void(long)>& on_step = {});
+                     const std::function<void(long)>& on_step = {}, bool report = false);
 
 // Steps the model through the scene's motion without writing anything; calls visit(state, rigid)
 // at t = 0 and after every step. Used by tests to read trajectories in memory.
