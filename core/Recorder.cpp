@@ -72,9 +72,6 @@ Recorder::Recorder(const Scene& scene, const Mechanism& mechanism, const fs::pat
     extremes_[k].has_stress = stressed[k];
     any_stress = any_stress || stressed[k];
   }
-  if (spec_.stress && !any_stress)
-    throw InputError(scene.file, "output.fields asks for stress, but no link's section gives the outer-fibre "
-                                 "distance (section.fibre_distance, or a circle/rectangle section)");
   need_moment_ = spec_.moment || spec_.stress || any_stress;
   auto open = [&](const char* name) {
     files_.push_back(std::make_unique<AtomicFile>(dir, name));

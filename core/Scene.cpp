@@ -4,6 +4,8 @@
 #include <filesystem>
 #include <numbers>
 
+#include <fmt/format.h>
+
 #include "core/Error.hpp"
 
 namespace flexlink {
@@ -45,7 +47,7 @@ SectionProps parse_section(const SceneNode& s) {
 
 }  // namespace
 
-LinkSpec parse_link(const SceneNode& mechanism, const std::string& name) {
+LinkSpec parse_link(const SceneNode& mechanism, const std::string& name, const std::string& form) {
   const SceneNode links = mechanism.at("links");
   const SceneNode l = links.at(name);
   l.allow({"length", "mass", "mass_points", "material", "section"});
@@ -53,7 +55,17 @@ LinkSpec parse_link(const SceneNode& mechanism, const std::string& name) {
   spec.name = name;
   spec.where = l.where();
   spec.length = l.at("length").positive();
-  spec.mass_points = static_cast<int>(l.at("mass_points").integer(1, 1000000));
+  const SceneNode points = l.at("mass_points");
+  const long n = points.integer(1, 2000000000L);
+  const bool moment = form == "moment";
+  const long cap = moment ? kMaxMassPointsMomentForm : kMaxMassPointsLoadForm;
+  if (n > cap) {
+    const double bytes = moment ? 140.0 * static_cast<double>(n) * static_cast<double>(n) : 600.0 * static_cast<double>(n);
+    points.fail(fmt::format("{} mass points would need about {:.3g} GB of memory in the {} form; at most {} "
+                            "per link{}",
+                            n, bytes * 1e-9, form, cap, moment ? " (the load form allows more)" : ""));
+  }
+  spec.mass_points = static_cast<int>(n);
 
   auto material_node = l.find("material");
   if (!material_node) material_node = mechanism.find("material");

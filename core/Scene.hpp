@@ -22,8 +22,16 @@ struct LinkSpec {
   std::string where;          // file:line:col of the link's entry, for later errors
 };
 
+// Memory caps on a link's mass points, from measured peak memory of whole runs: the load form
+// needs about 600 bytes per DOF (banded matrices, factor, state, scratch), the moment form about
+// 140 bytes per entry of its dense N x N blocks. The caps keep one link below ~300 MB (load)
+// and ~560 MB (moment).
+inline constexpr long kMaxMassPointsLoadForm = 500000;
+inline constexpr long kMaxMassPointsMomentForm = 2000;
+
 // Reads mechanism.links.<name> with the mechanism-wide material and section as defaults.
-LinkSpec parse_link(const SceneNode& mechanism, const std::string& name);
+// `form` (load | moment) selects the mass-point cap above.
+LinkSpec parse_link(const SceneNode& mechanism, const std::string& name, const std::string& form = "load");
 
 struct ModelOptions {
   std::string form = "load";                       // load (production) | moment (seed reference)

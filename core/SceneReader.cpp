@@ -148,8 +148,8 @@ std::vector<SceneNode> SceneNode::items() const {
 double SceneNode::number() const {
   if (!node_.IsScalar()) fail("expected a number, found " + show(node_));
   double value = 0;
-  if (!YAML::convert<double>::decode(node_, value) || !std::isfinite(value))
-    fail("expected a finite number, found " + show(node_));
+  if (!YAML::convert<double>::decode(node_, value)) fail("expected a number, found " + show(node_));
+  if (!std::isfinite(value)) fail("expected a finite number, found " + show(node_));
   return value;
 }
 

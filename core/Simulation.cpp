@@ -23,6 +23,17 @@ Model build_model(const Scene& scene) {
   m.integrator = scene.integrator ? integrators().make(*scene.integrator)
                                   : std::make_unique<Newmark>(0.25, 0.5);
   m.solver = make_linear_solver(scene.solver, m.system->symmetric());
+  bool any_stress = false;
+  for (int k = 0; k < m.mechanism->link_count(); ++k) any_stress |= m.mechanism->element(k).stress_per_moment() > 0;
+  if (scene.output.stress && !any_stress) {
+    std::optional<SceneNode> at;
+    if (auto o = scene.root.find("output")) at = o->find("fields");
+    if (!at) at = scene.mechanism.find("section");
+    const std::string msg = "stress output needs an outer-fibre distance, but no link's section gives it "
+                            "(section.fibre_distance, or a circle/rectangle section)";
+    if (at) at->fail(msg);
+    throw InputError(scene.file, msg);
+  }
   return m;
 }
 

@@ -52,7 +52,7 @@ FourBar::FourBar(const SceneNode& node, const std::string& form) {
   node.at("links").allow({"crank", "coupler", "rocker"});
   const char* names[3] = {"crank", "coupler", "rocker"};
   for (int k = 0; k < 3; ++k) {
-    const LinkSpec spec = parse_link(node, names[k]);
+    const LinkSpec spec = parse_link(node, names[k], form);
     L_[k] = spec.length;
     if (form == "moment")
       add_element(std::make_unique<LumpedFdMomentLink>(spec));

@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# SIGINT during a run: exit code 130, one line naming the step and time, and no output file left
+# behind (neither a complete-looking one nor a hidden partial one).
+#   tests/cli/check_interrupt.sh build/flexlink input/vesal_fourbar.yaml
+set -uo pipefail
+bin=$(realpath "$1") scene=$(realpath "$2")
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+# Long enough to be interrupted (a million steps), short rows (every 1000th step recorded).
+"$bin" run "$scene" --out "$work/out" --report --set time.steps=1000000 --set output.every=1000 \
+  >"$work/stdout" 2>"$work/stderr" &
+pid=$!
+# Wait until the run has opened its partial files, then interrupt.
+for _ in $(seq 100); do
+  compgen -G "$work/out/.*.partial" >/dev/null && break
+  sleep 0.05
+done
+sleep 0.3
+kill -INT "$pid"
+wait "$pid"
+code=$?
+fail=0
+[ "$code" -eq 130 ] || { echo "FAIL: exit code $code, expected 130"; fail=1; }
+mapfile -t lines <"$work/stderr"
+[ ${#lines[@]} -eq 1 ] || { echo "FAIL: stderr has ${#lines[@]} lines"; fail=1; }
+[[ "${lines[0]:-}" == "flexlink: interrupted by SIGINT at step "*"no output of this run was kept" ]] ||
+  { echo "FAIL: message: ${lines[0]:-}"; fail=1; }
+shopt -s nullglob dotglob
+left=("$work"/out/*)
+[ ${#left[@]} -eq 0 ] || { echo "FAIL: files left: ${left[*]}"; fail=1; }
+echo "stderr: ${lines[0]:-}"
+[ "$fail" -eq 0 ] && echo "interrupt: 1 passed, 0 failed"
+exit "$fail"
