@@ -321,6 +321,7 @@ svg .frame {{ fill: none; stroke: #444; }} svg .grid {{ stroke: #e4e4e4; }} svg 
 svg .tick, svg .legend {{ font-size: 11px; }} svg .label {{ font-size: 12px; }} svg .title {{ font-size: 13px; font-weight: bold; }}
 #anim {{ border: 1px solid #ccc; background: #fcfcfc; }}
 .note {{ color: #555; font-size: 0.9em; }}
+.animation-only section:not(#animation), .animation-only table.summary, .animation-only p.note {{ display: none; }}
 </style></head>
 <body>
 <h1>flexlink report: {0}</h1>
@@ -487,7 +488,8 @@ svg .tick, svg .legend {{ font-size: 11px; }} svg .label {{ font-size: 12px; }} 
     }
     requestAnimationFrame(tick);
   }
-  // report.html#t=1.5 opens paused at the frame nearest t = 1.5 s.
+  // report.html#t=1.5 opens paused at the frame nearest t = 1.5 s; #animation-only hides the plots.
+  if (location.hash.indexOf('animation-only') >= 0) document.body.classList.add('animation-only');
   const m = /t=([0-9.eE+-]+)/.exec(location.hash);
   if (m) {
     let best = 0;

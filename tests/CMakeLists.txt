@@ -12,3 +12,14 @@ add_test(NAME cli.bad_inputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs
 # SIGINT mid-run: exit 130, one line, no output file kept.
 add_test(NAME cli.interrupt COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_interrupt.sh
          $<TARGET_FILE:flexlink_cli> ${PROJECT_SOURCE_DIR}/input/vesal_fourbar.yaml)
+# report.html rendered by headless Chromium (Debian `chromium`; scripts/test.sh installs it).
+# Screenshots land in <build>/tests/report/.
+find_program(FLEXLINK_CHROMIUM chromium)
+if(FLEXLINK_CHROMIUM)
+  add_test(NAME report.browser COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report/check_report.sh
+           $<TARGET_FILE:flexlink_cli> ${PROJECT_SOURCE_DIR}/input/vesal_fourbar.yaml
+           ${CMAKE_CURRENT_BINARY_DIR}/report ${FLEXLINK_CHROMIUM})
+  set_tests_properties(report.browser PROPERTIES TIMEOUT 300 LABELS browser)
+else()
+  message(STATUS "chromium not found: the report.browser test is not built (scripts/test.sh installs it)")
+endif()
