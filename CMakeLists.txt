@@ -10,6 +10,22 @@ endif()
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(FLEXLINK_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(FLEXLINK_BUILD_FUZZER "Build the libFuzzer target for the scene loader (clang only)" OFF)
+option(FLEXLINK_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+include(GNUInstallDirs)
+
+if(FLEXLINK_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(FLEXLINK_BUILD_FUZZER)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "FLEXLINK_BUILD_FUZZER needs clang (CXX=clang++)")
+  endif()
+  # The library is instrumented for coverage-guided fuzzing; the fuzzer target links libFuzzer.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
@@ -34,11 +50,13 @@ file(GLOB FLEXLINK_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/mechanisms/*.cpp)
 add_library(flexlink ${FLEXLINK_SOURCES})
 add_library(flexlink::flexlink ALIAS flexlink)
+# SuiteSparse paths stay out of the installed package: flexlinkConfig.cmake finds them again.
 target_include_directories(flexlink PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
-  ${SUITESPARSE_INCLUDE_DIR})
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/flexlink>
+  $<BUILD_INTERFACE:${SUITESPARSE_INCLUDE_DIR}>)
 target_link_libraries(flexlink PUBLIC Eigen3::Eigen yaml-cpp fmt::fmt
-  ${SUITESPARSE_LIBRARIES} LAPACK::LAPACK BLAS::BLAS)
+  $<BUILD_INTERFACE:${SUITESPARSE_LIBRARIES}> LAPACK::LAPACK BLAS::BLAS)
 target_compile_definitions(flexlink PUBLIC FLEXLINK_VERSION="${PROJECT_VERSION}")
 target_compile_options(flexlink PRIVATE -Wall -Wextra)
 
@@ -46,7 +64,60 @@ add_executable(flexlink_cli app/main.cpp)
 set_target_properties(flexlink_cli PROPERTIES OUTPUT_NAME flexlink)
 target_link_libraries(flexlink_cli PRIVATE flexlink CLI11::CLI11)
 
+if(FLEXLINK_BUILD_FUZZER)
+  add_executable(fuzz_scene_loader tests/fuzz/fuzz_scene_loader.cpp)
+  target_link_libraries(fuzz_scene_loader PRIVATE flexlink)
+  target_link_options(fuzz_scene_loader PRIVATE -fsanitize=fuzzer)
+endif()
+
 if(FLEXLINK_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# Installation: library, headers (keeping their core/ elements/ integrators/ mechanisms/ layout
+# under include/flexlink), the CLI, and a CMake package: find_package(flexlink) gives
+# flexlink::flexlink.
+install(TARGETS flexlink EXPORT flexlinkTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS flexlink_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY core elements integrators mechanisms
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/flexlink FILES_MATCHING PATTERN "*.hpp")
+set(FLEXLINK_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/flexlink)
+install(EXPORT flexlinkTargets NAMESPACE flexlink:: DESTINATION ${FLEXLINK_CMAKE_DIR})
+include(CMakePackageConfigHelpers)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/flexlinkConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/flexlinkConfig.cmake @ONLY CONTENT [=[
+# flexlink CMake package: find_package(flexlink) -> target flexlink::flexlink.
+include(CMakeFindDependencyMacro)
+find_dependency(Eigen3 3.4 NO_MODULE)
+find_dependency(yaml-cpp)
+find_dependency(fmt)
+find_dependency(BLAS)
+find_dependency(LAPACK)
+include("${CMAKE_CURRENT_LIST_DIR}/flexlinkTargets.cmake")
+# SuiteSparse 5.x on Debian ships no CMake package: found here as flexlink's own build finds it.
+find_path(FLEXLINK_SUITESPARSE_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse)
+set(_flexlink_ss_libs)
+foreach(_lib cholmod umfpack amd colamd camd ccolamd suitesparseconfig)
+  find_library(FLEXLINK_SUITESPARSE_${_lib}_LIBRARY ${_lib})
+  if(NOT FLEXLINK_SUITESPARSE_${_lib}_LIBRARY)
+    set(flexlink_FOUND FALSE)
+    set(flexlink_NOT_FOUND_MESSAGE "SuiteSparse library ${_lib} not found (Debian: libsuitesparse-dev)")
+    return()
+  endif()
+  list(APPEND _flexlink_ss_libs ${FLEXLINK_SUITESPARSE_${_lib}_LIBRARY})
+endforeach()
+if(NOT FLEXLINK_SUITESPARSE_INCLUDE_DIR)
+  set(flexlink_FOUND FALSE)
+  set(flexlink_NOT_FOUND_MESSAGE "SuiteSparse headers not found (Debian: libsuitesparse-dev)")
+  return()
+endif()
+set_property(TARGET flexlink::flexlink APPEND PROPERTY INTERFACE_INCLUDE_DIRECTORIES ${FLEXLINK_SUITESPARSE_INCLUDE_DIR})
+set_property(TARGET flexlink::flexlink APPEND PROPERTY INTERFACE_LINK_LIBRARIES ${_flexlink_ss_libs})
+unset(_flexlink_ss_libs)
+]=])
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/flexlinkConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/flexlinkConfigVersion.cmake
+  DESTINATION ${FLEXLINK_CMAKE_DIR})

@@ -23,3 +23,7 @@ if(FLEXLINK_CHROMIUM)
 else()
   message(STATUS "chromium not found: the report.browser test is not built (scripts/test.sh installs it)")
 endif()
+# cmake --install into a staging prefix, then a separate project builds with find_package(flexlink).
+add_test(NAME package.consumer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check_consumer.sh
+         ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/consumer)
+set_tests_properties(package.consumer PROPERTIES TIMEOUT 300 LABELS package)
