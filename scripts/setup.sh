@@ -2,12 +2,25 @@
 # Installs flexlink's dependencies from Debian packages (only those missing), configures and
 # builds it in build/, then runs the seed scene into out/vesal_fourbar/.
 #   scripts/setup.sh            # everything
-#   scripts/setup.sh --no-run   # install and build only (used by scripts/test.sh)
+#   scripts/setup.sh --no-run   # install and build only
+#   scripts/setup.sh --no-run --test-tools   # also the test-only tools (used by scripts/test.sh)
 set -euo pipefail
 cd "$(dirname "$0")/.."
+run=true test_tools=false
+for arg in "$@"; do
+  case "$arg" in
+    --no-run) run=false ;;
+    --test-tools) test_tools=true ;;
+    *) echo "setup: unknown option $arg"; exit 2 ;;
+  esac
+done
 
 PACKAGES=(g++ cmake ninja-build pkg-config libeigen3-dev libsuitesparse-dev libyaml-cpp-dev
           libgtest-dev libcli11-dev libfmt-dev libbenchmark-dev)
+# Test-only: clang with libFuzzer and the sanitizer runtimes (fuzzer, ASan/UBSan), Chromium for
+# rendering report.html headless.
+TEST_PACKAGES=(clang libclang-rt-14-dev chromium)
+$test_tools && PACKAGES+=("${TEST_PACKAGES[@]}")
 missing=()
 for p in "${PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -22,6 +35,6 @@ fi
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build --parallel
 
-if [ "${1:-}" != "--no-run" ]; then
+if $run; then
   build/flexlink run input/vesal_fourbar.yaml
 fi
