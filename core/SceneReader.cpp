@@ -76,7 +76,7 @@ SceneNode::SceneNode(YAML::Node node, std::shared_ptr<const SceneSource> source,
 
 std::string SceneNode::where() const {
   for (const auto& p : source_->overridden) {
-    if (path_ == p || path_.rfind(p + ".", 0) == 0) return "--set " + p;
+    if (path_ == p || path_.rfind(p + ".", 0) == 0 || path_.rfind(p + "[", 0) == 0) return "--set " + p;
   }
   return mark_text(source_->file, node_.Mark());
 }
