@@ -16,6 +16,7 @@
 #include <iostream>
 
 #include "core/Error.hpp"
+#include "core/Report.hpp"
 #include "core/Simulation.hpp"
 #include "mechanisms/FourBar.hpp"
 
@@ -156,6 +157,7 @@ int main(int argc, char** argv) {
     const Scene scene = load_scene(scene_file, overrides);
     if (*validate || *info) {
       Model model = build_model(scene);
+      Report::check_options(scene, *model.mechanism);
       walk_motion(scene, model);
       if (*validate) {
         if (!quiet) fmt::print("{}: ok ({})\n", scene_file, model.mechanism->describe());

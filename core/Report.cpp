@@ -139,6 +139,58 @@ std::vector<int> sample(int n, int max) {
   return idx;
 }
 
+struct ReportOptions {
+  std::vector<std::vector<int>> points;  // per link, 0-based mass points plotted against time
+  std::vector<double> instants;          // sorted times of the deflected shapes
+  double exaggeration = 0;               // 0: automatic
+};
+
+// Reads output.report (docs/cli.md) against the mechanism's links.
+ReportOptions parse_options(const Scene& scene, const Mechanism& m) {
+  ReportOptions o;
+  std::optional<SceneNode> opts;
+  if (auto out = scene.root.find("output")) opts = out->find("report");
+  if (opts) opts->allow({"points", "instants", "exaggeration"});
+  std::optional<SceneNode> points;
+  if (opts) points = opts->find("points");
+  if (points) {
+    std::vector<std::string> names;
+    for (int j = 0; j < m.link_count(); ++j) names.push_back(m.element(j).name());
+    for (const auto& key : points->keys())
+      if (std::find(names.begin(), names.end(), key) == names.end()) {
+        const std::string near = closest_match(key, names);
+        points->at(key).fail("no link of that name" + (near.empty() ? "" : " (did you mean '" + near + "'?)"));
+      }
+  }
+  for (int k = 0; k < m.link_count(); ++k) {
+    const int n = m.element(k).dofs();
+    std::vector<int> chosen;
+    if (auto c = points ? points->find(m.element(k).name()) : std::nullopt) {
+      for (const SceneNode& item : c->items()) chosen.push_back(static_cast<int>(item.integer(1, n)) - 1);
+      if (chosen.empty() || chosen.size() > 8) c->fail("give 1 to 8 points per link");
+    } else {
+      // Default: first, middle and last mass point (the seed's figures compare such points).
+      for (int p : {0, (n - 1) / 2, n - 1})
+        if (std::find(chosen.begin(), chosen.end(), p) == chosen.end()) chosen.push_back(p);
+    }
+    o.points.push_back(std::move(chosen));
+  }
+  const double t_end = scene.t_end;
+  o.instants = {0.25 * t_end, 0.5 * t_end, 0.75 * t_end, t_end};
+  if (auto in = opts ? opts->find("instants") : std::nullopt) {
+    o.instants.clear();
+    for (const SceneNode& item : in->items()) {
+      const double t = item.non_negative();
+      if (t > t_end) item.fail(fmt::format("is after the end of the motion ({} s)", t_end));
+      o.instants.push_back(t);
+    }
+    if (o.instants.empty() || o.instants.size() > 8) in->fail("give 1 to 8 instants");
+    std::sort(o.instants.begin(), o.instants.end());
+  }
+  if (opts) o.exaggeration = opts->positive("exaggeration", 0);
+  return o;
+}
+
 }  // namespace
 
 struct Report::Impl {
@@ -182,53 +234,19 @@ struct Report::Impl {
   std::vector<Shape> shapes;
   std::vector<Worst> worst;
   Vector moment;
+  ReportOptions options;
   AtomicFile file;
 
   Impl(const Scene& scene, const Mechanism& m, const std::filesystem::path& dir)
-      : mech(m), t_end(scene.t_end), scene_name(scene.name), file(dir, "report.html") {
-    std::optional<SceneNode> opts;
-    if (auto o = scene.root.find("output")) opts = o->find("report");
-    if (opts) opts->allow({"points", "instants", "exaggeration"});
+      : mech(m), t_end(scene.t_end), scene_name(scene.name), options(parse_options(scene, m)),
+        file(dir, "report.html") {
     for (int k = 0; k < m.link_count(); ++k) {
       const LinkElement& e = m.element(k);
-      LinkInfo li{.name = e.name(), .length = e.length(), .n = e.dofs(), .stress_per_moment = e.stress_per_moment(),
-                  .shown = sample(e.dofs(), kMaxStations), .points = {}};
-      std::optional<SceneNode> chosen;
-      if (opts)
-        if (auto p = opts->find("points")) {
-          std::vector<std::string> names;
-          for (int j = 0; j < m.link_count(); ++j) names.push_back(m.element(j).name());
-          for (const auto& key : p->keys())
-            if (std::find(names.begin(), names.end(), key) == names.end()) {
-              const std::string near = closest_match(key, names);
-              p->at(key).fail("no link of that name" + (near.empty() ? "" : " (did you mean '" + near + "'?)"));
-            }
-          chosen = p->find(e.name());
-        }
-      if (chosen) {
-        for (const SceneNode& item : chosen->items()) li.points.push_back(static_cast<int>(item.integer(1, li.n)) - 1);
-        if (li.points.size() > 8) chosen->fail("at most 8 points per link");
-      } else {
-        // Default: first, middle and last mass point (the seed's figures compare such points).
-        for (int p : {0, (li.n - 1) / 2, li.n - 1})
-          if (std::find(li.points.begin(), li.points.end(), p) == li.points.end()) li.points.push_back(p);
-      }
-      links.push_back(std::move(li));
+      links.push_back({.name = e.name(), .length = e.length(), .n = e.dofs(), .stress_per_moment = e.stress_per_moment(),
+                       .shown = sample(e.dofs(), kMaxStations), .points = options.points[k]});
     }
-    std::vector<double> targets{0.25 * t_end, 0.5 * t_end, 0.75 * t_end, t_end};
-    if (opts)
-      if (auto in = opts->find("instants")) {
-        targets.clear();
-        for (const SceneNode& item : in->items()) {
-          const double t = item.non_negative();
-          if (t > t_end) item.fail(fmt::format("is after the end of the motion ({} s)", t_end));
-          targets.push_back(t);
-        }
-        if (targets.empty() || targets.size() > 8) in->fail("give 1 to 8 instants");
-        std::sort(targets.begin(), targets.end());
-      }
-    for (double t : targets) shapes.push_back({.target = t, .t = 0, .taken = false, .v = {}});
-    if (opts) exaggeration = opts->positive("exaggeration", 0);
+    for (double t : options.instants) shapes.push_back({.target = t, .t = 0, .taken = false, .v = {}});
+    exaggeration = options.exaggeration;
     worst.resize(links.size());
     moment.resize(m.dofs());
   }
@@ -513,6 +531,8 @@ svg .tick, svg .legend {{ font-size: 11px; }} svg .label {{ font-size: 12px; }} 
 Report::Report(const Scene& scene, const Mechanism& mechanism, const std::filesystem::path& dir)
     : impl_(std::make_unique<Impl>(scene, mechanism, dir)) {}
 Report::~Report() = default;
+
+void Report::check_options(const Scene& scene, const Mechanism& mechanism) { parse_options(scene, mechanism); }
 
 void Report::observe(const RigidState& rigid, const Vector& u) { impl_->observe(rigid, u); }
 

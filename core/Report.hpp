@@ -36,6 +36,10 @@ class Report {
   Report(const Report&) = delete;
   Report& operator=(const Report&) = delete;
 
+  // Checks the scene's output.report keys against the mechanism without writing anything (for
+  // `flexlink validate`); throws InputError like the constructor would.
+  static void check_options(const Scene& scene, const Mechanism& mechanism);
+
   // The state at a recorded step: rigid motion at rigid.t and deflections u of all DOFs.
   void observe(const RigidState& rigid, const Vector& u);
   // Writes report.html; `summary_lines` are shown as a key/value table at the top.
