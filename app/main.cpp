@@ -148,7 +148,9 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    std::fprintf(stderr, "flexlink: %s (see flexlink --help)\n", e.what());
+    return 2;
   }
 
   std::signal(SIGINT, on_signal);
