@@ -34,6 +34,24 @@ Model build_model(const Scene& scene) {
     if (at) at->fail(msg);
     throw InputError(scene.file, msg);
   }
+  // The CSV files grow with recorded steps x DOFs (about 24 bytes a number): refuse a scene that
+  // would fill a disk before it starts rather than after hours.
+  const double rows = std::floor(static_cast<double>(scene.steps) / static_cast<double>(scene.output.every)) + 2;
+  const double per_field = static_cast<double>(m.system->size());
+  const double columns = per_field * ((scene.output.deflection ? 1 : 0) + (scene.output.moment ? 1 : 0) +
+                                      (scene.output.stress ? 1 : 0)) +
+                         (scene.output.reactions ? 2.0 * static_cast<double>(m.mechanism->hinge_names().size()) + 1 : 0);
+  const double bytes = rows * (columns + 1) * 24.0;
+  if (bytes > kMaxOutputBytes) {
+    const SceneNode time = scene.root.at("time");
+    std::optional<SceneNode> every;
+    if (auto o = scene.root.find("output")) every = o->find("every");
+    const std::string msg = fmt::format(
+        "the CSV output would be about {:.3g} GB ({:.0f} recorded steps x {:.0f} columns); the limit is {:.0f} GB: "
+        "record fewer steps (output.every) or fewer fields (output.fields)",
+        bytes * 1e-9, rows - 1, columns + 1, kMaxOutputBytes * 1e-9);
+    (every ? *every : time.at("steps")).fail(msg);
+  }
   return m;
 }
 

@@ -31,6 +31,9 @@ struct Model {
   std::unique_ptr<Integrator> integrator;
   std::unique_ptr<LinearSolver> solver;
 };
+// Checks what needs the built model (stress output needs a fibre distance; the CSV output must
+// stay below kMaxOutputBytes) and throws InputError naming the scene key.
+inline constexpr double kMaxOutputBytes = 50e9;
 Model build_model(const Scene& scene);
 
 // Runs the scene to its end, writing the requested outputs into out_dir (created if needed) and
