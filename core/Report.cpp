@@ -444,6 +444,9 @@ svg .tick, svg .legend {{ font-size: 11px; }} svg .label {{ font-size: 12px; }} 
                      "<line class=\"chord\" stroke=\"#bbb\" stroke-width=\"{0:.4g}\" stroke-dasharray=\"{1:.4g} "
                      "{1:.4g}\"/><polyline class=\"flex\" fill=\"none\" stroke=\"{2}\" stroke-width=\"{3:.4g}\"/>\n",
                      sw, 3 * sw, kPalette[k % std::size(kPalette)], 1.6 * sw);
+    for (std::size_t k = 0; k < 2 * links.size(); ++k)
+      fmt::format_to(out, "<circle class=\"hinge\" r=\"{:.4g}\" fill=\"#fff\" stroke=\"#333\" stroke-width=\"{:.4g}\"/>\n",
+                     2.5 * sw, 0.8 * sw);
     fmt::format_to(out, "</g></svg>\n");
     // Data: numbers only (names escaped for a script context).
     fmt::format_to(out, "<script>\nconst FLEXLINK = {{\"factor\": {:.6g}, \"seconds\": 8, \"links\": [", factor);
@@ -471,6 +474,7 @@ svg .tick, svg .legend {{ font-size: 11px; }} svg .label {{ font-size: 12px; }} 
   const D = FLEXLINK, n = D.frames.length;
   const chords = document.querySelectorAll('#anim-links line.chord');
   const flexes = document.querySelectorAll('#anim-links polyline.flex');
+  const hinges = document.querySelectorAll('#anim-links circle.hinge');
   const clock = document.getElementById('clock'), scrub = document.getElementById('scrub');
   const play = document.getElementById('play');
   function draw(i) {
@@ -488,6 +492,8 @@ svg .tick, svg .legend {{ font-size: 11px; }} svg .label {{ font-size: 12px; }} 
       }
       pts.push((ox + l.length * c) + ',' + (oy + l.length * s));
       flexes[k].setAttribute('points', pts.join(' '));
+      hinges[2 * k].setAttribute('cx', ox); hinges[2 * k].setAttribute('cy', oy);
+      hinges[2 * k + 1].setAttribute('cx', ox + l.length * c); hinges[2 * k + 1].setAttribute('cy', oy + l.length * s);
     });
     clock.textContent = 't = ' + f[0].toFixed(3) + ' s, crank angle ' + f[1].toFixed(1) + ' deg';
     scrub.value = i;

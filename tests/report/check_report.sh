@@ -35,6 +35,7 @@ check "stress plots" test "$(count '<svg class="plot stress"')" -eq "$links"
 check "torque plot" test "$(count '<svg class="plot torque"')" -eq 1
 check "every plot has data lines" test "$(count '<polyline class="series"[^>]*points="[0-9]')" -ge $((3 * links + 1))
 check "deflected links drawn" test "$(count '<polyline class="flex"[^>]*points="[-0-9]')" -eq "$links"
+check "hinges placed" test "$(count '<circle class="hinge"[^>]*cx=')" -eq $((2 * links))
 check "rigid chords drawn" test "$(count '<line class="chord"[^>]*x1=')" -eq "$links"
 check "clock shows t = 2.1 s" grep -q 't = 2.09[0-9] s, crank angle' "$outdir/dom.html"
 check "no console message" bash -c "! grep -E 'CONSOLE|Uncaught' '$outdir/console.log'"
