@@ -27,3 +27,6 @@ endif()
 add_test(NAME package.consumer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check_consumer.sh
          ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/consumer)
 set_tests_properties(package.consumer PROPERTIES TIMEOUT 300 LABELS package)
+# Progress line on a terminal only (script(1) provides the pseudo-terminal).
+add_test(NAME cli.progress COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_progress.sh
+         $<TARGET_FILE:flexlink_cli> ${PROJECT_SOURCE_DIR}/input/vesal_fourbar.yaml)
