@@ -4,6 +4,8 @@
 #include <filesystem>
 #include <numbers>
 
+#include <fmt/format.h>
+
 #include "core/Error.hpp"
 
 namespace flexlink {
@@ -45,7 +47,7 @@ SectionProps parse_section(const SceneNode& s) {
 
 }  // namespace
 
-LinkSpec parse_link(const SceneNode& mechanism, const std::string& name) {
+LinkSpec parse_link(const SceneNode& mechanism, const std::string& name, const std::string& form) {
   const SceneNode links = mechanism.at("links");
   const SceneNode l = links.at(name);
   l.allow({"length", "mass", "mass_points", "rigid", "material", "section"});
@@ -56,7 +58,20 @@ LinkSpec parse_link(const SceneNode& mechanism, const std::string& name) {
   spec.rigid = l.boolean("rigid", false);
   if (spec.rigid && l.has("mass_points"))
     l.at("mass_points").fail("a rigid link has no elastic degrees of freedom: remove mass_points or rigid");
-  if (!spec.rigid) spec.mass_points = static_cast<int>(l.at("mass_points").integer(1, 1000000));
+  if (!spec.rigid) {
+    const SceneNode points = l.at("mass_points");
+    const long n = points.integer(1, 2000000000L);
+    const bool moment = form == "moment";
+    const long cap = moment ? kMaxMassPointsMomentForm : kMaxMassPointsLoadForm;
+    if (n > cap) {
+      const double bytes =
+          moment ? 140.0 * static_cast<double>(n) * static_cast<double>(n) : 600.0 * static_cast<double>(n);
+      points.fail(fmt::format("{} mass points would need about {:.3g} GB of memory in the {} form; at most {} "
+                              "per link{}",
+                              n, bytes * 1e-9, form, cap, moment ? " (the load form allows more)" : ""));
+    }
+    spec.mass_points = static_cast<int>(n);
+  }
   if (spec.rigid && l.has("mass")) {  // nothing else is needed, but what is given is checked
     spec.mass = l.at("mass").positive();
     if (auto m = l.find("material")) m->allow({"E", "density"});
@@ -138,7 +153,7 @@ Scene load_scene(const std::string& file, const std::vector<std::string>& overri
     s.solver = sol->choice("type", "auto", {"auto", "banded", "cholmod", "umfpack", "sparse_lu", "dense"});
   }
   if (auto o = root.find("output")) {
-    o->allow({"fields", "every", "links", "points"});
+    o->allow({"fields", "every", "links", "points", "report"});  // report: read by core/Report
     s.output.links = o->find("links");
     s.output.points = o->find("points");
     if (auto f = o->find("fields")) {

@@ -7,6 +7,7 @@
 #include <iterator>
 
 #include "core/Error.hpp"
+#include "core/Report.hpp"
 #include "integrators/IntegratorRegistry.hpp"
 #include "integrators/Newmark.hpp"
 #include "mechanisms/MechanismRegistry.hpp"
@@ -25,6 +26,35 @@ Model build_model(const Scene& scene) {
   m.integrator = scene.integrator ? integrators().make(*scene.integrator)
                                   : std::make_unique<Newmark>(0.25, 0.5);
   m.solver = make_linear_solver(scene.solver, m.system->symmetric());
+  bool any_stress = false;
+  for (int k = 0; k < m.mechanism->link_count(); ++k) any_stress |= m.mechanism->element(k).stress_per_moment() > 0;
+  if (scene.output.stress && !any_stress) {
+    std::optional<SceneNode> at;
+    if (auto o = scene.root.find("output")) at = o->find("fields");
+    if (!at) at = scene.mechanism.find("section");
+    const std::string msg = "stress output needs an outer-fibre distance, but no link's section gives it "
+                            "(section.fibre_distance, or a circle/rectangle section)";
+    if (at) at->fail(msg);
+    throw InputError(scene.file, msg);
+  }
+  // The CSV files grow with recorded steps x DOFs (about 24 bytes a number): refuse a scene that
+  // would fill a disk before it starts rather than after hours.
+  const double rows = std::floor(static_cast<double>(scene.steps) / static_cast<double>(scene.output.every)) + 2;
+  const double per_field = static_cast<double>(m.system->size());
+  const double columns = per_field * ((scene.output.deflection ? 1 : 0) + (scene.output.moment ? 1 : 0) +
+                                      (scene.output.stress ? 1 : 0)) +
+                         (scene.output.reactions ? 2.0 * static_cast<double>(m.mechanism->hinge_names().size()) + 1 : 0);
+  const double bytes = rows * (columns + 1) * 24.0;
+  if (bytes > kMaxOutputBytes) {
+    const SceneNode time = scene.root.at("time");
+    std::optional<SceneNode> every;
+    if (auto o = scene.root.find("output")) every = o->find("every");
+    const std::string msg = fmt::format(
+        "the CSV output would be about {:.3g} GB ({:.0f} recorded steps x {:.0f} columns); the limit is {:.0f} GB: "
+        "record fewer steps (output.every) or fewer fields (output.fields)",
+        bytes * 1e-9, rows - 1, columns + 1, kMaxOutputBytes * 1e-9);
+    (every ? *every : time.at("steps")).fail(msg);
+  }
   return m;
 }
 
@@ -105,10 +135,13 @@ void simulate(const Scene& scene, Model& model,
   }
 }
 
-RunSummary run_scene(const Scene& scene, const fs::path& out_dir, const std::function<void(long)>& on_step) {
+RunSummary run_scene(const Scene& scene, const fs::path& out_dir, const std::function<void(long)>& on_step,
+                     bool report) {
   const auto start = std::chrono::steady_clock::now();
   Model model = build_model(scene);
   Recorder recorder(scene, *model.mechanism, out_dir);
+  std::unique_ptr<Report> html;
+  if (report) html = std::make_unique<Report>(scene, *model.mechanism, out_dir);
   RunSummary r;
   r.scene = scene.file;
   r.mechanism = model.mechanism->describe();
@@ -121,6 +154,7 @@ RunSummary run_scene(const Scene& scene, const fs::path& out_dir, const std::fun
   simulate(scene, model, [&](const State& s, const RigidState& rigid) {
     if (step % scene.output.every == 0 || step == scene.steps) {
       recorder.record(rigid, s.u);
+      if (html) html->observe(rigid, s.u);
       ++r.recorded;
     }
     if (on_step) on_step(step);
@@ -132,6 +166,23 @@ RunSummary run_scene(const Scene& scene, const fs::path& out_dir, const std::fun
   r.links = recorder.extremes();
   r.files = recorder.files();
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (html) {
+    std::vector<std::pair<std::string, std::string>> lines{
+        {"scene", r.scene},
+        {"mechanism", r.mechanism},
+        {"DOFs", std::to_string(r.dofs)},
+        {"time", fmt::format("{:.6g} s in {} steps (dt = {:.6g} s)", r.t_end, r.steps, r.dt)},
+        {"integrator", r.integrator},
+        {"solver", r.solver}};
+    for (const auto& l : r.links)
+      lines.emplace_back(l.name, fmt::format("max |v| = {:.4e} m at point {} (t = {:.4g} s){}", l.max_deflection,
+                                             l.max_deflection_point, l.max_deflection_t,
+                                             l.has_stress ? fmt::format(", max |stress| = {:.4g} MPa (t = {:.4g} s)",
+                                                                        l.max_stress * 1e-6, l.max_stress_t)
+                                                          : ""));
+    html->commit(lines);
+    r.files.push_back((out_dir / "report.html").string());
+  }
   write_summary(r, out_dir);
   r.files.push_back((out_dir / "summary.json").string());
   return r;

@@ -30,7 +30,7 @@ double point_mass(const SceneNode& node, const char* key) {
 
 QuickReturn::QuickReturn(const SceneNode& node, const std::string& form) : dyad_(read_ram_dyad(node)) {
   d_ = node.at("pivot_distance").positive();
-  const LinkSpec crank = parse_link(node, "crank"), rocker = parse_link(node, "rocker");
+  const LinkSpec crank = parse_link(node, "crank", form), rocker = parse_link(node, "rocker", form);
   r_ = crank.length;
   rocker_ = rocker.length;
   if (!(r_ < d_))
@@ -43,7 +43,7 @@ QuickReturn::QuickReturn(const SceneNode& node, const std::string& form) : dyad_
         "the block reaches {:g} m from O1 (pivot_distance + crank length): the rocker must be longer", d_ + r_));
   add_element(make_link_element(crank, form));
   add_element(make_link_element(rocker, form));
-  add_element(make_link_element(parse_link(node, "link"), form));
+  add_element(make_link_element(parse_link(node, "link", form), form));
   block_mass_ = point_mass(node, "block");
   ram_mass_ = point_mass(node, "ram");
   read_drive(node);

@@ -24,8 +24,8 @@ SliderDyad read_dyad(const SceneNode& node) {
 
 SliderCrank::SliderCrank(const SceneNode& node, const std::string& form)
     : crank_(parse_link(node, "crank").length), dyad_(read_dyad(node)) {
-  add_element(make_link_element(parse_link(node, "crank"), form));
-  add_element(make_link_element(parse_link(node, "rod"), form));
+  add_element(make_link_element(parse_link(node, "crank", form), form));
+  add_element(make_link_element(parse_link(node, "rod", form), form));
   const SceneNode slider = node.at("slider");
   slider.allow({"mass"});
   slider_mass_ = slider.at("mass").non_negative();

@@ -11,3 +11,26 @@ gtest_discover_tests(flexlink_tests DISCOVERY_TIMEOUT 60)
 add_test(NAME crosscheck.seed_moment_form
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/crosscheck/run_crosscheck.sh $<TARGET_FILE:flexlink_cli>
                  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/crosscheck)
+# Every scene in bad_inputs/ must fail with one clear line naming where the problem is.
+add_test(NAME cli.bad_inputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs/check.sh $<TARGET_FILE:flexlink_cli>)
+# SIGINT mid-run: exit 130, one line, no output file kept.
+add_test(NAME cli.interrupt COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_interrupt.sh
+         $<TARGET_FILE:flexlink_cli> ${PROJECT_SOURCE_DIR}/input/vesal_fourbar.yaml)
+# report.html rendered by headless Chromium (Debian `chromium`; scripts/test.sh installs it).
+# Screenshots land in <build>/tests/report/.
+find_program(FLEXLINK_CHROMIUM chromium)
+if(FLEXLINK_CHROMIUM)
+  add_test(NAME report.browser COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report/check_report.sh
+           $<TARGET_FILE:flexlink_cli> ${PROJECT_SOURCE_DIR}/input/vesal_fourbar.yaml
+           ${CMAKE_CURRENT_BINARY_DIR}/report ${FLEXLINK_CHROMIUM})
+  set_tests_properties(report.browser PROPERTIES TIMEOUT 300 LABELS browser)
+else()
+  message(STATUS "chromium not found: the report.browser test is not built (scripts/test.sh installs it)")
+endif()
+# cmake --install into a staging prefix, then a separate project builds with find_package(flexlink).
+add_test(NAME package.consumer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check_consumer.sh
+         ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/consumer)
+set_tests_properties(package.consumer PROPERTIES TIMEOUT 300 LABELS package)
+# Progress line on a terminal only (script(1) provides the pseudo-terminal).
+add_test(NAME cli.progress COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_progress.sh
+         $<TARGET_FILE:flexlink_cli> ${PROJECT_SOURCE_DIR}/input/vesal_fourbar.yaml)

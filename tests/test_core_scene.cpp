@@ -39,7 +39,7 @@ TEST(Scene, OverridesAreTypedLikeTheFile) {
   EXPECT_EQ(s.steps, 3000);
   EXPECT_EQ(s.solver, "umfpack");
   EXPECT_EQ(error_of(test::seed_scene_path(), {"time.steps=many"}),
-            "--set time.steps: 'time.steps': expected a finite number, found 'many'");
+            "--set time.steps: 'time.steps': expected a number, found 'many'");
 }
 
 TEST(Scene, UnknownKeyNamesFileLineColumnAndTheClosestKey) {
