@@ -9,6 +9,7 @@
 
 #include "core/Error.hpp"
 #include "core/Simulation.hpp"
+#include "core/Stability.hpp"
 
 namespace {
 
@@ -37,6 +38,8 @@ int main(int argc, char** argv) {
   CLI::App* run = app.add_subcommand("run", "run a scene and write its results");
   add_scene_args(run);
   run->add_option("-o,--out", out_dir, "output directory (default out/<scene name>/)");
+  bool force = false;
+  run->add_flag("--force", force, "run an explicit integrator even when dt exceeds its stable step");
   CLI::App* validate = app.add_subcommand("validate", "read and check a scene without running it");
   add_scene_args(validate);
   CLI::App* info = app.add_subcommand("info", "describe a scene: mechanism, DOFs, solver");
@@ -63,10 +66,16 @@ int main(int argc, char** argv) {
                  model.mechanism->describe(), scene.model.form, model.system->size());
       fmt::print("time        {} s in {} steps (dt = {:.6g} s)\nintegrator  {}\nsolver      {}\n", scene.t_end,
                  scene.steps, dt, model.integrator->name(), model.solver->name());
+      const StabilityReport st = stability_report(scene);
+      fmt::print("omega_max   {:.6g} rad/s at t = 0, {:.6g} rad/s over the motion (at t = {:.6g} s, {} samples)\n",
+                 st.omega_max_start, st.omega_max, st.omega_max_time, st.samples);
+      for (const ExplicitBound& b : st.explicit_bounds)
+        fmt::print("stable dt   {:<20} {:.6g} s (omega dt <= {:.4g})\n", b.integrator, b.stable_dt, b.omega_dt);
       return 0;
     }
     const std::filesystem::path dir =
         out_dir.empty() ? std::filesystem::path("out") / scene.name : std::filesystem::path(out_dir);
+    if (!force) require_stable_step(scene);
     const RunSummary r = run_scene(scene, dir);
     if (!quiet) {
       fmt::print("{}: {} steps of {:.6g} s, {} DOFs, {}, solver {}, {:.3f} s\n", scene_file, r.steps, r.dt, r.dofs,

@@ -11,6 +11,7 @@ ElasticSystem::ElasticSystem(Mechanism& mechanism, double a, double b) : mechani
     LinkElement& e = mechanism_.element(k);
     e.set_damping(a, b);
     symmetric_ = symmetric_ && e.is_symmetric();
+    mass_diagonal_ = mass_diagonal_ && e.mass_is_diagonal();
     const int off = mechanism_.offset(k);
     for (const auto& [i, j] : e.pattern()) triplets.emplace_back(off + i, off + j, 0.0);
     largest = std::max(largest, e.pattern().size());

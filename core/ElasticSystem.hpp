@@ -24,6 +24,7 @@ class ElasticSystem final : public SecondOrderSystem {
   void apply(double cM, double cC, double cK, const Vector& x, Vector& y) const override;
   void load(Vector& F) const override;
   std::uint64_t matrix_revision() const override { return revision_; }
+  bool mass_is_diagonal() const override { return mass_diagonal_; }
 
   const RigidState& rigid() const { return rigid_; }
   const Mechanism& mechanism() const { return mechanism_; }
@@ -31,7 +32,7 @@ class ElasticSystem final : public SecondOrderSystem {
  private:
   Mechanism& mechanism_;
   RigidState rigid_;
-  bool symmetric_ = true;
+  bool symmetric_ = true, mass_diagonal_ = true;
   std::uint64_t revision_ = 0;
   SparseMatrix pattern_;
   std::vector<std::vector<int>> position_;  // per element: index into valuePtr per pattern entry

@@ -31,6 +31,13 @@ class SecondOrderSystem {
   // Changes whenever set_time() changed any value of M, C or K; equal revisions mean equal
   // matrices, so a factorization of H may be reused.
   virtual std::uint64_t matrix_revision() const = 0;
+  // True when M is diagonal at every time; explicit schemes then need no mass solve.
+  virtual bool mass_is_diagonal() const { return false; }
+  // d = diag(M) at time(), resized. Meaningful as M itself only when mass_is_diagonal().
+  virtual void mass_diagonal(Vector& d) const {
+    Vector ones = Vector::Ones(size());
+    apply(1.0, 0.0, 0.0, ones, d);
+  }
 };
 
 }  // namespace flexlink

@@ -46,6 +46,8 @@ class LinkElement {
   // Rayleigh damping C = a M + b K_e, with K_e the constant elastic stiffness. Set once.
   virtual void set_damping(double a, double b) = 0;
   virtual bool is_symmetric() const = 0;  // its H block is symmetric for any coefficients
+  // True when its mass block is diagonal (then M = apply(1, 0, 0, ones) elementwise).
+  virtual bool mass_is_diagonal() const = 0;
 
   // Evaluates the time-varying part (centrifugal and axial-force stiffness, loads).
   virtual void update(const LinkMotion& motion, const LinkCoupling& coupling) = 0;

@@ -62,6 +62,7 @@ class LumpedFdLink final : public LinkElement, private LumpedFdGeometry {
   double stress_per_moment() const override { return stress_factor_; }
   void set_damping(double a, double b) override { damp_a_ = a, damp_b_ = b; }
   bool is_symmetric() const override { return true; }
+  bool mass_is_diagonal() const override { return true; }
   void update(const LinkMotion& motion, const LinkCoupling& coupling) override;
   const std::vector<std::pair<int, int>>& pattern() const override { return pattern_; }
   void values(double cM, double cC, double cK, double* out) const override;
@@ -94,6 +95,7 @@ class LumpedFdMomentLink final : public LinkElement, private LumpedFdGeometry {
   double stress_per_moment() const override { return stress_factor_; }
   void set_damping(double a, double b) override { damp_a_ = a, damp_b_ = b; }
   bool is_symmetric() const override { return false; }
+  bool mass_is_diagonal() const override { return false; }  // Green's-function mass, dense
   void update(const LinkMotion& motion, const LinkCoupling& coupling) override;
   const std::vector<std::pair<int, int>>& pattern() const override { return pattern_; }
   void values(double cM, double cC, double cK, double* out) const override;

@@ -17,6 +17,33 @@ void FactoredOperator::update(const SecondOrderSystem& sys, LinearSolver& solver
   valid_ = true;
 }
 
+void MassSolver::update(const SecondOrderSystem& sys, LinearSolver& solver) {
+  diagonal_ = sys.mass_is_diagonal();
+  if (diagonal_) {
+    sys.mass_diagonal(inverse_diagonal_);
+    inverse_diagonal_ = inverse_diagonal_.cwiseInverse();
+  } else {
+    mass_.update(sys, solver, 1.0, 0.0, 0.0);
+  }
+}
+
+void MassSolver::solve(LinearSolver& solver, const Vector& b, Vector& x) const {
+  if (diagonal_)
+    x = inverse_diagonal_.cwiseProduct(b);
+  else
+    mass_.solve(solver, b, x);
+}
+
+void MassSolver::acceleration(const SecondOrderSystem& sys, LinearSolver& solver, const Vector& u,
+                              const Vector& v, Vector& a) {
+  sys.load(F_);
+  sys.apply(0.0, 0.0, 1.0, u, r_);
+  F_ -= r_;
+  sys.apply(0.0, 1.0, 0.0, v, r_);
+  F_ -= r_;
+  solve(solver, F_, a);
+}
+
 void consistent_acceleration(SecondOrderSystem& sys, State& s) {
   SparseMatrix M = sys.pattern();
   sys.assemble(1.0, 0.0, 0.0, M);

@@ -8,6 +8,7 @@
 //  - step(sys, solver, dt, state): advances the committed state from t to t + dt. Any internal
 //    point (a Wilson theta-point, a stage) stays inside; on return `state` is at t + dt and the
 //    system's coefficients are at t + dt, so outputs may read both.
+#include <limits>
 #include <string>
 
 #include "core/LinearSolver.hpp"
@@ -35,6 +36,30 @@ class FactoredOperator {
   std::uint64_t revision_ = 0;
 };
 
+// Solves M x = b with the system's current mass: a division when sys.mass_is_diagonal(), else a
+// factorization of M with the solver it is handed (reused while the matrices do not change).
+// Explicit schemes hold one.
+class MassSolver {
+ public:
+  // Reads M at sys.time(); call after every set_time().
+  void update(const SecondOrderSystem& sys, LinearSolver& solver);
+  void solve(LinearSolver& solver, const Vector& b, Vector& x) const;
+  // a = M^-1 (F - K u - C v) at sys.time() (after update()).
+  void acceleration(const SecondOrderSystem& sys, LinearSolver& solver, const Vector& u, const Vector& v,
+                    Vector& a);
+
+ private:
+  bool diagonal_ = false;
+  Vector inverse_diagonal_, F_, r_, w_;
+  FactoredOperator mass_;
+};
+
+// Work counters since start(): internal steps accepted and attempts rejected. A fixed-step scheme
+// takes one internal step per step() and rejects none; an adaptive one may take many.
+struct IntegratorStats {
+  long steps = 0, rejected = 0;
+};
+
 // Consistent initial acceleration M a = F - K u - C v at the system's current time.
 void consistent_acceleration(SecondOrderSystem& sys, State& s);
 
@@ -44,6 +69,14 @@ class Integrator {
   virtual std::string name() const = 0;
   virtual void start(SecondOrderSystem& sys, LinearSolver& solver, State& s, bool consistent) = 0;
   virtual void step(SecondOrderSystem& sys, LinearSolver& solver, double dt, State& s) = 0;
+  // Largest omega*dt for which one step() of size dt is stable on the undamped oscillator
+  // u'' + omega^2 u = 0 (the scheme's published bound); infinity when it is unconditionally
+  // stable or chooses its own internal steps. A run compares it with omega_max * dt.
+  virtual double stability_limit() const { return std::numeric_limits<double>::infinity(); }
+  const IntegratorStats& statistics() const { return stats_; }
+
+ protected:
+  IntegratorStats stats_;  // start() resets it, every internal step counts
 };
 
 }  // namespace flexlink

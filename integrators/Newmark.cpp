@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+
 #include "core/Error.hpp"
 
 namespace flexlink {
@@ -22,7 +24,13 @@ Newmark::Newmark(const SceneNode& node) {
 
 std::string Newmark::name() const { return fmt::format("newmark(beta={:g}, gamma={:g})", beta_, gamma_); }
 
+double Newmark::stability_limit() const {
+  if (2 * beta_ >= gamma_) return std::numeric_limits<double>::infinity();
+  return 1.0 / std::sqrt(gamma_ / 2 - beta_);
+}
+
 void Newmark::start(SecondOrderSystem& sys, LinearSolver& solver, State& s, bool consistent) {
+  stats_ = {};
   sys.set_time(s.t);
   if (consistent)
     consistent_acceleration(sys, s);
@@ -54,6 +62,7 @@ void Newmark::step(SecondOrderSystem& sys, LinearSolver& solver, double dt, Stat
   s.v = c0 * du_ + c1 * s.v + c2 * s.a;
   s.a = work_;
   s.t += dt;
+  ++stats_.steps;
 }
 
 }  // namespace flexlink

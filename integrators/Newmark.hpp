@@ -17,6 +17,9 @@ class Newmark final : public Integrator {
   std::string name() const override;
   void start(SecondOrderSystem& sys, LinearSolver& solver, State& s, bool consistent) override;
   void step(SecondOrderSystem& sys, LinearSolver& solver, double dt, State& s) override;
+  // Unconditionally stable when 2 beta >= gamma >= 1/2; otherwise omega dt <= 1 / sqrt(gamma/2 - beta)
+  // (undamped): sqrt(12) for linear acceleration, sqrt(6) for Fox-Goodwin, 2 for beta = 0.
+  double stability_limit() const override;
 
   double beta() const { return beta_; }
   double gamma() const { return gamma_; }

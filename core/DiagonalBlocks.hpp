@@ -1,0 +1,24 @@
+#pragma once
+// The independent diagonal blocks of a sparsity pattern: index intervals [offset, offset + size)
+// such that no entry of the pattern couples two different intervals. ElasticSystem is
+// block-diagonal over the links, so a scheme or an eigenvalue estimate may work per block without
+// knowing what a block is.
+#include <Eigen/Dense>
+
+#include <vector>
+
+#include "core/SecondOrderSystem.hpp"
+
+namespace flexlink {
+
+struct DiagonalBlock {
+  int offset = 0, size = 0;
+};
+
+// The finest interval partition of the pattern's indices with no entry outside the blocks.
+std::vector<DiagonalBlock> diagonal_blocks(const SparseMatrix& pattern);
+
+// The dense block of A (which has the pattern the blocks came from).
+Eigen::MatrixXd dense_block(const SparseMatrix& A, const DiagonalBlock& b);
+
+}  // namespace flexlink

@@ -1,0 +1,76 @@
+#include "core/Stability.hpp"
+
+#include <fmt/format.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+
+#include "core/DiagonalBlocks.hpp"
+#include "core/Error.hpp"
+#include "core/Simulation.hpp"
+#include "integrators/IntegratorRegistry.hpp"
+
+namespace flexlink {
+
+double highest_frequency(const SecondOrderSystem& sys) {
+  SparseMatrix M = sys.pattern(), K = sys.pattern();
+  sys.assemble(1.0, 0.0, 0.0, M);
+  sys.assemble(0.0, 0.0, 1.0, K);
+  double lambda_max = 0;
+  for (const DiagonalBlock& b : diagonal_blocks(sys.pattern())) {
+    const Eigen::MatrixXd Mb = dense_block(M, b), Kb = dense_block(K, b);
+    if (sys.symmetric()) {
+      Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(Kb, Mb, Eigen::EigenvaluesOnly);
+      if (es.info() == Eigen::Success) {
+        lambda_max = std::max(lambda_max, es.eigenvalues().maxCoeff());
+        continue;
+      }
+    }
+    const Eigen::VectorXcd ev = Eigen::EigenSolver<Eigen::MatrixXd>(Mb.lu().solve(Kb), false).eigenvalues();
+    for (const auto& l : ev) lambda_max = std::max(lambda_max, std::abs(l));
+  }
+  return std::sqrt(lambda_max);
+}
+
+StabilityReport stability_report(const Scene& scene) {
+  Model model = build_model(scene);
+  StabilityReport r;
+  r.dt = scene.t_end / static_cast<double>(scene.steps);
+  r.integrator = model.integrator->name();
+  r.integrator_omega_dt = model.integrator->stability_limit();
+  const long samples = std::min<long>(scene.steps, 2000);
+  for (long k = 0; k <= samples; ++k) {
+    const double t = scene.t_end * static_cast<double>(k) / static_cast<double>(samples);
+    model.system->set_time(t);
+    const double w = highest_frequency(*model.system);
+    if (k == 0) r.omega_max_start = w;
+    if (w > r.omega_max) r.omega_max = w, r.omega_max_time = t;
+  }
+  r.samples = samples + 1;
+  auto source = std::make_shared<SceneSource>(SceneSource{"<defaults>", {}});
+  for (const std::string& key : integrators().keys()) {
+    YAML::Node node;
+    node["type"] = key;
+    const double bound = integrators().make(SceneNode(node, source, "integrator"))->stability_limit();
+    if (std::isfinite(bound)) r.explicit_bounds.push_back({key, bound, bound / r.omega_max});
+  }
+  return r;
+}
+
+void require_stable_step(const Scene& scene) {
+  Model model = build_model(scene);
+  if (std::isinf(model.integrator->stability_limit())) return;
+  const StabilityReport r = stability_report(scene);
+  const double stable_dt = r.integrator_omega_dt / r.omega_max;
+  if (r.dt > stable_dt) {
+    const long steps = static_cast<long>(std::ceil(scene.t_end / stable_dt));
+    throw InputError(scene.file, fmt::format(
+        "{} is stable only for omega dt <= {:.4g}: dt = {:.6g} s exceeds its stable step {:.6g} s "
+        "(omega_max = {:.6g} rad/s at t = {:.6g} s); use time.steps >= {}, an unconditionally stable "
+        "integrator, or --force",
+        r.integrator, r.integrator_omega_dt, r.dt, stable_dt, r.omega_max, r.omega_max_time, steps));
+  }
+}
+
+}  // namespace flexlink

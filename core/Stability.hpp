@@ -1,0 +1,44 @@
+#pragma once
+// Stability of a time step for a scene: the system's highest natural frequency omega_max (largest
+// sqrt(lambda) of K(t) x = lambda M x, per diagonal block) at t = 0 and its maximum over the
+// motion, and for every scheme with a finite stability bound (Integrator::stability_limit(),
+// omega dt) the largest stable dt = bound / omega_max. `flexlink info` prints it; `flexlink run`
+// refuses a conditionally stable scheme whose dt exceeds it (unless --force).
+#include <string>
+#include <vector>
+
+#include "core/Scene.hpp"
+#include "core/SecondOrderSystem.hpp"
+
+namespace flexlink {
+
+// omega_max (rad/s) of the system at its current time: per diagonal block, the largest eigenvalue
+// of (K, M) (symmetric generalized solver when the system is symmetric, the largest |lambda| of
+// M^-1 K otherwise); 0 when K has no positive eigenvalue.
+double highest_frequency(const SecondOrderSystem& sys);
+
+struct ExplicitBound {
+  std::string integrator;    // registry key, built with its defaults
+  double omega_dt = 0;       // the scheme's bound on omega_max dt
+  double stable_dt = 0;      // omega_dt / omega_max (over the motion)
+};
+
+struct StabilityReport {
+  double omega_max_start = 0;     // at t = 0 (rad/s)
+  double omega_max = 0;           // maximum over the sampled motion (rad/s)
+  double omega_max_time = 0;      // where it occurs (s)
+  long samples = 0;               // instants sampled: the scene's steps, at most 2001
+  double dt = 0;                  // the scene's step
+  std::string integrator;         // the scene's integrator, name()
+  double integrator_omega_dt = 0; // its bound (infinity: unconditionally stable / adaptive)
+  std::vector<ExplicitBound> explicit_bounds;  // every registered scheme with a finite bound
+};
+
+// Builds the scene's model and walks its rigid motion.
+StabilityReport stability_report(const Scene& scene);
+
+// Throws InputError naming both dt and the stable dt when the scene's integrator is conditionally
+// stable and dt * omega_max exceeds its bound.
+void require_stable_step(const Scene& scene);
+
+}  // namespace flexlink

@@ -1,0 +1,72 @@
+#include "integrators/GeneralizedAlpha.hpp"
+
+#include <fmt/format.h>
+
+namespace flexlink {
+
+GeneralizedAlpha::GeneralizedAlpha(double alpha_m, double alpha_f, double beta, double gamma, std::string label)
+    : am_(alpha_m), af_(alpha_f), beta_(beta), gamma_(gamma), label_(std::move(label)) {}
+
+GeneralizedAlpha GeneralizedAlpha::chung_hulbert(double rho) {
+  const double am = (2 * rho - 1) / (rho + 1), af = rho / (rho + 1);
+  const double g = 0.5 - am + af, b = 0.25 * (1 - am + af) * (1 - am + af);
+  return GeneralizedAlpha(am, af, b, g, fmt::format("generalized_alpha(rho_inf={:g})", rho));
+}
+
+GeneralizedAlpha GeneralizedAlpha::hht(double alpha) {
+  return GeneralizedAlpha(0.0, -alpha, 0.25 * (1 - alpha) * (1 - alpha), 0.5 - alpha,
+                          fmt::format("hht(alpha={:g})", alpha));
+}
+
+std::unique_ptr<Integrator> GeneralizedAlpha::from_yaml(const SceneNode& node, bool hht_preset) {
+  if (hht_preset) {
+    node.allow({"type", "alpha"});
+    const double alpha = node.number("alpha", -0.05);
+    if (alpha < -1.0 / 3 - 1e-15 || alpha > 0)
+      node.at("alpha").fail(fmt::format("HHT alpha {:g} is outside [-1/3, 0] (alpha <= 0 dissipates)", alpha));
+    return std::make_unique<GeneralizedAlpha>(hht(alpha));
+  }
+  node.allow({"type", "rho_inf"});
+  const double rho = node.number("rho_inf", 0.8);
+  if (rho < 0 || rho > 1) node.at("rho_inf").fail(fmt::format("rho_inf {:g} is outside [0, 1]", rho));
+  return std::make_unique<GeneralizedAlpha>(chung_hulbert(rho));
+}
+
+void GeneralizedAlpha::start(SecondOrderSystem& sys, LinearSolver& /*solver*/, State& s, bool consistent) {
+  stats_ = {};
+  sys.set_time(s.t);
+  if (consistent)
+    consistent_acceleration(sys, s);
+  else
+    s.a = Vector::Zero(sys.size());
+}
+
+void GeneralizedAlpha::step(SecondOrderSystem& sys, LinearSolver& solver, double dt, State& s) {
+  const double b = beta_, g = gamma_, am = am_, af = af_;
+  const double a0 = 1.0 / (b * dt * dt), a1 = 1.0 / (b * dt), a2 = 1.0 / (2 * b) - 1.0;
+  const double c0 = g / (b * dt), c1 = 1.0 - g / b, c2 = dt * (1.0 - g / (2 * b));
+  // a_{n+1} = a0 du - a1 v_n - a2 a_n ;  v_{n+1} = c0 du + c1 v_n + c2 a_n
+  // [(1-am) a0 M + (1-af) c0 C + (1-af) K] du
+  //     = F - K u_n + M [(1-am)(a1 v_n + a2 a_n) - am a_n] - C [(1-af)(c1 v_n + c2 a_n) + af v_n]
+  sys.set_time(s.t + (1 - af) * dt);
+  H_.update(sys, solver, (1 - am) * a0, (1 - af) * c0, 1 - af);
+  sys.load(F_);
+  sys.apply(0.0, 0.0, 1.0, s.u, work_);
+  rhs_ = F_ - work_;
+  work_ = (1 - am) * (a1 * s.v + a2 * s.a) - am * s.a;
+  sys.apply(1.0, 0.0, 0.0, work_, mw_);
+  rhs_ += mw_;
+  work_ = (1 - af) * (c1 * s.v + c2 * s.a) + af * s.v;
+  sys.apply(0.0, 1.0, 0.0, work_, mw_);
+  rhs_ -= mw_;
+  H_.solve(solver, rhs_, du_);
+  s.u += du_;
+  a_ = a0 * du_ - a1 * s.v - a2 * s.a;
+  s.v = c0 * du_ + c1 * s.v + c2 * s.a;
+  s.a = a_;
+  s.t += dt;
+  if (af != 0) sys.set_time(s.t);  // the contract: coefficients at the committed time
+  ++stats_.steps;
+}
+
+}  // namespace flexlink
