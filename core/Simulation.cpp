@@ -50,6 +50,7 @@ void write_summary(const RunSummary& r, const fs::path& dir) {
   fmt::format_to(out, "  \"integrator\": \"{}\",\n  \"solver\": \"{}\",\n", r.integrator, r.solver);
   fmt::format_to(out, "  \"dofs\": {},\n  \"steps\": {},\n  \"dt\": {:.17g},\n  \"t_end\": {:.17g},\n", r.dofs,
                  r.steps, r.dt, r.t_end);
+  fmt::format_to(out, "  \"integrator_steps\": {},\n  \"rejected_steps\": {},\n", r.integrator_steps, r.rejected_steps);
   fmt::format_to(out, "  \"recorded_steps\": {},\n  \"factorizations\": {},\n  \"wall_seconds\": {:.6g},\n",
                  r.recorded, r.factorizations, r.wall_seconds);
   fmt::format_to(out, "  \"links\": {{");
@@ -112,6 +113,8 @@ RunSummary run_scene(const Scene& scene, const fs::path& out_dir, const std::fun
   recorder.commit();
   r.solver = model.solver->name();
   r.factorizations = model.solver->factorizations();
+  r.integrator_steps = model.integrator->statistics().steps;
+  r.rejected_steps = model.integrator->statistics().rejected;
   r.links = recorder.extremes();
   r.files = recorder.files();
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

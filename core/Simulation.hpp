@@ -18,6 +18,7 @@ namespace flexlink {
 struct RunSummary {
   std::string scene, mechanism, integrator, solver;
   long steps = 0, recorded = 0, factorizations = 0;
+  long integrator_steps = 0, rejected_steps = 0;  // internal steps of the scheme (adaptive: its own)
   int dofs = 0;
   double dt = 0, t_end = 0, wall_seconds = 0;
   std::vector<LinkExtremes> links;
