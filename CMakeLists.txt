@@ -46,6 +46,13 @@ add_executable(flexlink_cli app/main.cpp)
 set_target_properties(flexlink_cli PROPERTIES OUTPUT_NAME flexlink)
 target_link_libraries(flexlink_cli PRIVATE flexlink CLI11::CLI11)
 
+# Benchmarks (bench/) need SUNDIALS CVODE as the peer; built by default when it is installed.
+find_package(SUNDIALS CONFIG QUIET)
+option(FLEXLINK_BUILD_BENCH "Build the benchmarks in bench/ (needs SUNDIALS)" ${SUNDIALS_FOUND})
+if(FLEXLINK_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+
 if(FLEXLINK_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -16,8 +16,13 @@
 // coefficients do not change, and the scheme is unconditionally stable for a frozen stable system.
 // docs/integrators.md derives it; tests/test_integrators_order.cpp measures its order.
 //
-// Cost: one (2n+2)^2 matrix exponential per block and step (Eigen's Pade scaling and squaring,
-// unsupported/MatrixFunctions) plus two evaluations of the system (midpoint and end).
+// Undamped symmetric blocks (C = 0, the seed) take the same exact step in the block's modal basis
+// of the frozen (K, M) (generalized symmetric eigensolver, Phi^T M Phi = I): each mode
+// q'' + lambda q = f0 + f1 tau is advanced in closed form (trigonometric, or hyperbolic for a
+// mode made unstable by the time-varying stiffness), which costs one n x n eigensolve per block.
+// Other blocks (damping, the moment form) use one (2n+2)^2 matrix exponential per block and step
+// (Eigen's Pade scaling and squaring, unsupported/MatrixFunctions). Both need two evaluations of
+// the system per step (midpoint and end).
 #include <vector>
 
 #include "core/DiagonalBlocks.hpp"

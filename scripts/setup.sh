@@ -7,7 +7,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 PACKAGES=(g++ cmake ninja-build pkg-config libeigen3-dev libsuitesparse-dev libyaml-cpp-dev
-          libgtest-dev libcli11-dev libfmt-dev libbenchmark-dev)
+          libgtest-dev libcli11-dev libfmt-dev libbenchmark-dev libsundials-dev python3-scipy)
 missing=()
 for p in "${PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
