@@ -5,7 +5,10 @@
 // points of |v - v_ref| / max |v_ref|; the reference is computed here and its convergence shown by
 // two refinements. CPU seconds: std::clock, median of up to 5 repetitions for runs under 0.2 s.
 //
-//   build/bench/work_precision [--out DIR] [--quick]
+// SciPy's solve_ivp (RK45, DOP853) runs the undamped scene through bench/scipy_peer.py when
+// /usr/bin/python3 has SciPy (its "steps" column is the number of right-hand-side evaluations).
+//
+//   build/bench/work_precision [--out DIR] [--quick] [--no-scipy]
 // writes DIR/work_precision.csv, DIR/work_precision_<scene>.svg and DIR/work_precision.md
 // (default DIR = docs/bench).
 #include <cvode/cvode.h>
@@ -20,6 +23,8 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
@@ -190,6 +195,39 @@ Samples run_cvode(const std::vector<std::string>& base, double rtol, double atol
   return out;
 }
 
+// ------------------------------------------------------------------ SciPy solve_ivp (undamped only)
+
+bool scipy_available() {
+  return std::system("/usr/bin/python3 -c 'import scipy.integrate' >/dev/null 2>&1") == 0;
+}
+
+Samples run_scipy(const std::string& method, double rtol, const fs::path& work, IntegratorStats& stats, double& cpu) {
+  const fs::path csv = work / "flexlink_scipy_samples.csv", log = work / "flexlink_scipy_log.txt";
+  const std::string cmd = fmt::format("/usr/bin/python3 {}/bench/scipy_peer.py {} {:g} {} > {}", FLEXLINK_SOURCE_DIR,
+                                      method, rtol, csv.string(), log.string());
+  if (std::system(cmd.c_str()) != 0) throw Error("scipy_peer.py failed: " + cmd);
+  std::ifstream in(log);
+  long nfev = 0;
+  in >> cpu >> nfev;
+  stats = {nfev, 0};
+  std::ifstream data(csv);
+  std::vector<std::vector<double>> rows;
+  for (std::string line; std::getline(data, line);) {
+    std::vector<double> row;
+    std::size_t pos = 0;
+    while (pos <= line.size()) {
+      const std::size_t end = std::min(line.find(',', pos), line.size());
+      row.push_back(std::stod(line.substr(pos, end - pos)));
+      pos = end + 1;
+    }
+    rows.push_back(row);
+  }
+  Samples out(static_cast<long>(rows.at(0).size()), static_cast<long>(rows.size()));
+  for (std::size_t k = 0; k < rows.size(); ++k)
+    for (std::size_t i = 0; i < rows[k].size(); ++i) out(static_cast<long>(i), static_cast<long>(k)) = rows[k][i];
+  return out;
+}
+
 double relative_error(const Samples& x, const Samples& ref) {
   return (x - ref).cwiseAbs().maxCoeff() / ref.cwiseAbs().maxCoeff();
 }
@@ -262,17 +300,19 @@ std::string svg_plot(const std::vector<Result>& rs, const std::string& title) {
 
 int main(int argc, char** argv) {
   fs::path out = FLEXLINK_SOURCE_DIR "/docs/bench";
-  bool quick = false;
+  bool quick = false, scipy = true;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--out" && i + 1 < argc) out = argv[++i];
     else if (a == "--quick") quick = true;
+    else if (a == "--no-scipy") scipy = false;
     else {
-      fmt::print(stderr, "usage: work_precision [--out DIR] [--quick]\n");
+      fmt::print(stderr, "usage: work_precision [--out DIR] [--quick] [--no-scipy]\n");
       return 2;
     }
   }
   fs::create_directories(out);
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);
   const double b = coupler_damping(0.02);
   const std::vector<std::pair<std::string, std::vector<std::string>>> scenes = {
       {"undamped", {"output={fields: [deflection]}"}},
@@ -340,6 +380,21 @@ int main(int argc, char** argv) {
         if (quick && tol < 1e-7) continue;
         add(banded ? "cvode_bdf_band" : "cvode_bdf_dense", fmt::format("rtol={:g}", tol),
             [&, banded, tol](IntegratorStats& s) { return run_cvode(base, tol, tol * 1e-5, tol * 1e-3, banded, s); });
+      }
+    // SciPy's pure-Python right-hand side costs ~0.4 ms per call: two settings only (~4 min).
+    if (scipy && scene_name == "undamped" && scipy_available())
+      for (auto [method, tol] : {std::pair{"RK45", 1e-4}, std::pair{"DOP853", 1e-7}}) {
+        Result r{scene_name, std::string("scipy_") + method, fmt::format("rtol={:g}", tol)};
+        try {
+          const Samples x = run_scipy(method, tol, fs::temp_directory_path(), st, r.cpu);
+          r.error = relative_error(x, ref);
+          r.steps = st.steps;
+          fmt::print("  {:<22} {:<18} cpu {:.4f} s  nfev {:>8}  error {:.3e}\n", r.method, r.setting, r.cpu, r.steps, r.error);
+        } catch (const std::exception& e) {
+          r.failed = true;
+          fmt::print("  {} {}: failed: {}\n", r.method, r.setting, e.what());
+        }
+        rs.push_back(r);
       }
 
     // Table and Pareto front.
