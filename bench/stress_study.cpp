@@ -125,14 +125,20 @@ int main() {
     fmt::print("| {} |", key);
     for (double dt : dts) {
       const bool short_run = dt < 1e-4;
-      const double horizon = short_run ? 0.03 : 3.0;
+      const double horizon = short_run ? 0.03 : 3.0, interval = short_run ? 0.01 : 0.1;
       const long steps = std::lround(horizon / dt);
-      const long samples = short_run ? 3 : 30;
-      Outcome r = run({fmt::format("time.end={}", horizon), fmt::format("time.steps={}", steps), type}, steps / samples);
-      if (r.status == "ok")
-        fmt::print(" {:.1e} ({:.2g} s) |", rel(r.u, short_run ? ref003.u : ref3.u), r.cpu);
-      else
+      const long every = std::max(1L, std::lround(interval / dt));  // one sample per interval or step
+      Outcome r = run({fmt::format("time.end={}", horizon), fmt::format("time.steps={}", steps), type}, every);
+      if (r.status == "ok") {
+        // Compare on the reference's sample times that the run hit.
+        const Eigen::MatrixXd& ref = short_run ? ref003.u : ref3.u;
+        Eigen::MatrixXd picked(ref.rows(), r.u.cols());
+        for (long k = 0; k < r.u.cols(); ++k)
+          picked.col(k) = ref.col(std::lround((k + 1) * every * dt / interval) - 1);
+        fmt::print(" {:.1e} ({:.2g} s) |", rel(r.u, picked), r.cpu);
+      } else {
         fmt::print(" {} |", r.status);
+      }
       std::fflush(stdout);
     }
     fmt::print("\n");
@@ -143,9 +149,13 @@ int main() {
              "5 revolutions at constant omega (alpha = 0, theta0 = 30 deg); lambda_min = smallest eigenvalue of\n"
              "(K(t), M) over the motion (negative: the frozen stiffness has lost definiteness); max |v| from\n"
              "exponential_midpoint (2000 steps per revolution) and generalized_alpha (20000 per revolution).\n\n");
-  fmt::print("| omega (rad/s) | lambda_min (1/s^2) | max v, exponential (m) | max v, gen-alpha (m) | difference |\n"
-             "|---:|---:|---:|---:|---:|\n");
-  for (double w : {10.0, 30.0, 60.0, 90.0, 120.0, 150.0, 180.0, 210.0, 250.0}) {
+  fmt::print("| omega (rad/s) | lambda_min (1/s^2) | max v, exponential (m) | max v, gen-alpha (m) | difference | where it stopped |\n"
+             "|---:|---:|---:|---:|---:|---|\n");
+  auto stopped = [](const Outcome& r) {
+    const auto p = r.message.find("(t = ");
+    return p == std::string::npos ? std::string() : r.message.substr(p + 1, r.message.find(')', p) - p - 1);
+  };
+  for (double w : {10.0, 20.0, 30.0, 35.0, 40.0, 45.0, 50.0, 55.0, 60.0, 90.0, 150.0, 250.0}) {
     const double T = 5 * 2 * std::numbers::pi / w;
     const std::vector<std::string> base = {"mechanism.drive.alpha=0", fmt::format("mechanism.drive.omega0={}", w),
                                            fmt::format("time.end={:.17g}", T)};
@@ -161,8 +171,9 @@ int main() {
     auto show = [](const Outcome& r) {
       return r.status == "ok" ? fmt::format("{:.3e}", r.u.cwiseAbs().maxCoeff()) : r.status;
     };
-    fmt::print("| {:g} | {:.4g} | {} | {} | {} |\n", w, lmin, show(a), show(b),
-               a.status == "ok" && b.status == "ok" ? fmt::format("{:.1e}", rel(b.u, a.u)) : "");
+    fmt::print("| {:g} | {:.4g} | {} | {} | {} | {} |\n", w, lmin, show(a), show(b),
+               a.status == "ok" && b.status == "ok" ? fmt::format("{:.1e}", rel(b.u, a.u)) : "",
+               a.status == "ok" ? "" : fmt::format("exponential {}, gen-alpha {}", stopped(a), stopped(b)));
     std::fflush(stdout);
   }
 
