@@ -50,7 +50,7 @@ class MassSolver {
 
  private:
   bool diagonal_ = false;
-  Vector inverse_diagonal_, F_, r_, w_;
+  Vector inverse_diagonal_, F_, r_;
   FactoredOperator mass_;
 };
 

@@ -29,7 +29,7 @@ double Newmark::stability_limit() const {
   return 1.0 / std::sqrt(gamma_ / 2 - beta_);
 }
 
-void Newmark::start(SecondOrderSystem& sys, LinearSolver& solver, State& s, bool consistent) {
+void Newmark::start(SecondOrderSystem& sys, LinearSolver& /*solver*/, State& s, bool consistent) {
   stats_ = {};
   sys.set_time(s.t);
   if (consistent)

@@ -59,9 +59,22 @@ TEST(IntegratorRegistry, BuildsAndRunsEveryIntegratorFromAMinimalYaml) {
   }
 }
 
+TEST(IntegratorRegistry, EveryIntegratorGivesTheSameTrajectoryOnBothModelForms) {
+  // The moment form (dense mass: explicit schemes factor M, exponential_midpoint takes its matrix-
+  // exponential path) and the load form (diagonal mass, modal path) are algebraically identical.
+  for (const std::string& key : integrators().keys()) {
+    const std::vector<std::string> o = {"time.end=0.02", "time.steps=200", "integrator={type: " + key + "}"};
+    std::vector<std::string> m = o;
+    m.push_back("model.form=moment");
+    const Vector a = final_deflection(o), b = final_deflection(m);
+    const double diff = (a - b).cwiseAbs().maxCoeff() / a.cwiseAbs().maxCoeff();
+    std::printf("  %-22s load vs moment form: %.2e\n", key.c_str(), diff);
+    EXPECT_LT(diff, 1e-12) << key;
+  }
+}
+
 TEST(IntegratorRegistry, UnknownTypeListsTheValidOnes) {
   try {
-    load_scene(seed, {"integrator={type: rk5}"});
     const Scene scene = load_scene(seed, {"integrator={type: rk5}"});
     build_model(scene);
     FAIL() << "no error";
