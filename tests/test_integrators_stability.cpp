@@ -9,6 +9,7 @@
 
 #include "DenseTestSystem.hpp"
 #include "integrators/CentralDifference.hpp"
+#include "integrators/DormandPrince.hpp"
 #include "integrators/ExponentialMidpoint.hpp"
 #include "integrators/GeneralizedAlpha.hpp"
 #include "integrators/Newmark.hpp"
@@ -152,6 +153,16 @@ TEST(IntegratorStability, ExponentialMidpointIsExactOnAFrozenOscillator) {
   for (double w : grid()) {
     EXPECT_NEAR(rho(f, w), 1.0, 1e-9) << "omega dt " << w;
     EXPECT_NEAR(rho(f, w, 0.05), std::exp(-0.05 * w), 1e-9 + 1e-9 * std::exp(-0.05 * w)) << "omega dt " << w;
+  }
+}
+
+TEST(IntegratorStability, AdaptiveDopri5KeepsTheOscillatorNeutralAtAnyOutputStep) {
+  // dopri5 subdivides each output step as its error control needs, so over one output step of any
+  // omega dt the amplification stays the exact rotation's, |rho| = 1, to its tolerance.
+  Factory f = [] { return std::make_unique<DormandPrince>(1e-9, 1e-12, 1e-12); };
+  for (int k = 0; k <= 12; ++k) {
+    const double w = std::pow(10.0, -3.0 + k / 2.0);
+    EXPECT_NEAR(rho(f, w), 1.0, 1e-6) << "omega dt " << w;
   }
 }
 
