@@ -19,6 +19,7 @@
 #include "core/Report.hpp"
 #include "core/Simulation.hpp"
 #include "mechanisms/FourBar.hpp"
+#include "core/Stability.hpp"
 
 namespace {
 
@@ -98,7 +99,7 @@ void walk_motion(const Scene& scene, Model& model) {
   }
 }
 
-void print_info(const std::string& scene_file, const Scene& scene, const Model& model) {
+void print_info(const std::string& scene_file, const Scene& scene, Model& model) {
   const double dt = scene.t_end / static_cast<double>(scene.steps);
   const Mechanism& m = *model.mechanism;
   fmt::print("scene        {}\n", scene_file);
@@ -114,7 +115,13 @@ void print_info(const std::string& scene_file, const Scene& scene, const Model& 
   fmt::print("dofs         {} ({})\n", model.system->size(), per_link);
   fmt::print("time         {} s in {} steps (dt = {:.6g} s)\n", scene.t_end, scene.steps, dt);
   fmt::print("integrator   {}\n", model.integrator->name());
+  model.solver->analyze(model.system->pattern());  // auto decides from the pattern
   fmt::print("solver       {}\n", model.solver->name());
+  const StabilityReport st = stability_report(scene);
+  fmt::print("omega_max    {:.6g} rad/s at t = 0, {:.6g} rad/s over the motion (at t = {:.6g} s, {} samples)\n",
+             st.omega_max_start, st.omega_max, st.omega_max_time, st.samples);
+  for (const ExplicitBound& b : st.explicit_bounds)
+    fmt::print("stable_dt    {:<20} {:.6g} s (omega dt <= {:.4g})\n", b.integrator, b.stable_dt, b.omega_dt);
 }
 
 }  // namespace
@@ -140,6 +147,8 @@ int main(int argc, char** argv) {
   add_scene_args(run);
   run->add_option("-o,--out", out_dir, "output directory (default out/<scene name>/)");
   run->add_flag("--report", write_report, "also write report.html (plots and an animation) into the output directory");
+  bool force = false;
+  run->add_flag("--force", force, "run an explicit integrator even when dt exceeds its stable step");
   CLI::App* validate = app.add_subcommand("validate", "read and check a scene (and its whole rigid motion) without running it");
   add_scene_args(validate);
   CLI::App* info = app.add_subcommand("info", "describe a scene: mechanism, Grashof class, DOFs, time step, solver");
@@ -170,6 +179,7 @@ int main(int argc, char** argv) {
     }
     const std::filesystem::path dir =
         out_dir.empty() ? std::filesystem::path("out") / scene.name : std::filesystem::path(out_dir);
+    if (!force) require_stable_step(scene);
     Progress progress(scene.steps, scene.t_end, !quiet);
     const double dt = scene.t_end / static_cast<double>(scene.steps);
     const RunSummary r = run_scene(

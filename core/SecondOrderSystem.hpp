@@ -33,6 +33,13 @@ class SecondOrderSystem {
   virtual std::uint64_t matrix_revision() const = 0;
   // False when C = 0: schemes then skip every product with C.
   virtual bool has_damping() const = 0;
+  // True when M is diagonal at every time; explicit schemes then need no mass solve.
+  virtual bool mass_is_diagonal() const { return false; }
+  // d = diag(M) at time(), resized. Meaningful as M itself only when mass_is_diagonal().
+  virtual void mass_diagonal(Vector& d) const {
+    Vector ones = Vector::Ones(size());
+    apply(1.0, 0.0, 0.0, ones, d);
+  }
 };
 
 }  // namespace flexlink

@@ -22,6 +22,7 @@ class RigidLink final : public LinkElement {
   const Eigen::VectorXd& stations() const override { return none_; }
   void set_damping(double, double) override {}
   bool is_symmetric() const override { return true; }
+  bool mass_is_diagonal() const override { return true; }  // no DOFs
   void set_geometric_stiffness(bool) override {}
   bool update(const LinkMotion&, const LinkCoupling&) override { return false; }  // no matrices
   const std::vector<std::pair<int, int>>& pattern() const override { return pattern_; }

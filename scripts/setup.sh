@@ -16,7 +16,8 @@ for arg in "$@"; do
 done
 
 PACKAGES=(g++ cmake ninja-build pkg-config libeigen3-dev libsuitesparse-dev libyaml-cpp-dev
-          libgtest-dev libcli11-dev libfmt-dev libbenchmark-dev python3-numpy)
+          libgtest-dev libcli11-dev libfmt-dev libbenchmark-dev libsundials-dev
+          python3-numpy python3-scipy)
 # Test-only: clang with libFuzzer and the sanitizer runtimes (fuzzer, ASan/UBSan), Chromium for
 # rendering report.html headless.
 TEST_PACKAGES=(clang libclang-rt-14-dev chromium)
