@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Turns bench_scaling's JSON (--benchmark_out) into the Markdown tables of docs/performance.md:
 ns per DOF per step (medians of the repetitions) per variant and n, ratios against the seed's dense
-moment form, and the exponent p of a least-squares fit  time per step ~ n^p  over 1e3 <= n <= 1e6.
+moment form, and the exponent p of a least-squares fit  time per step ~ n^p  over n = 1e3 .. 1e6.
 
     build/bench/bench_scaling --benchmark_repetitions=3 --benchmark_out=scaling.json
     bench/scaling_table.py scaling.json
@@ -19,13 +19,13 @@ def main(path):
         if r.get("aggregate_name") != "median":
             continue
         variant = r["run_name"].split("/")[1]
-        ns[variant][int(round(r["n"]))] = r["ns_per_dof_step"]
+        ns[variant][int(round(r["n"]))] = r["ns_per_dof_step"] * 1e9  # stored in seconds
     sizes = sorted({n for v in ns.values() for n in v})
     print("| variant | " + " | ".join(f"n = {n}" for n in sizes) + " | fitted exponent (1e3..1e6) |")
     print("|---|" + "---|" * (len(sizes) + 1))
     for variant, row in ns.items():
         cells = [f"{row[n]:.1f}" if n in row else "—" for n in sizes]
-        pts = [(math.log(n), math.log(row[n] * n)) for n in row if 1000 <= n <= 1_000_000]
+        pts = [(math.log(n), math.log(row[n] * n)) for n in row if 1000 <= n <= 1_100_000]
         fit = "—"
         if len(pts) >= 3:
             mx = sum(x for x, _ in pts) / len(pts)
