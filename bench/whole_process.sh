@@ -12,18 +12,25 @@ trap 'rm -rf "$out"' EXIT
 median() { sort -g | awk '{a[NR]=$1} END {print (NR % 2) ? a[(NR + 1) / 2] : (a[NR / 2] + a[NR / 2 + 1]) / 2}'; }
 elapsed() { /usr/bin/time -f "%e %M" "$@" 2>&1 >/dev/null | tail -1; }
 
-echo "| run | median wall (s) | median peak RSS (MB) |"
-echo "|---|---|---|"
-for what in version seed; do
-  : > "$out/$what"
-  for _ in $(seq "$repeats"); do
-    if [ $what = version ]; then elapsed "$flexlink" --version >> "$out/$what"
-    else elapsed "$flexlink" --quiet run $seed --out "$out/run" >> "$out/$what"; fi
-  done
-  t=$(cut -d' ' -f1 "$out/$what" | median); m=$(cut -d' ' -f2 "$out/$what" | median)
-  echo "| $what | $t | $(awk "BEGIN {print $m / 1024}") |"
-done
-
+# Start-up against the seed scene: medians of interleaved runs, timed to the microsecond.
+/usr/bin/python3 - "$flexlink" "$seed" "$out/run" "$repeats" <<'PY'
+import statistics, subprocess, sys, time
+flexlink, seed, out, repeats = sys.argv[1], sys.argv[2], sys.argv[3], int(sys.argv[4])
+cmds = {"flexlink --version": [flexlink, "--version"],
+        "flexlink run (seed scene)": [flexlink, "--quiet", "run", seed, "--out", out]}
+times = {k: [] for k in cmds}
+for _ in range(repeats):
+    for k, c in cmds.items():
+        t = time.perf_counter()
+        subprocess.run(c, check=True, stdout=subprocess.DEVNULL)
+        times[k].append(time.perf_counter() - t)
+print("| command | median wall (ms) | min (ms) |")
+print("|---|---|---|")
+for k, v in times.items():
+    print(f"| {k} | {1e3 * statistics.median(v):.2f} | {1e3 * min(v):.2f} |")
+v, r = statistics.median(times["flexlink --version"]), statistics.median(times["flexlink run (seed scene)"])
+print(f"\nseed scene end to end / process start = {r / v:.2f}")
+PY
 echo
 echo "| n (mass points) | steps | wall (s) | peak RSS (MB) | RSS per DOF (bytes) |"
 echo "|---|---|---|---|---|"

@@ -24,6 +24,13 @@ std::vector<DiagonalBlock> diagonal_blocks(const SparseMatrix& A) {
       start = j + 1;
     }
   }
+  for (DiagonalBlock& b : blocks)
+    for (int j = b.offset; j < b.offset + b.size; ++j)
+      for (SparseMatrix::InnerIterator it(A, j); it; ++it) {
+        const int d = static_cast<int>(it.row()) - j;
+        b.lower = std::max(b.lower, d);
+        b.upper = std::max(b.upper, -d);
+      }
   return blocks;
 }
 

@@ -13,6 +13,7 @@ namespace flexlink {
 
 struct DiagonalBlock {
   int offset = 0, size = 0;
+  int lower = 0, upper = 0;  // bandwidths inside the block: entries (i, j) with -upper <= i - j <= lower
 };
 
 // The finest interval partition of the pattern's indices with no entry outside the blocks.

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "core/DiagonalBlocks.hpp"
 #include "core/Error.hpp"
 
 #include <fmt/format.h>
@@ -25,34 +26,6 @@ void dgbtrs_(const char* trans, const int* n, const int* kl, const int* ku, cons
 }
 
 namespace flexlink {
-
-std::vector<BandBlock> band_blocks(const SparseMatrix& A) {
-  const int n = static_cast<int>(A.cols());
-  std::vector<int> lo(n), hi(n);  // row range of each column
-  for (int j = 0; j < n; ++j) {
-    lo[j] = j, hi[j] = j;
-    for (SparseMatrix::InnerIterator it(A, j); it; ++it) {
-      lo[j] = std::min(lo[j], static_cast<int>(it.row()));
-      hi[j] = std::max(hi[j], static_cast<int>(it.row()));
-    }
-  }
-  std::vector<int> lo_after(n + 1, n);  // min row of the columns after j
-  for (int j = n - 1; j >= 0; --j) lo_after[j] = std::min(lo_after[j + 1], lo[j]);
-  std::vector<BandBlock> blocks;
-  BandBlock b;
-  int reach = 0;
-  for (int j = 0; j < n; ++j) {
-    reach = std::max(reach, hi[j]);
-    b.lower = std::max(b.lower, hi[j] - j);
-    b.upper = std::max(b.upper, j - lo[j]);
-    if (reach <= j && lo_after[j + 1] > j) {  // nothing couples [.., j] with [j+1, ..]
-      b.size = j + 1 - b.start;
-      blocks.push_back(b);
-      b = BandBlock{j + 1, 0, 0, 0};
-    }
-  }
-  return blocks;
-}
 
 namespace {
 
@@ -101,12 +74,12 @@ class BandedSolver final : public LinearSolver {
 
   void analyze(const SparseMatrix& A) override {
     blocks_.clear();
-    for (const BandBlock& b : band_blocks(A)) {
+    for (const DiagonalBlock& b : diagonal_blocks(A)) {
       Block k;
       k.b = b;
       k.cholesky = symmetric_;
-      k.first_value = A.outerIndexPtr()[b.start];
-      k.last_value = A.outerIndexPtr()[b.start + b.size];
+      k.first_value = A.outerIndexPtr()[b.offset];
+      k.last_value = A.outerIndexPtr()[b.offset + b.size];
       blocks_.push_back(std::move(k));
     }
     for (Block& k : blocks_) layout(k, A);
@@ -135,7 +108,7 @@ class BandedSolver final : public LinearSolver {
     const int one = 1;
     for (const Block& k : blocks_) {
       int info = 0;
-      double* xb = x.data() + k.b.start;
+      double* xb = x.data() + k.b.offset;
       if (k.cholesky && k.kernel)
         pentadiagonal_solve(k.b.size, k.band.data(), k.inv_diag.data(), xb);
       else if (k.cholesky)
@@ -148,7 +121,7 @@ class BandedSolver final : public LinearSolver {
 
  private:
   struct Block {
-    BandBlock b;
+    DiagonalBlock b;
     bool cholesky = true, factored = false, full = false;
     bool kernel = false;  // Cholesky by pentadiagonal_cholesky (bandwidth 2, size >= 3)
     int first_value = 0, last_value = 0;  // range of the block's entries in A's value array
@@ -160,13 +133,13 @@ class BandedSolver final : public LinearSolver {
 
   // Where each entry of the block goes in LAPACK's band storage (column-major).
   void layout(Block& k, const SparseMatrix& A) {
-    const BandBlock& b = k.b;
+    const DiagonalBlock& b = k.b;
     k.ld = k.cholesky ? b.lower + 1 : 2 * b.lower + b.upper + 1;
     k.band.assign(static_cast<std::size_t>(k.ld) * b.size, 0.0);
     k.slot.clear();
-    for (int j = b.start; j < b.start + b.size; ++j)
+    for (int j = b.offset; j < b.offset + b.size; ++j)
       for (SparseMatrix::InnerIterator it(A, j); it; ++it) {
-        const int i = static_cast<int>(it.row()) - b.start, c = j - b.start;
+        const int i = static_cast<int>(it.row()) - b.offset, c = j - b.offset;
         if (k.cholesky)
           k.slot.push_back(i >= c ? (i - c) + c * k.ld : -1);
         else
@@ -272,7 +245,7 @@ class AutoSolver final : public LinearSolver {
   void analyze(const SparseMatrix& A) override {
     pattern_ = A;
     std::size_t band = 0;
-    for (const BandBlock& b : band_blocks(A))
+    for (const DiagonalBlock& b : diagonal_blocks(A))
       band += static_cast<std::size_t>(b.size) * (2 * b.lower + b.upper + 1);
     if (band <= 4 * static_cast<std::size_t>(A.nonZeros()))
       active_ = std::make_unique<BandedSolver>(symmetric_);

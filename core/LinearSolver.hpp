@@ -40,10 +40,5 @@ class LinearSolver {
 // For auto the choice needs the pattern: it is made in analyze().
 std::unique_ptr<LinearSolver> make_linear_solver(const std::string& type, bool symmetric);
 
-// The diagonal blocks of a pattern and their bandwidths (used by banded and auto).
-struct BandBlock {
-  int start = 0, size = 0, lower = 0, upper = 0;  // rows/cols [start, start+size), bandwidths
-};
-std::vector<BandBlock> band_blocks(const SparseMatrix& pattern);
 
 }  // namespace flexlink

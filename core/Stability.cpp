@@ -59,8 +59,8 @@ StabilityReport stability_report(const Scene& scene) {
 }
 
 void require_stable_step(const Scene& scene) {
-  Model model = build_model(scene);
-  if (std::isinf(model.integrator->stability_limit())) return;
+  if (!scene.integrator) return;  // the default, Newmark's average acceleration, is unconditionally stable
+  if (std::isinf(integrators().make(*scene.integrator)->stability_limit())) return;
   const StabilityReport r = stability_report(scene);
   const double stable_dt = r.integrator_omega_dt / r.omega_max;
   if (r.dt > stable_dt) {

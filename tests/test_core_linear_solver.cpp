@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "TestSupport.hpp"
+#include "core/DiagonalBlocks.hpp"
 #include "core/LinearSolver.hpp"
 
 namespace flexlink {
@@ -23,7 +24,7 @@ TEST(LinearSolver, BlocksAreTheLinks) {
   for (const char* form : {"load", "moment"}) {
     const Scene s = load_scene(test::seed_scene_path(), {std::string("model.form=") + form});
     Model m = build_model(s);
-    const auto blocks = band_blocks(m.system->pattern());
+    const auto blocks = diagonal_blocks(m.system->pattern());
     ASSERT_EQ(blocks.size(), 3u);
     const int sizes[3] = {5, 13, 10};
     for (int k = 0; k < 3; ++k) {
