@@ -33,12 +33,7 @@ std::unique_ptr<Integrator> GeneralizedAlpha::from_yaml(const SceneNode& node, b
 }
 
 void GeneralizedAlpha::start(SecondOrderSystem& sys, LinearSolver& /*solver*/, State& s, bool consistent) {
-  stats_ = {};
-  sys.set_time(s.t);
-  if (consistent)
-    consistent_acceleration(sys, s);
-  else
-    s.a = Vector::Zero(sys.size());
+  start_at_rest_or_consistent(sys, s, consistent);
 }
 
 void GeneralizedAlpha::step(SecondOrderSystem& sys, LinearSolver& solver, double dt, State& s) {

@@ -57,4 +57,13 @@ void consistent_acceleration(SecondOrderSystem& sys, State& s) {
   mass_solver->solve(F - r - cv, s.a);
 }
 
+void Integrator::start_at_rest_or_consistent(SecondOrderSystem& sys, State& s, bool consistent) {
+  stats_ = {};
+  sys.set_time(s.t);
+  if (consistent)
+    consistent_acceleration(sys, s);
+  else
+    s.a = Vector::Zero(sys.size());
+}
+
 }  // namespace flexlink

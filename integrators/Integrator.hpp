@@ -76,6 +76,10 @@ class Integrator {
   const IntegratorStats& statistics() const { return stats_; }
 
  protected:
+  // The usual start(): resets the statistics, puts the system at s.t and sets s.a to the
+  // consistent initial acceleration, or to zero.
+  void start_at_rest_or_consistent(SecondOrderSystem& sys, State& s, bool consistent);
+
   IntegratorStats stats_;  // start() resets it, every internal step counts
 };
 

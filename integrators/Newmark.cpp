@@ -30,12 +30,7 @@ double Newmark::stability_limit() const {
 }
 
 void Newmark::start(SecondOrderSystem& sys, LinearSolver& /*solver*/, State& s, bool consistent) {
-  stats_ = {};
-  sys.set_time(s.t);
-  if (consistent)
-    consistent_acceleration(sys, s);
-  else
-    s.a = Vector::Zero(sys.size());
+  start_at_rest_or_consistent(sys, s, consistent);
 }
 
 void Newmark::step(SecondOrderSystem& sys, LinearSolver& solver, double dt, State& s) {

@@ -21,12 +21,7 @@ WilsonTheta::WilsonTheta(const SceneNode& node) {
 std::string WilsonTheta::name() const { return fmt::format("wilson_theta(theta={:g})", theta_); }
 
 void WilsonTheta::start(SecondOrderSystem& sys, LinearSolver& /*solver*/, State& s, bool consistent) {
-  stats_ = {};
-  sys.set_time(s.t);
-  if (consistent)
-    consistent_acceleration(sys, s);
-  else
-    s.a = Vector::Zero(sys.size());
+  start_at_rest_or_consistent(sys, s, consistent);
 }
 
 void WilsonTheta::step(SecondOrderSystem& sys, LinearSolver& solver, double dt, State& s) {
