@@ -31,7 +31,8 @@ part "ctest (build/)" ctest --test-dir build --output-on-failure --parallel "$jo
 
 if ! $quick; then
   asan() {
-    CC=gcc CXX=g++ cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFLEXLINK_SANITIZE=ON >/dev/null
+    CC=gcc CXX=g++ cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFLEXLINK_SANITIZE=ON \
+      -DFLEXLINK_BUILD_BENCH=OFF >/dev/null
     cmake --build build-asan --parallel "$jobs"
     # The browser and packaging tests exercise Chromium and CMake, not flexlink's code paths.
     ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
@@ -41,7 +42,7 @@ if ! $quick; then
 
   fuzz() {
     CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-      -DFLEXLINK_BUILD_FUZZER=ON -DFLEXLINK_BUILD_TESTS=OFF >/dev/null
+      -DFLEXLINK_BUILD_FUZZER=ON -DFLEXLINK_BUILD_TESTS=OFF -DFLEXLINK_BUILD_BENCH=OFF >/dev/null
     cmake --build build-fuzz --parallel "$jobs" --target fuzz_scene_loader
     rm -rf build-fuzz/corpus build-fuzz/crashes; mkdir -p build-fuzz/corpus build-fuzz/crashes
     # New inputs go to build-fuzz/corpus; input/ and tests/bad_inputs/ are only read.
