@@ -240,7 +240,7 @@ using SparseLu = EigenSparseSolver<Eigen::SparseLU<SparseMatrix, Eigen::COLAMDOr
 class AutoSolver final : public LinearSolver {
  public:
   explicit AutoSolver(bool symmetric) : symmetric_(symmetric) {}
-  std::string name() const override { return (active_ ? active_->name() : "undecided") + note_ + " (auto)"; }
+  std::string name() const override { return active_ ? active_->name() + note_ + " (auto)" : "none needed (auto)"; }
   bool needs_spd() const override { return false; }
   void analyze(const SparseMatrix& A) override {
     pattern_ = A;
