@@ -86,11 +86,22 @@ void check_state(const State& s, long step, const Mechanism& mech) {
   }
 }
 
+// A JSON string literal's contents: quotes, backslashes and control characters escaped.
+std::string json(const std::string& text) {
+  std::string out;
+  for (const char c : text) {
+    if (c == '"' || c == '\\') out += '\\', out += c;
+    else if (static_cast<unsigned char>(c) < 0x20) out += fmt::format("\\u{:04x}", static_cast<int>(c));
+    else out += c;
+  }
+  return out;
+}
+
 void write_summary(const RunSummary& r, const fs::path& dir) {
   AtomicFile f(dir, "summary.json");
   auto out = std::back_inserter(f.buffer());
-  fmt::format_to(out, "{{\n  \"scene\": \"{}\",\n  \"mechanism\": \"{}\",\n", r.scene, r.mechanism);
-  fmt::format_to(out, "  \"integrator\": \"{}\",\n  \"solver\": \"{}\",\n", r.integrator, r.solver);
+  fmt::format_to(out, "{{\n  \"scene\": \"{}\",\n  \"mechanism\": \"{}\",\n", json(r.scene), json(r.mechanism));
+  fmt::format_to(out, "  \"integrator\": \"{}\",\n  \"solver\": \"{}\",\n", json(r.integrator), json(r.solver));
   fmt::format_to(out, "  \"dofs\": {},\n  \"steps\": {},\n  \"dt\": {:.17g},\n  \"t_end\": {:.17g},\n", r.dofs,
                  r.steps, r.dt, r.t_end);
   fmt::format_to(out, "  \"integrator_steps\": {},\n  \"rejected_steps\": {},\n", r.integrator_steps, r.rejected_steps);
