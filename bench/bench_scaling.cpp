@@ -21,6 +21,7 @@ void newmark_step(benchmark::State& state, const std::string& form, const std::s
   // dt = 1e-6 s: with a0 M = 4 m / dt^2 dominating, H stays numerically positive definite up to
   // n = 1e6, where K_e alone (condition ~ N^4) is not; the cost per step does not depend on dt.
   const Scene scene = load_scene(kSeed, {"model.form=" + form, "solver.type=" + solver, "time.steps=30000", "time.end=0.03",
+                                         "output.fields=[deflection]", "output.every=30000",  // nothing is written
                                          "mechanism.links.crank.mass_points=" + std::to_string(5 * s),
                                          "mechanism.links.coupler.mass_points=" + std::to_string(13 * s),
                                          "mechanism.links.rocker.mass_points=" + std::to_string(10 * s)});
