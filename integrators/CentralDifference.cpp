@@ -6,12 +6,7 @@ CentralDifference::CentralDifference(const SceneNode& node) { node.allow({"type"
 
 void CentralDifference::start(SecondOrderSystem& sys, LinearSolver& solver, State& s, bool consistent) {
   stats_ = {};
-  sys.set_time(s.t);
-  mass_.update(sys, solver);
-  if (consistent)
-    mass_.acceleration(sys, solver, s.u, s.v, s.a);
-  else
-    s.a = Vector::Zero(sys.size());
+  mass_.start(sys, solver, s, consistent);
 }
 
 void CentralDifference::step(SecondOrderSystem& sys, LinearSolver& solver, double dt, State& s) {

@@ -39,25 +39,11 @@ std::string DormandPrince::name() const {
   return fmt::format("dopri5(rtol={:g}, atol={:g}, atol_velocity={:g})", rtol_, atol_, atol_v_);
 }
 
-void DormandPrince::rhs(SecondOrderSystem& sys, LinearSolver& solver, double t, const Vector& u,
-                        const Vector& v, Vector& a) {
-  if (sys.time() != t) {
-    sys.set_time(t);
-    mass_.update(sys, solver);
-  }
-  mass_.acceleration(sys, solver, u, v, a);
-}
-
 void DormandPrince::start(SecondOrderSystem& sys, LinearSolver& solver, State& s, bool consistent) {
   stats_ = {};
   h_ = 0;
   err_old_ = 1e-4;
-  sys.set_time(s.t);
-  mass_.update(sys, solver);
-  if (consistent)
-    mass_.acceleration(sys, solver, s.u, s.v, s.a);
-  else
-    s.a = Vector::Zero(sys.size());
+  mass_.start(sys, solver, s, consistent);
 }
 
 double DormandPrince::error_norm(const State& s) const {
@@ -75,7 +61,7 @@ void DormandPrince::step(SecondOrderSystem& sys, LinearSolver& solver, double dt
   const double t_end = s.t + dt;
   // k1 = f(t, y): the committed state's own derivative (exact FSAL after an accepted step).
   ku_[0] = s.v;
-  rhs(sys, solver, s.t, s.u, s.v, kv_[0]);
+  mass_.acceleration_at(sys, solver, s.t, s.u, s.v, kv_[0]);
   if (h_ <= 0) {  // Hairer's initial step guess: from |y|, |f| and a trial Euler step.
     const double d0 = std::sqrt(s.u.squaredNorm() / (atol_ * atol_) + s.v.squaredNorm() / (atol_v_ * atol_v_));
     const double d1 =
@@ -97,7 +83,7 @@ void DormandPrince::step(SecondOrderSystem& sys, LinearSolver& solver, double dt
         v_ += (h * A[i][j]) * kv_[j];
       }
       ku_[i] = v_;
-      rhs(sys, solver, i == 6 || i == 5 ? (last ? t_end : s.t + h) : s.t + c[i] * h, u_, v_, kv_[i]);
+      mass_.acceleration_at(sys, solver, i == 6 || i == 5 ? (last ? t_end : s.t + h) : s.t + c[i] * h, u_, v_, kv_[i]);
     }
     // u_, v_ now hold the 5th-order solution (stage 7 is evaluated there: FSAL).
     eu_ = (h * E[0]) * ku_[0];

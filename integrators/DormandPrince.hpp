@@ -26,7 +26,6 @@ class DormandPrince final : public Integrator {
   void step(SecondOrderSystem& sys, LinearSolver& solver, double dt, State& s) override;
 
  private:
-  void rhs(SecondOrderSystem& sys, LinearSolver& solver, double t, const Vector& u, const Vector& v, Vector& a);
   double error_norm(const State& s) const;
 
   double rtol_, atol_, atol_v_;

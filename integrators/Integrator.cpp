@@ -57,6 +57,24 @@ void consistent_acceleration(SecondOrderSystem& sys, State& s) {
   mass_solver->solve(F - r - cv, s.a);
 }
 
+void MassSolver::acceleration_at(SecondOrderSystem& sys, LinearSolver& solver, double t, const Vector& u,
+                                 const Vector& v, Vector& a) {
+  if (sys.time() != t) {
+    sys.set_time(t);
+    update(sys, solver);
+  }
+  acceleration(sys, solver, u, v, a);
+}
+
+void MassSolver::start(SecondOrderSystem& sys, LinearSolver& solver, State& s, bool consistent) {
+  sys.set_time(s.t);
+  update(sys, solver);
+  if (consistent)
+    acceleration(sys, solver, s.u, s.v, s.a);
+  else
+    s.a = Vector::Zero(sys.size());
+}
+
 void Integrator::start_at_rest_or_consistent(SecondOrderSystem& sys, State& s, bool consistent) {
   stats_ = {};
   sys.set_time(s.t);

@@ -47,6 +47,11 @@ class MassSolver {
   // a = M^-1 (F - K u - C v) at sys.time() (after update()).
   void acceleration(const SecondOrderSystem& sys, LinearSolver& solver, const Vector& u, const Vector& v,
                     Vector& a);
+  // The same at time t: moves the system there (and reads M) first if it is elsewhere.
+  void acceleration_at(SecondOrderSystem& sys, LinearSolver& solver, double t, const Vector& u, const Vector& v,
+                       Vector& a);
+  // An explicit scheme's start(): the system at s.t, M read, s.a consistent or zero.
+  void start(SecondOrderSystem& sys, LinearSolver& solver, State& s, bool consistent);
 
  private:
   bool diagonal_ = false;

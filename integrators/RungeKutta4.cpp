@@ -8,42 +8,28 @@ RungeKutta4::RungeKutta4(const SceneNode& node) { node.allow({"type"}); }
 
 double RungeKutta4::stability_limit() const { return 2.0 * std::sqrt(2.0); }
 
-void RungeKutta4::rhs(SecondOrderSystem& sys, LinearSolver& solver, double t, const Vector& u,
-                      const Vector& v, Vector& a) {
-  if (sys.time() != t) {
-    sys.set_time(t);
-    mass_.update(sys, solver);
-  }
-  mass_.acceleration(sys, solver, u, v, a);
-}
-
 void RungeKutta4::start(SecondOrderSystem& sys, LinearSolver& solver, State& s, bool consistent) {
   stats_ = {};
-  sys.set_time(s.t);
-  mass_.update(sys, solver);
   // The scheme does not carry an acceleration: s.a is for output only.
-  if (consistent)
-    mass_.acceleration(sys, solver, s.u, s.v, s.a);
-  else
-    s.a = Vector::Zero(sys.size());
+  mass_.start(sys, solver, s, consistent);
 }
 
 void RungeKutta4::step(SecondOrderSystem& sys, LinearSolver& solver, double dt, State& s) {
   const double t = s.t, h = dt;
   ku_[0] = s.v;
-  rhs(sys, solver, t, s.u, s.v, kv_[0]);
+  mass_.acceleration_at(sys, solver, t, s.u, s.v, kv_[0]);
   u_ = s.u + (h / 2) * ku_[0];
   v_ = s.v + (h / 2) * kv_[0];
   ku_[1] = v_;
-  rhs(sys, solver, t + h / 2, u_, v_, kv_[1]);
+  mass_.acceleration_at(sys, solver, t + h / 2, u_, v_, kv_[1]);
   u_ = s.u + (h / 2) * ku_[1];
   v_ = s.v + (h / 2) * kv_[1];
   ku_[2] = v_;
-  rhs(sys, solver, t + h / 2, u_, v_, kv_[2]);
+  mass_.acceleration_at(sys, solver, t + h / 2, u_, v_, kv_[2]);
   u_ = s.u + h * ku_[2];
   v_ = s.v + h * kv_[2];
   ku_[3] = v_;
-  rhs(sys, solver, t + h, u_, v_, kv_[3]);
+  mass_.acceleration_at(sys, solver, t + h, u_, v_, kv_[3]);
   s.u += (h / 6) * (ku_[0] + 2 * ku_[1] + 2 * ku_[2] + ku_[3]);
   s.v += (h / 6) * (kv_[0] + 2 * kv_[1] + 2 * kv_[2] + kv_[3]);
   s.t = t + h;

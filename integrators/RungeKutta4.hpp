@@ -21,7 +21,6 @@ class RungeKutta4 final : public Integrator {
 
  private:
   // a = M^-1 (F - K u - C v) at time t (moves the system to t).
-  void rhs(SecondOrderSystem& sys, LinearSolver& solver, double t, const Vector& u, const Vector& v, Vector& a);
   MassSolver mass_;
   Vector ku_[4], kv_[4], u_, v_;
 };
