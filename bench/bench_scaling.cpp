@@ -58,7 +58,8 @@ BENCHMARK_CAPTURE(newmark_step, load_cholmod, "load", "cholmod")->Apply([](auto*
 BENCHMARK_CAPTURE(newmark_step, load_umfpack, "load", "umfpack")->Apply([](auto* b) { sizes(b, 35715); });
 BENCHMARK_CAPTURE(newmark_step, load_sparse_lu, "load", "sparse_lu")->Apply([](auto* b) { sizes(b, 3572); });
 BENCHMARK_CAPTURE(newmark_step, load_dense, "load", "dense")->Apply([](auto* b) { sizes(b, 72); });
-BENCHMARK_CAPTURE(newmark_step, moment_banded, "moment", "banded")->Apply([](auto* b) { sizes(b, 357); });
+// The moment form is capped at 2000 points per link (dense blocks: docs/cli.md).
+BENCHMARK_CAPTURE(newmark_step, moment_banded, "moment", "banded")->Apply([](auto* b) { sizes(b, 72); });
 BENCHMARK_CAPTURE(newmark_step, seed_dense_moment_form, "moment", "dense")->Apply([](auto* b) { sizes(b, 72); });
 
 BENCHMARK_MAIN();

@@ -4,7 +4,7 @@ ns per DOF per step (medians of the repetitions) per variant and n, ratios again
 moment form, and the exponent p of a least-squares fit  time per step ~ n^p  over n = 1e3 .. 1e6.
 
     build/bench/bench_scaling --benchmark_repetitions=3 --benchmark_out=scaling.json
-    bench/scaling_table.py scaling.json
+    bench/scaling_table.py scaling.json [more.json ...]   # several runs' results are combined
 """
 import json
 import math
@@ -12,8 +12,8 @@ import sys
 from collections import defaultdict
 
 
-def main(path):
-    runs = json.load(open(path))["benchmarks"]
+def main(paths):
+    runs = [r for path in paths for r in json.load(open(path))["benchmarks"]]
     ns = defaultdict(dict)  # variant -> n -> ns/DOF/step (median)
     for r in runs:
         if r.get("aggregate_name") != "median":
@@ -45,4 +45,4 @@ def main(path):
 
 
 if __name__ == "__main__":
-    main(sys.argv[1])
+    main(sys.argv[1:])
