@@ -42,13 +42,16 @@ endforeach()
 find_package(BLAS REQUIRED)
 find_package(LAPACK REQUIRED)
 
-# Every .cpp under the four model folders belongs to the library: adding an integrator, element or
+# Every .cpp under the library folders belongs to the library: adding an integrator, element or
 # mechanism needs no edit here.
 file(GLOB FLEXLINK_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/elements/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/integrators/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/mechanisms/*.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/mechanisms/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/model/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/analyses/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/output/*.cpp)
 add_library(flexlink ${FLEXLINK_SOURCES})
 add_library(flexlink::flexlink ALIAS flexlink)
 # SuiteSparse paths stay out of the installed package: flexlinkConfig.cmake finds them again.
@@ -79,14 +82,14 @@ endif()
 if(FLEXLINK_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
-# Installation: library, headers (keeping their core/ elements/ integrators/ mechanisms/ layout
+# Installation: library, headers (keeping their folder layout
 # under include/flexlink), the CLI, and a CMake package: find_package(flexlink) gives
 # flexlink::flexlink.
 install(TARGETS flexlink EXPORT flexlinkTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS flexlink_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY core elements integrators mechanisms
+install(DIRECTORY core elements integrators mechanisms model analyses output
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/flexlink FILES_MATCHING PATTERN "*.hpp")
 set(FLEXLINK_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/flexlink)
 install(EXPORT flexlinkTargets NAMESPACE flexlink:: DESTINATION ${FLEXLINK_CMAKE_DIR})

@@ -16,10 +16,10 @@
 #include <iostream>
 
 #include "core/Error.hpp"
-#include "core/Report.hpp"
-#include "core/Simulation.hpp"
+#include "output/Report.hpp"
+#include "analyses/Simulation.hpp"
 #include "mechanisms/FourBar.hpp"
-#include "core/Stability.hpp"
+#include "analyses/Stability.hpp"
 
 namespace {
 

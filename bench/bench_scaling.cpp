@@ -8,7 +8,7 @@
 #include <string>
 
 #include "core/Scene.hpp"
-#include "core/Simulation.hpp"
+#include "analyses/Simulation.hpp"
 
 namespace {
 

@@ -15,8 +15,8 @@
 
 #include "core/DiagonalBlocks.hpp"
 #include "core/Error.hpp"
-#include "core/Simulation.hpp"
-#include "core/Stability.hpp"
+#include "analyses/Simulation.hpp"
+#include "analyses/Stability.hpp"
 #include "integrators/IntegratorRegistry.hpp"
 
 using namespace flexlink;

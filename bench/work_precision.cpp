@@ -35,7 +35,7 @@
 
 #include "core/DiagonalBlocks.hpp"
 #include "core/Error.hpp"
-#include "core/Simulation.hpp"
+#include "analyses/Simulation.hpp"
 
 using namespace flexlink;
 namespace fs = std::filesystem;

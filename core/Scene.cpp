@@ -153,7 +153,7 @@ Scene load_scene(const std::string& file, const std::vector<std::string>& overri
     s.solver = sol->choice("type", "auto", {"auto", "banded", "cholmod", "umfpack", "sparse_lu", "dense"});
   }
   if (auto o = root.find("output")) {
-    o->allow({"fields", "every", "links", "points", "report"});  // report: read by core/Report
+    o->allow({"fields", "every", "links", "points", "report"});  // report: read by output/Report
     s.output.links = o->find("links");
     s.output.points = o->find("points");
     if (auto f = o->find("fields")) {

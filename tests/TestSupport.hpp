@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "core/Scene.hpp"
-#include "core/Simulation.hpp"
+#include "analyses/Simulation.hpp"
 
 namespace flexlink::test {
 

@@ -8,7 +8,7 @@
 
 #include "MechanismTestKit.hpp"
 #include "core/Error.hpp"
-#include "core/Simulation.hpp"
+#include "analyses/Simulation.hpp"
 #include "elements/LumpedFdLink.hpp"
 #include "elements/RigidLink.hpp"
 #include "mechanisms/FourBar.hpp"

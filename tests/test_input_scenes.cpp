@@ -4,7 +4,7 @@
 
 #include <numbers>
 
-#include "core/Simulation.hpp"
+#include "analyses/Simulation.hpp"
 #include "mechanisms/SliderCrank.hpp"
 
 namespace flexlink {

@@ -11,8 +11,8 @@
 #include <fmt/format.h>
 
 #include "core/Error.hpp"
-#include "core/Simulation.hpp"
-#include "core/Stability.hpp"
+#include "analyses/Simulation.hpp"
+#include "analyses/Stability.hpp"
 #include "integrators/IntegratorRegistry.hpp"
 
 namespace flexlink {

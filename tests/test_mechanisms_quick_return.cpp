@@ -7,7 +7,7 @@
 
 #include "MechanismTestKit.hpp"
 #include "core/Error.hpp"
-#include "core/Simulation.hpp"
+#include "analyses/Simulation.hpp"
 #include "mechanisms/MechanismRegistry.hpp"
 #include "mechanisms/QuickReturn.hpp"
 

@@ -7,9 +7,9 @@
 #include <numbers>
 
 #include "MechanismTestKit.hpp"
-#include "core/ElasticSystem.hpp"
+#include "model/ElasticSystem.hpp"
 #include "core/Error.hpp"
-#include "core/Simulation.hpp"
+#include "analyses/Simulation.hpp"
 #include "mechanisms/MechanismRegistry.hpp"
 #include "mechanisms/SliderCrank.hpp"
 

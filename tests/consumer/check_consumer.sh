@@ -7,7 +7,7 @@ build=$(realpath "$1") source=$(realpath "$2") work=$3
 rm -rf "$work"; mkdir -p "$work"; work=$(realpath "$work")
 cmake --install "$build" --prefix "$work/stage" >"$work/install.log"
 test -x "$work/stage/bin/flexlink"
-test -f "$work/stage/include/flexlink/core/Simulation.hpp"
+test -f "$work/stage/include/flexlink/analyses/Simulation.hpp"
 test -f "$work/stage/include/flexlink/mechanisms/FourBar.hpp"
 cmake -S "$source/tests/consumer" -B "$work/build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
   -DCMAKE_PREFIX_PATH="$work/stage" >"$work/configure.log"

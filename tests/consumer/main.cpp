@@ -4,7 +4,7 @@
 #include <exception>
 
 #include "core/Error.hpp"
-#include "core/Simulation.hpp"
+#include "analyses/Simulation.hpp"
 
 int main(int argc, char** argv) {
   if (argc != 3) {

@@ -12,7 +12,7 @@
 #include <string>
 
 #include "core/Error.hpp"
-#include "core/Simulation.hpp"
+#include "analyses/Simulation.hpp"
 
 namespace {
 

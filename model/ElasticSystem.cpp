@@ -1,4 +1,4 @@
-#include "core/ElasticSystem.hpp"
+#include "model/ElasticSystem.hpp"
 
 #include <algorithm>
 

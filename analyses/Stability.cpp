@@ -1,4 +1,4 @@
-#include "core/Stability.hpp"
+#include "analyses/Stability.hpp"
 
 #include <fmt/format.h>
 
@@ -8,7 +8,7 @@
 
 #include "core/DiagonalBlocks.hpp"
 #include "core/Error.hpp"
-#include "core/Simulation.hpp"
+#include "analyses/Simulation.hpp"
 #include "integrators/IntegratorRegistry.hpp"
 
 namespace flexlink {

@@ -1,4 +1,4 @@
-#include "core/Simulation.hpp"
+#include "analyses/Simulation.hpp"
 
 #include <fmt/format.h>
 
@@ -6,8 +6,9 @@
 #include <cmath>
 #include <iterator>
 
+#include "analyses/Integrate.hpp"
 #include "core/Error.hpp"
-#include "core/Report.hpp"
+#include "output/Report.hpp"
 #include "integrators/IntegratorRegistry.hpp"
 #include "integrators/Newmark.hpp"
 #include "mechanisms/MechanismRegistry.hpp"
@@ -138,13 +139,11 @@ void simulate(const Scene& scene, Model& model,
   model.integrator->start(*model.system, *model.solver, s, scene.model.initial_acceleration == "consistent");
   check_state(s, 0, *model.mechanism);
   visit(s, model.system->rigid());
-  const double dt = scene.t_end / static_cast<double>(scene.steps);
-  for (long step = 1; step <= scene.steps; ++step) {
-    model.integrator->step(*model.system, *model.solver, dt, s);
-    s.t = scene.t_end * static_cast<double>(step) / static_cast<double>(scene.steps);  // no drift
-    check_state(s, step, *model.mechanism);
-    visit(s, model.system->rigid());
-  }
+  integrate(*model.system, *model.integrator, *model.solver, s, 0.0, scene.t_end, scene.steps,
+            [&](long step, const State& state) {
+              check_state(state, step, *model.mechanism);
+              visit(state, model.system->rigid());
+            });
 }
 
 RunSummary run_scene(const Scene& scene, const fs::path& out_dir, const std::function<void(long)>& on_step,

@@ -1,4 +1,4 @@
-// core/Report: report.html is complete when a run succeeds, absent when it fails, bounded in size
+// output/Report: report.html is complete when a run succeeds, absent when it fails, bounded in size
 // for long runs, and states the exaggeration factor it drew with.
 #include <gtest/gtest.h>
 
@@ -9,7 +9,7 @@
 #include <sstream>
 
 #include "core/Error.hpp"
-#include "core/Simulation.hpp"
+#include "analyses/Simulation.hpp"
 
 namespace fs = std::filesystem;
 using namespace flexlink;

@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "core/ElasticSystem.hpp"
+#include "model/ElasticSystem.hpp"
 #include "core/LinearSolver.hpp"
-#include "core/Recorder.hpp"
+#include "output/Recorder.hpp"
 #include "core/Scene.hpp"
 #include "integrators/Integrator.hpp"
 #include "mechanisms/Mechanism.hpp"
@@ -40,7 +40,7 @@ Model build_model(const Scene& scene);
 // Runs the scene to its end, writing the requested outputs into out_dir (created if needed) and
 // summary.json (always the last file written). `on_step(n)` is called after every committed step
 // (progress display; it may throw to abandon the run, which then leaves no output file behind).
-// With `report`, report.html (core/Report) is written too, before summary.json.
+// With `report`, report.html (output/Report) is written too, before summary.json.
 RunSummary run_scene(const Scene& scene, const std::filesystem::path& out_dir,
                      const std::function<void(long)>& on_step = {}, bool report = false);
 

@@ -1,4 +1,4 @@
-#include "core/Recorder.hpp"
+#include "output/Recorder.hpp"
 
 #include <cerrno>
 #include <cmath>

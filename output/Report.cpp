@@ -1,4 +1,4 @@
-#include "core/Report.hpp"
+#include "output/Report.hpp"
 
 #include <fmt/format.h>
 

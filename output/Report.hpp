@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-#include "core/Recorder.hpp"
+#include "output/Recorder.hpp"
 #include "core/Scene.hpp"
 #include "mechanisms/Mechanism.hpp"
 
