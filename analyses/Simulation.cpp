@@ -19,16 +19,18 @@ namespace fs = std::filesystem;
 
 Model build_model(const Scene& scene) {
   Model m;
-  m.mechanism = mechanisms().make(scene.mechanism, scene.model.form);
-  if (m.mechanism->dofs() == 0)
-    scene.mechanism.at("links").fail("every link is rigid: there is no elastic motion to compute");
-  m.system = std::make_unique<ElasticSystem>(*m.mechanism, scene.damping.mass, scene.damping.stiffness,
-                                             scene.model.geometric_stiffness);
+  std::unique_ptr<MechanismParts> parts = mechanisms().make(scene.mechanism, scene.model.form);
+  int dofs = 0;
+  for (const auto& e : parts->elements) dofs += e->dofs();
+  if (dofs == 0) scene.mechanism.at("links").fail("every link is rigid: there is no elastic motion to compute");
+  m.mechanism = std::shared_ptr<const Mechanism>(std::move(parts->mechanism));
+  m.system = std::make_unique<ElasticModel>(m.mechanism, std::move(parts->elements), scene.damping.mass,
+                                            scene.damping.stiffness, scene.model.geometric_stiffness);
   m.integrator = scene.integrator ? integrators().make(*scene.integrator)
                                   : std::make_unique<Newmark>(0.25, 0.5);
   m.solver = make_linear_solver(scene.solver, m.system->symmetric());
   bool any_stress = false;
-  for (int k = 0; k < m.mechanism->link_count(); ++k) any_stress |= m.mechanism->element(k).stress_per_moment() > 0;
+  for (int k = 0; k < m.system->element_count(); ++k) any_stress |= (m.system->element(k).output_fields() & kStress) != 0;
   if (scene.output.stress && !any_stress) {
     std::optional<SceneNode> at;
     if (auto o = scene.root.find("output")) at = o->find("fields");
@@ -41,7 +43,8 @@ Model build_model(const Scene& scene) {
   // The CSV files grow with recorded steps x DOFs (about 24 bytes a number): refuse a scene that
   // would fill a disk before it starts rather than after hours.
   const double rows = std::floor(static_cast<double>(scene.steps) / static_cast<double>(scene.output.every)) + 2;
-  const double per_field = static_cast<double>(m.system->size());
+  double per_field = 0;  // output stations of all links
+  for (int k = 0; k < m.system->element_count(); ++k) per_field += m.system->element(k).station_count();
   const double columns = per_field * ((scene.output.deflection ? 1 : 0) + (scene.output.moment ? 1 : 0) +
                                       (scene.output.stress ? 1 : 0)) +
                          (scene.output.reactions ? 2.0 * static_cast<double>(m.mechanism->hinge_names().size()) + 1 : 0);
@@ -61,31 +64,45 @@ Model build_model(const Scene& scene) {
 
 namespace {
 
-// One pass over u per link (a NaN fails every comparison) and one sum each over v and a.
-void check_state(const State& s, long step, const Mechanism& mech) {
-  auto not_finite = [&] {
-    return NumericalError(fmt::format("step {} (t = {:.9g} s): the state is not finite; the integration "
-                                      "broke down, nothing of this step was written",
-                                      step, s.t));
-  };
-  if (!std::isfinite(s.v.sum() + s.a.sum())) throw not_finite();
-  for (int k = 0; k < mech.link_count(); ++k) {
-    const LinkElement& e = mech.element(k);
-    const double* u = s.u.data() + mech.offset(k);
-    bool bounded = true;
-    for (int j = 0; j < e.dofs(); ++j) bounded &= std::abs(u[j]) <= e.length();
-    if (bounded) continue;
-    double worst = 0;
-    for (int j = 0; j < e.dofs(); ++j) {
-      if (!std::isfinite(u[j])) throw not_finite();
-      worst = std::max(worst, std::abs(u[j]));
+// Every link's deflection (through its output mapping) within its length, and v, a finite: a NaN
+// fails every comparison. Elements without a deflection field are checked for finite DOF values.
+class StateCheck {
+ public:
+  explicit StateCheck(const ElasticModel& model) : model_(model) {}
+  void operator()(const State& s, long step) {
+    auto not_finite = [&] {
+      return NumericalError(fmt::format("step {} (t = {:.9g} s): the state is not finite; the integration "
+                                        "broke down, nothing of this step was written",
+                                        step, s.t));
+    };
+    if (!std::isfinite(s.v.sum() + s.a.sum())) throw not_finite();
+    for (int k = 0; k < model_.element_count(); ++k) {
+      const LinkElement& e = model_.element(k);
+      if (e.dofs() == 0) continue;
+      model_.local_values(k, s.u, local_);
+      const bool has_deflection = (e.output_fields() & kDeflection) != 0;
+      if (has_deflection) e.output(local_, kDeflection, out_);
+      const Eigen::VectorXd& v = has_deflection ? out_.deflection : local_;
+      bool bounded = true;
+      for (Eigen::Index j = 0; j < v.size(); ++j) bounded &= has_deflection ? std::abs(v[j]) <= e.length() : std::isfinite(v[j]);
+      if (bounded) continue;
+      double worst = 0;
+      for (Eigen::Index j = 0; j < v.size(); ++j) {
+        if (!std::isfinite(v[j])) throw not_finite();
+        worst = std::max(worst, std::abs(v[j]));
+      }
+      throw NumericalError(fmt::format(
+          "step {} (t = {:.9g} s): the {}'s deflection {:.3g} m exceeds its length {:.3g} m; the "
+          "solution is exploding (unstable step or a linkage near its limits)",
+          step, s.t, e.name(), worst, e.length()));
     }
-    throw NumericalError(fmt::format(
-        "step {} (t = {:.9g} s): the {}'s deflection {:.3g} m exceeds its length {:.3g} m; the "
-        "solution is exploding (unstable step or a linkage near its limits)",
-        step, s.t, e.name(), worst, e.length()));
   }
-}
+
+ private:
+  const ElasticModel& model_;
+  Eigen::VectorXd local_;
+  StationOutput out_;
+};
 
 // A JSON string literal's contents: quotes, backslashes and control characters escaped.
 std::string json(const std::string& text) {
@@ -137,22 +154,28 @@ void simulate(const Scene& scene, Model& model,
   s.u = Vector::Zero(n);
   s.v = Vector::Zero(n);
   model.integrator->start(*model.system, *model.solver, s, scene.model.initial_acceleration == "consistent");
-  check_state(s, 0, *model.mechanism);
+  StateCheck check_state(*model.system);
+  check_state(s, 0);
   visit(s, model.system->rigid());
   integrate(*model.system, *model.integrator, *model.solver, s, 0.0, scene.t_end, scene.steps,
             [&](long step, const State& state) {
-              check_state(state, step, *model.mechanism);
+              check_state(state, step);
               visit(state, model.system->rigid());
             });
 }
 
 RunSummary run_scene(const Scene& scene, const fs::path& out_dir, const std::function<void(long)>& on_step,
                      bool report) {
-  const auto start = std::chrono::steady_clock::now();
   Model model = build_model(scene);
-  Recorder recorder(scene, *model.mechanism, out_dir);
+  return run_scene(scene, model, out_dir, on_step, report);
+}
+
+RunSummary run_scene(const Scene& scene, Model& model, const fs::path& out_dir,
+                     const std::function<void(long)>& on_step, bool report) {
+  const auto start = std::chrono::steady_clock::now();
+  Recorder recorder(scene, *model.system, out_dir);
   std::unique_ptr<Report> html;
-  if (report) html = std::make_unique<Report>(scene, *model.mechanism, out_dir);
+  if (report) html = std::make_unique<Report>(scene, *model.system, out_dir);
   RunSummary r;
   r.scene = scene.file;
   r.mechanism = model.mechanism->describe();
@@ -160,7 +183,7 @@ RunSummary run_scene(const Scene& scene, const fs::path& out_dir, const std::fun
   r.dofs = static_cast<int>(model.system->size());
   r.steps = scene.steps;
   r.t_end = scene.t_end;
-  r.dt = scene.t_end / static_cast<double>(scene.steps);
+  r.dt = scene.dt();
   long step = 0;
   simulate(scene, model, [&](const State& s, const RigidState& rigid) {
     if (step % scene.output.every == 0 || step == scene.steps) {
@@ -172,7 +195,7 @@ RunSummary run_scene(const Scene& scene, const fs::path& out_dir, const std::fun
     ++step;
   });
   recorder.commit();
-  r.solver = model.solver->name();
+  r.solver = model.solver->used_name();
   r.factorizations = model.solver->factorizations();
   r.integrator_steps = model.integrator->statistics().steps;
   r.rejected_steps = model.integrator->statistics().rejected;

@@ -1,12 +1,13 @@
 #pragma once
-// One run of a scene: mechanism -> elastic system -> integrator -> recorder.
+// One run of a scene: mechanism -> elastic model -> integrator -> recorder. The model is built once
+// (build_model) and shared by the stability check, `info` and the run.
 #include <filesystem>
 #include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
-#include "model/ElasticSystem.hpp"
+#include "model/ElasticModel.hpp"
 #include "core/LinearSolver.hpp"
 #include "output/Recorder.hpp"
 #include "core/Scene.hpp"
@@ -27,8 +28,8 @@ struct RunSummary {
 
 // Everything built from a scene, ready to step. Exposed for tests and benchmarks.
 struct Model {
-  std::unique_ptr<Mechanism> mechanism;
-  std::unique_ptr<ElasticSystem> system;
+  std::shared_ptr<const Mechanism> mechanism;  // the same object as system->mechanism()
+  std::unique_ptr<ElasticModel> system;
   std::unique_ptr<Integrator> integrator;
   std::unique_ptr<LinearSolver> solver;
 };
@@ -42,6 +43,9 @@ Model build_model(const Scene& scene);
 // (progress display; it may throw to abandon the run, which then leaves no output file behind).
 // With `report`, report.html (output/Report) is written too, before summary.json.
 RunSummary run_scene(const Scene& scene, const std::filesystem::path& out_dir,
+                     const std::function<void(long)>& on_step = {}, bool report = false);
+// The same on a model already built from the scene (build_model(scene)); the run starts it at t = 0.
+RunSummary run_scene(const Scene& scene, Model& model, const std::filesystem::path& out_dir,
                      const std::function<void(long)>& on_step = {}, bool report = false);
 
 // Steps the model through the scene's motion without writing anything; calls visit(state, rigid)

@@ -35,8 +35,12 @@ double highest_frequency(const SecondOrderSystem& sys) {
 
 StabilityReport stability_report(const Scene& scene) {
   Model model = build_model(scene);
+  return stability_report(scene, model);
+}
+
+StabilityReport stability_report(const Scene& scene, Model& model) {
   StabilityReport r;
-  r.dt = scene.t_end / static_cast<double>(scene.steps);
+  r.dt = scene.dt();
   r.integrator = model.integrator->name();
   r.integrator_omega_dt = model.integrator->stability_limit();
   const long samples = std::min<long>(scene.steps, 2000);
@@ -59,9 +63,15 @@ StabilityReport stability_report(const Scene& scene) {
 }
 
 void require_stable_step(const Scene& scene) {
+  if (!scene.integrator) return;
+  Model model = build_model(scene);
+  require_stable_step(scene, model);
+}
+
+void require_stable_step(const Scene& scene, Model& model) {
   if (!scene.integrator) return;  // the default, Newmark's average acceleration, is unconditionally stable
-  if (std::isinf(integrators().make(*scene.integrator)->stability_limit())) return;
-  const StabilityReport r = stability_report(scene);
+  if (std::isinf(model.integrator->stability_limit())) return;
+  const StabilityReport r = stability_report(scene, model);
   const double stable_dt = r.integrator_omega_dt / r.omega_max;
   if (r.dt > stable_dt) {
     const long steps = static_cast<long>(std::ceil(scene.t_end / stable_dt));

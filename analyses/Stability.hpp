@@ -34,11 +34,17 @@ struct StabilityReport {
   std::vector<ExplicitBound> explicit_bounds;  // every registered scheme with a finite bound
 };
 
-// Builds the scene's model and walks its rigid motion.
+struct Model;
+
+// Walks the rigid motion of the scene's model (built once by build_model(scene), moved through the
+// motion and left at its last sample; a run starts it again at t = 0).
+StabilityReport stability_report(const Scene& scene, Model& model);
+// The same on a model built here.
 StabilityReport stability_report(const Scene& scene);
 
 // Throws InputError naming both dt and the stable dt when the scene's integrator is conditionally
 // stable and dt * omega_max exceeds its bound.
+void require_stable_step(const Scene& scene, Model& model);
 void require_stable_step(const Scene& scene);
 
 }  // namespace flexlink

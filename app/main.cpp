@@ -92,7 +92,7 @@ class Progress {
 
 // Walks the rigid motion at every step: assembly and toggle problems surface before any output.
 void walk_motion(const Scene& scene, Model& model) {
-  const double dt = scene.t_end / static_cast<double>(scene.steps);
+  const double dt = scene.dt();
   for (long n = 0; n <= scene.steps; ++n) {
     if (n % 1024 == 0) check_interrupt(n, dt * static_cast<double>(n));
     model.system->set_time(dt * static_cast<double>(n));
@@ -100,24 +100,24 @@ void walk_motion(const Scene& scene, Model& model) {
 }
 
 void print_info(const std::string& scene_file, const Scene& scene, Model& model) {
-  const double dt = scene.t_end / static_cast<double>(scene.steps);
+  const double dt = scene.dt();
   const Mechanism& m = *model.mechanism;
   fmt::print("scene        {}\n", scene_file);
   fmt::print("mechanism    {}\n", m.describe());
   if (const auto* fb = dynamic_cast<const FourBar*>(&m)) {
-    const double crank = fb->element(0).length(), coupler = fb->element(1).length(), rocker = fb->element(2).length();
+    const double crank = fb->link(0).length, coupler = fb->link(1).length, rocker = fb->link(2).length;
     fmt::print("grashof      {}\n", grashof_class(crank, coupler, rocker, fb->ground()));
   }
   fmt::print("form         {}\n", scene.model.form);
   std::string per_link;
-  for (int k = 0; k < m.link_count(); ++k)
-    per_link += fmt::format("{}{} {}", k ? ", " : "", m.element(k).name(), m.element(k).dofs());
+  for (int k = 0; k < model.system->element_count(); ++k)
+    per_link += fmt::format("{}{} {}", k ? ", " : "", model.system->element(k).name(), model.system->element(k).dofs());
   fmt::print("dofs         {} ({})\n", model.system->size(), per_link);
   fmt::print("time         {} s in {} steps (dt = {:.6g} s)\n", scene.t_end, scene.steps, dt);
   fmt::print("integrator   {}\n", model.integrator->name());
   model.solver->analyze(model.system->pattern());  // auto decides from the pattern
   fmt::print("solver       {}\n", model.solver->name());
-  const StabilityReport st = stability_report(scene);
+  const StabilityReport st = stability_report(scene, model);
   fmt::print("omega_max    {:.6g} rad/s at t = 0, {:.6g} rad/s over the motion (at t = {:.6g} s, {} samples)\n",
              st.omega_max_start, st.omega_max, st.omega_max_time, st.samples);
   for (const ExplicitBound& b : st.explicit_bounds)
@@ -168,7 +168,7 @@ int main(int argc, char** argv) {
     const Scene scene = load_scene(scene_file, overrides);
     if (*validate || *info) {
       Model model = build_model(scene);
-      Report::check_options(scene, *model.mechanism);
+      Report::check_options(scene, *model.system);
       walk_motion(scene, model);
       if (*validate) {
         if (!quiet) fmt::print("{}: ok ({})\n", scene_file, model.mechanism->describe());
@@ -179,11 +179,12 @@ int main(int argc, char** argv) {
     }
     const std::filesystem::path dir =
         out_dir.empty() ? std::filesystem::path("out") / scene.name : std::filesystem::path(out_dir);
-    if (!force) require_stable_step(scene);
+    Model model = build_model(scene);  // once: the stability check and the run share it
+    if (!force) require_stable_step(scene, model);
     Progress progress(scene.steps, scene.t_end, !quiet);
-    const double dt = scene.t_end / static_cast<double>(scene.steps);
+    const double dt = scene.dt();
     const RunSummary r = run_scene(
-        scene, dir,
+        scene, model, dir,
         [&](long step) {
           check_interrupt(step, dt * static_cast<double>(step));
           progress.update(step);

@@ -30,7 +30,7 @@ void newmark_step(benchmark::State& state, const std::string& form, const std::s
   st.u = Vector::Zero(m.system->size());
   st.v = st.u;
   m.integrator->start(*m.system, *m.solver, st, true);
-  const double dt = scene.t_end / static_cast<double>(scene.steps);
+  const double dt = scene.dt();
   for (auto _ : state) {
     m.integrator->step(*m.system, *m.solver, dt, st);
     benchmark::DoNotOptimize(st.u.data());
@@ -41,7 +41,7 @@ void newmark_step(benchmark::State& state, const std::string& form, const std::s
   state.counters["ns_per_dof_step"] =
       benchmark::Counter(n * static_cast<double>(state.iterations()),
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert, benchmark::Counter::kIs1000);
-  state.SetLabel(m.solver->name());
+  state.SetLabel(m.solver->used_name());
 }
 
 // s = n / 28: 28, 280 ... 1e6 mass points.

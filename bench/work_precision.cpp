@@ -149,7 +149,7 @@ Samples run_cvode(const std::vector<std::string>& base, double rtol, double atol
                   IntegratorStats& stats) {
   const Scene scene = load_scene(seed, base);
   CvodeModel m{build_model(scene), {}, {}, {}, {}, {}, {}, {}, 0};
-  ElasticSystem& sys = *m.model.system;
+  ElasticModel& sys = *m.model.system;
   const long n = sys.size();
   if (!sys.mass_is_diagonal()) throw Error("the CVODE peer needs the load form (diagonal mass)");
   sys.set_time(0.0);
@@ -238,8 +238,8 @@ double coupler_damping(double zeta) {
   Model model = build_model(scene);
   model.system->set_time(0.0);
   int k = 0;
-  while (model.mechanism->element(k).name() != "coupler") ++k;
-  const DiagonalBlock b{model.mechanism->offset(k), model.mechanism->element(k).dofs()};
+  while (model.system->element(k).name() != "coupler") ++k;
+  const DiagonalBlock b{model.system->offset(k), model.system->element(k).dofs()};
   SparseMatrix M = model.system->pattern(), K = model.system->pattern();
   model.system->assemble(1.0, 0.0, 0.0, M);
   model.system->assemble(0.0, 0.0, 1.0, K);

@@ -71,6 +71,7 @@ class BandedSolver final : public LinearSolver {
     return fmt::format("banded (LU in {} of {} blocks)", lu, blocks_.size());
   }
   bool needs_spd() const override { return false; }
+  std::unique_ptr<LinearSolver> clone() const override { return std::make_unique<BandedSolver>(symmetric_); }
 
   void analyze(const SparseMatrix& A) override {
     blocks_.clear();
@@ -195,6 +196,7 @@ class EigenSparseSolver final : public LinearSolver {
   EigenSparseSolver(std::string name, bool spd) : name_(std::move(name)), spd_(spd) {}
   std::string name() const override { return name_; }
   bool needs_spd() const override { return spd_; }
+  std::unique_ptr<LinearSolver> clone() const override { return std::make_unique<EigenSparseSolver>(name_, spd_); }
   void analyze(const SparseMatrix& A) override { f_.analyzePattern(A); }
   void factorize(const SparseMatrix& A) override {
     f_.factorize(A);
@@ -215,6 +217,7 @@ class DenseSolver final : public LinearSolver {
  public:
   std::string name() const override { return "dense"; }
   bool needs_spd() const override { return false; }
+  std::unique_ptr<LinearSolver> clone() const override { return std::make_unique<DenseSolver>(); }
   void analyze(const SparseMatrix&) override {}
   void factorize(const SparseMatrix& A) override {
     dense_ = A;
@@ -242,6 +245,7 @@ class AutoSolver final : public LinearSolver {
   explicit AutoSolver(bool symmetric) : symmetric_(symmetric) {}
   std::string name() const override { return active_ ? active_->name() + note_ + " (auto)" : "none needed (auto)"; }
   bool needs_spd() const override { return false; }
+  std::unique_ptr<LinearSolver> clone() const override { return std::make_unique<AutoSolver>(symmetric_); }
   void analyze(const SparseMatrix& A) override {
     pattern_ = A;
     std::size_t band = 0;

@@ -29,11 +29,27 @@ class LinearSolver {
   // Throws NumericalError when A is singular (or not positive definite for needs_spd()).
   virtual void factorize(const SparseMatrix& A) = 0;
   virtual void solve(const Vector& b, Vector& x) = 0;
-  // Number of numeric factorizations done so far (calls that factored anything).
+  // A fresh, unanalyzed and unfactored solver of the same kind and options. Every FactoredOperator
+  // and MassSolver factors its own matrix in a clone of the solver it is handed, so two operators on
+  // one system never solve with each other's factors.
+  virtual std::unique_ptr<LinearSolver> clone() const = 0;
+  // Number of numeric factorizations done so far (calls that factored anything), including those
+  // that FactoredOperators reported for their clones of this solver (report_clone()).
   long factorizations() const { return factorizations_; }
+  // name() of the clone that last did work for this solver (after report_clone()), else name():
+  // what a run's summary calls the solver (auto decides in its clones).
+  std::string used_name() const { return used_name_.empty() ? name() : used_name_; }
+  // Called by the owner of a clone after it factorized: adds its new factorizations and its name.
+  void report_clone(const LinearSolver& clone, long new_factorizations) {
+    factorizations_ += new_factorizations;
+    used_name_ = clone.name();
+  }
 
  protected:
   long factorizations_ = 0;
+
+ private:
+  std::string used_name_;
 };
 
 // type: auto | banded | cholmod | umfpack | sparse_lu | dense. `symmetric` is the system's promise.

@@ -147,6 +147,7 @@ Scene load_scene(const std::string& file, const std::vector<std::string>& overri
   time.allow({"end", "steps"});
   s.t_end = time.at("end").positive();
   s.steps = time.at("steps").integer(1, 2000000000L);
+  s.dt_ = s.t_end / static_cast<double>(s.steps);
 
   if (auto sol = root.find("solver")) {
     sol->allow({"type"});

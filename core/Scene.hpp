@@ -6,22 +6,10 @@
 #include <string>
 #include <vector>
 
+#include "core/LinkSpec.hpp"
 #include "core/SceneReader.hpp"
 
 namespace flexlink {
-
-// One link's data after defaults are applied (scene-wide material/section, then link overrides).
-struct LinkSpec {
-  std::string name;
-  double length = 0;          // m, hinge to hinge
-  double mass = 0;            // kg; density*area*length unless given
-  int mass_points = 0;        // N >= 1; 0 for a rigid link
-  bool rigid = false;         // rigid: true -> no elastic DOFs, only its mass in the reactions
-  double E = 0;               // Pa (0 for a rigid link)
-  double I = 0;               // m^4, second moment of area about the bending axis (0 if rigid)
-  double fibre_distance = 0;  // m, outer-fibre distance for stress; 0 = not known
-  std::string where;          // file:line:col of the link's entry, for later errors
-};
 
 // Memory caps on a link's mass points, from measured peak memory of whole runs: the load form
 // needs about 600 bytes per DOF (banded matrices, factor, state, scratch), the moment form about
@@ -64,6 +52,9 @@ struct Scene {
   DampingSpec damping;
   double t_end = 0;
   long steps = 0;
+  // The step t_end / steps, computed once when the scene is read (every analysis uses this value).
+  double dt() const { return dt_; }
+  double dt_ = 0;  // set by load_scene()
   std::string solver = "auto";
   OutputSpec output;
 };

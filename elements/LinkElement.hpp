@@ -4,7 +4,14 @@
 // of its chord frame and the rigid hinge loads that couple it to its neighbours.
 //
 // Frame: origin at the link's start hinge, x along the chord to the far hinge, y = x turned +90 deg.
-// Deflections v_i are along y; v = 0 at both hinges.
+// Deflections v are along y; v = 0 at both hinges (for elements pinned at the chord ends).
+//
+// DOFs: the element has dofs() local DOFs, numbered 0..dofs()-1; the elastic model maps them to
+// global DOFs through its DofMap (shared hinge DOFs allowed) and hands the element its local values.
+// Output mapping: the element turns its local DOF values (and its current rigid coupling, set by
+// update()) into values at named stations along the chord: output_fields() says which of
+// deflection, slope, bending moment, axial force and stress it provides; output() computes them.
+// Recorder, report, state checks and summary use only this mapping.
 #include <Eigen/Core>
 
 #include <string>
@@ -12,6 +19,20 @@
 #include <vector>
 
 namespace flexlink {
+
+// The fields an element's output mapping may provide (bit flags, combined with |).
+enum OutputField : unsigned {
+  kDeflection = 1u,   // m, transverse (chord y) deflection
+  kSlope = 2u,        // rad, dv/dx
+  kMoment = 4u,       // N m, bending moment, seed sign convention
+  kAxialForce = 8u,   // N, chord-x force in the link, tension positive
+  kStress = 16u,      // Pa, outer-fibre bending stress |M| c / I with the sign of M
+};
+
+// Values at an element's stations (station_count() each); only the requested fields are written.
+struct StationOutput {
+  Eigen::VectorXd deflection, slope, moment, axial_force, stress;
+};
 
 // Rigid motion of a link's chord frame at one instant.
 struct LinkMotion {
@@ -45,8 +66,15 @@ class LinkElement {
   virtual double mass() const = 0;
   virtual double first_moment() const = 0;
   virtual double second_moment() const = 0;
-  // Positions x_j of the DOFs along the chord (m), for output and for rigid loads.
+  // Positions of the output stations along the chord (m), station_count() of them. For the
+  // lumped_fd links they are the mass points (one per DOF); in general they need not be.
   virtual const Eigen::VectorXd& stations() const = 0;
+  int station_count() const { return static_cast<int>(stations().size()); }
+  // Which OutputField values output() can write (0: none, e.g. a rigid link).
+  virtual unsigned output_fields() const = 0;
+  // Writes the requested `fields` (a subset of output_fields()) at every station from the local DOF
+  // values `dofs` (size dofs()) and the rigid state of the last update(). Resizes what it writes.
+  virtual void output(Eigen::Ref<const Eigen::VectorXd> dofs, unsigned fields, StationOutput& out) const = 0;
 
   // Rayleigh damping C = a M + b K_e, with K_e the constant elastic stiffness. Set once.
   virtual void set_damping(double a, double b) = 0;
@@ -76,7 +104,7 @@ class LinkElement {
 
   // Outer-fibre bending stress per unit moment, c / I (1/m^3); 0 when the section gives no c.
   virtual double stress_per_moment() const = 0;
-  // Bending moment (N m) at the DOF stations for the deflection v: EI times the curvature.
+  // Bending moment (N m) at the stations for the local DOF values v: EI times the curvature.
   virtual void moment(Eigen::Ref<const Eigen::VectorXd> v, Eigen::Ref<Eigen::VectorXd> out) const = 0;
 };
 

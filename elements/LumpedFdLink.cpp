@@ -6,6 +6,22 @@
 
 namespace flexlink {
 
+// ---------------------------------------------------------------- output mapping
+
+unsigned lumped_output_fields(double stress_per_moment) {
+  return kDeflection | kMoment | (stress_per_moment > 0 ? kStress : 0u);
+}
+
+void lumped_output(const LinkElement& e, Eigen::Ref<const Eigen::VectorXd> v, unsigned fields,
+                   double stress_per_moment, StationOutput& out) {
+  if (fields & kDeflection) out.deflection = v;
+  if (fields & (kMoment | kStress)) {
+    out.moment.resize(v.size());
+    e.moment(v, out.moment);
+  }
+  if ((fields & kStress) && stress_per_moment > 0) out.stress = out.moment * stress_per_moment;
+}
+
 // ---------------------------------------------------------------- shared grid and rigid loads
 
 LumpedFdGeometry::LumpedFdGeometry(const LinkSpec& spec)

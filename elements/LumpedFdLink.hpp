@@ -11,7 +11,7 @@
 //  - LumpedFdMomentLink (reference, the seed literally): EI D2 v = M(v'', v), dense per link.
 #include <Eigen/Dense>
 
-#include "core/Scene.hpp"
+#include "core/LinkSpec.hpp"
 #include "elements/LinkElement.hpp"
 
 namespace flexlink {
@@ -60,6 +60,12 @@ class LumpedFdGeometry {
   bool first_update_ = true;
 };
 
+// The output mapping both forms share: stations = mass points = DOFs; deflection is the DOF value,
+// the moment comes from e.moment(), the stress is moment * c/I (only when c is known).
+unsigned lumped_output_fields(double stress_per_moment);
+void lumped_output(const LinkElement& e, Eigen::Ref<const Eigen::VectorXd> v, unsigned fields,
+                   double stress_per_moment, StationOutput& out);
+
 class LumpedFdLink final : public LinkElement, private LumpedFdGeometry {
  public:
   explicit LumpedFdLink(const LinkSpec& spec);
@@ -71,6 +77,10 @@ class LumpedFdLink final : public LinkElement, private LumpedFdGeometry {
   double first_moment() const override;
   double second_moment() const override;
   const Eigen::VectorXd& stations() const override { return x_; }
+  unsigned output_fields() const override { return lumped_output_fields(stress_factor_); }
+  void output(Eigen::Ref<const Eigen::VectorXd> v, unsigned fields, StationOutput& out) const override {
+    lumped_output(*this, v, fields, stress_factor_, out);
+  }
   double stress_per_moment() const override { return stress_factor_; }
   void set_damping(double a, double b) override { damp_a_ = a, damp_b_ = b; }
   bool is_symmetric() const override { return true; }
@@ -105,6 +115,10 @@ class LumpedFdMomentLink final : public LinkElement, private LumpedFdGeometry {
   double first_moment() const override;
   double second_moment() const override;
   const Eigen::VectorXd& stations() const override { return x_; }
+  unsigned output_fields() const override { return lumped_output_fields(stress_factor_); }
+  void output(Eigen::Ref<const Eigen::VectorXd> v, unsigned fields, StationOutput& out) const override {
+    lumped_output(*this, v, fields, stress_factor_, out);
+  }
   double stress_per_moment() const override { return stress_factor_; }
   void set_damping(double a, double b) override { damp_a_ = a, damp_b_ = b; }
   bool is_symmetric() const override { return false; }

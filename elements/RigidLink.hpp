@@ -4,7 +4,7 @@
 // Its mass is spread uniformly along the chord (a uniform rod): first moment m L / 2 and second
 // moment m L^2 / 3 about the start hinge (a lumped_fd link of N points has m L^2 (4N^2-1)/(12N^2),
 // which tends to the same value).
-#include "core/Scene.hpp"
+#include "core/LinkSpec.hpp"
 #include "elements/LinkElement.hpp"
 
 namespace flexlink {
@@ -20,6 +20,8 @@ class RigidLink final : public LinkElement {
   double first_moment() const override { return mass_ * length_ / 2; }
   double second_moment() const override { return mass_ * length_ * length_ / 3; }
   const Eigen::VectorXd& stations() const override { return none_; }
+  unsigned output_fields() const override { return 0; }
+  void output(Eigen::Ref<const Eigen::VectorXd>, unsigned, StationOutput&) const override {}
   void set_damping(double, double) override {}
   bool is_symmetric() const override { return true; }
   bool mass_is_diagonal() const override { return true; }  // no DOFs

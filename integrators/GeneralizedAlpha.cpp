@@ -32,8 +32,8 @@ std::unique_ptr<Integrator> GeneralizedAlpha::from_yaml(const SceneNode& node, b
   return std::make_unique<GeneralizedAlpha>(chung_hulbert(rho));
 }
 
-void GeneralizedAlpha::start(SecondOrderSystem& sys, LinearSolver& /*solver*/, State& s, bool consistent) {
-  start_at_rest_or_consistent(sys, s, consistent);
+void GeneralizedAlpha::start(SecondOrderSystem& sys, LinearSolver& solver, State& s, bool consistent) {
+  start_at_rest_or_consistent(sys, solver, s, consistent);
 }
 
 void GeneralizedAlpha::step(SecondOrderSystem& sys, LinearSolver& solver, double dt, State& s) {

@@ -6,16 +6,21 @@ void FactoredOperator::update(const SecondOrderSystem& sys, LinearSolver& solver
                               double cK) {
   if (valid_ && cM == cM_ && cC == cC_ && cK == cK_ && sys.matrix_revision() == revision_) return;
   if (!analyzed_) {
+    own_ = solver.clone();
     H_ = sys.pattern();
-    solver.analyze(H_);
+    own_->analyze(H_);
     analyzed_ = true;
   }
   sys.assemble(cM, cC, cK, H_);
-  solver.factorize(H_);
+  const long before = own_->factorizations();
+  own_->factorize(H_);
+  solver.report_clone(*own_, own_->factorizations() - before);
   cM_ = cM, cC_ = cC, cK_ = cK;
   revision_ = sys.matrix_revision();
   valid_ = true;
 }
+
+void FactoredOperator::solve(LinearSolver&, const Vector& b, Vector& x) const { own_->solve(b, x); }
 
 void MassSolver::update(const SecondOrderSystem& sys, LinearSolver& solver) {
   diagonal_ = sys.mass_is_diagonal();
@@ -44,14 +49,14 @@ void MassSolver::acceleration(const SecondOrderSystem& sys, LinearSolver& solver
   solve(solver, F_, a);
 }
 
-void consistent_acceleration(SecondOrderSystem& sys, State& s) {
+void consistent_acceleration(SecondOrderSystem& sys, const LinearSolver& like, State& s) {
   SparseMatrix M = sys.pattern();
   sys.assemble(1.0, 0.0, 0.0, M);
   Vector F, r, cv;
   sys.load(F);
   sys.apply(0.0, 0.0, 1.0, s.u, r);
   sys.apply(0.0, 1.0, 0.0, s.v, cv);
-  auto mass_solver = make_linear_solver("auto", sys.symmetric());
+  auto mass_solver = like.clone();
   mass_solver->analyze(M);
   mass_solver->factorize(M);
   mass_solver->solve(F - r - cv, s.a);
@@ -75,11 +80,12 @@ void MassSolver::start(SecondOrderSystem& sys, LinearSolver& solver, State& s, b
     s.a = Vector::Zero(sys.size());
 }
 
-void Integrator::start_at_rest_or_consistent(SecondOrderSystem& sys, State& s, bool consistent) {
+void Integrator::start_at_rest_or_consistent(SecondOrderSystem& sys, const LinearSolver& solver, State& s,
+                                             bool consistent) {
   stats_ = {};
   sys.set_time(s.t);
   if (consistent)
-    consistent_acceleration(sys, s);
+    consistent_acceleration(sys, solver, s);
   else
     s.a = Vector::Zero(sys.size());
 }

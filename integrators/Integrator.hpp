@@ -9,6 +9,7 @@
 //    point (a Wilson theta-point, a stage) stays inside; on return `state` is at t + dt and the
 //    system's coefficients are at t + dt, so outputs may read both.
 #include <limits>
+#include <memory>
 #include <string>
 
 #include "core/LinearSolver.hpp"
@@ -24,12 +25,17 @@ struct State {
 // Keeps H = cM M + cC C + cK K assembled and factorized for the system's current matrices.
 // update() refactors only when the coefficients or the system's matrix_revision() changed, and
 // analyzes the pattern once. Every implicit scheme holds one per distinct H it needs.
+// Ownership: the operator factors H in its own solver, a clone() of the first solver it is handed
+// (the scene's choice), and reports its factorizations and name to that solver
+// (LinearSolver::report_clone), so two operators never share factors.
 class FactoredOperator {
  public:
   void update(const SecondOrderSystem& sys, LinearSolver& solver, double cM, double cC, double cK);
-  void solve(LinearSolver& solver, const Vector& b, Vector& x) const { solver.solve(b, x); }
+  // Solves H x = b with this operator's own factors (the solver argument only names the kind).
+  void solve(LinearSolver& solver, const Vector& b, Vector& x) const;
 
  private:
+  std::unique_ptr<LinearSolver> own_;
   SparseMatrix H_;
   bool analyzed_ = false, valid_ = false;
   double cM_ = 0, cC_ = 0, cK_ = 0;
@@ -65,8 +71,9 @@ struct IntegratorStats {
   long steps = 0, rejected = 0;
 };
 
-// Consistent initial acceleration M a = F - K u - C v at the system's current time.
-void consistent_acceleration(SecondOrderSystem& sys, State& s);
+// Consistent initial acceleration M a = F - K u - C v at the system's current time, solved with a
+// clone of `like` (the scene's solver choice); its factorization is not counted in `like`.
+void consistent_acceleration(SecondOrderSystem& sys, const LinearSolver& like, State& s);
 
 class Integrator {
  public:
@@ -83,7 +90,7 @@ class Integrator {
  protected:
   // The usual start(): resets the statistics, puts the system at s.t and sets s.a to the
   // consistent initial acceleration, or to zero.
-  void start_at_rest_or_consistent(SecondOrderSystem& sys, State& s, bool consistent);
+  void start_at_rest_or_consistent(SecondOrderSystem& sys, const LinearSolver& solver, State& s, bool consistent);
 
   IntegratorStats stats_;  // start() resets it, every internal step counts
 };

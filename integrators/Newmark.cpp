@@ -29,8 +29,8 @@ double Newmark::stability_limit() const {
   return 1.0 / std::sqrt(gamma_ / 2 - beta_);
 }
 
-void Newmark::start(SecondOrderSystem& sys, LinearSolver& /*solver*/, State& s, bool consistent) {
-  start_at_rest_or_consistent(sys, s, consistent);
+void Newmark::start(SecondOrderSystem& sys, LinearSolver& solver, State& s, bool consistent) {
+  start_at_rest_or_consistent(sys, solver, s, consistent);
 }
 
 void Newmark::step(SecondOrderSystem& sys, LinearSolver& solver, double dt, State& s) {

@@ -20,8 +20,8 @@ WilsonTheta::WilsonTheta(const SceneNode& node) {
 
 std::string WilsonTheta::name() const { return fmt::format("wilson_theta(theta={:g})", theta_); }
 
-void WilsonTheta::start(SecondOrderSystem& sys, LinearSolver& /*solver*/, State& s, bool consistent) {
-  start_at_rest_or_consistent(sys, s, consistent);
+void WilsonTheta::start(SecondOrderSystem& sys, LinearSolver& solver, State& s, bool consistent) {
+  start_at_rest_or_consistent(sys, solver, s, consistent);
 }
 
 void WilsonTheta::step(SecondOrderSystem& sys, LinearSolver& solver, double dt, State& s) {

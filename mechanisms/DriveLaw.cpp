@@ -27,7 +27,7 @@ class ConstantAccelerationLaw final : public DriveLaw {
                        degrees(theta0_), omega0_, alpha_);
   }
   DriveValue at(double t) const override {
-    return {theta0_ + omega0_ * t + 0.5 * alpha_ * t * t, omega0_ + alpha_ * t, alpha_};
+    return {t, theta0_ + omega0_ * t + 0.5 * alpha_ * t * t, omega0_ + alpha_ * t, alpha_};
   }
 
  private:
@@ -40,7 +40,7 @@ class ConstantSpeedLaw final : public DriveLaw {
   std::string describe() const override {
     return fmt::format("constant_speed (theta0 = {:g} deg, omega = {:g} rad/s)", degrees(theta0_), omega_);
   }
-  DriveValue at(double t) const override { return {theta0_ + omega_ * t, omega_, 0.0}; }
+  DriveValue at(double t) const override { return {t, theta0_ + omega_ * t, omega_, 0.0}; }
 
  private:
   double theta0_, omega_;
@@ -56,9 +56,9 @@ class SpinUpLaw final : public DriveLaw {
                        degrees(theta0_), speed_, ramp_);
   }
   DriveValue at(double t) const override {
-    if (t >= ramp_) return {theta0_ + speed_ * (0.5 * ramp_ + (t - ramp_)), speed_, 0.0};
+    if (t >= ramp_) return {t, theta0_ + speed_ * (0.5 * ramp_ + (t - ramp_)), speed_, 0.0};
     const double k = speed_ / ramp_, w = 2 * kPi / ramp_;
-    return {theta0_ + k * (0.5 * t * t + (std::cos(w * t) - 1.0) / (w * w)), k * (t - std::sin(w * t) / w),
+    return {t, theta0_ + k * (0.5 * t * t + (std::cos(w * t) - 1.0) / (w * w)), k * (t - std::sin(w * t) / w),
             k * (1.0 - std::cos(w * t))};
   }
   std::vector<double> breakpoints() const override { return {ramp_}; }
@@ -99,11 +99,11 @@ class TableLaw final : public DriveLaw {
       std::size_t k = std::upper_bound(t_.begin(), t_.end(), t) - t_.begin();
       k = std::clamp<std::size_t>(k, 1, t_.size() - 1);
       const double slope = (theta_[k] - theta_[k - 1]) / (t_[k] - t_[k - 1]);
-      return {theta_[k - 1] + slope * (t - t_[k - 1]), slope, 0.0};
+      return {t, theta_[k - 1] + slope * (t - t_[k - 1]), slope, 0.0};
     }
     const double u = std::clamp((t - t_.front()) / span_, 0.0, 1.0);
     const auto d = spline_.derivatives(u, 2);
-    return {d(0, 0), d(0, 1) / span_, d(0, 2) / (span_ * span_)};
+    return {t, d(0, 0), d(0, 1) / span_, d(0, 2) / (span_ * span_)};
   }
   std::vector<double> breakpoints() const override {
     std::vector<double> out;
@@ -149,6 +149,19 @@ std::string check_continuity(const DriveLaw& law) {
     }
   }
   return "";
+}
+
+std::unique_ptr<DriveLaw> constant_acceleration_law(double theta0, double omega0, double alpha) {
+  return std::make_unique<ConstantAccelerationLaw>(theta0, omega0, alpha);
+}
+std::unique_ptr<DriveLaw> constant_speed_law(double theta0, double omega) {
+  return std::make_unique<ConstantSpeedLaw>(theta0, omega);
+}
+std::unique_ptr<DriveLaw> spin_up_law(double theta0, double speed, double ramp_time) {
+  return std::make_unique<SpinUpLaw>(theta0, speed, ramp_time);
+}
+std::unique_ptr<DriveLaw> table_law(std::vector<double> times, std::vector<double> theta, bool linear) {
+  return std::make_unique<TableLaw>(std::move(times), std::move(theta), linear);
 }
 
 std::unique_ptr<DriveLaw> make_drive_law(const SceneNode& d) {

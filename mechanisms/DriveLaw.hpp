@@ -17,6 +17,7 @@
 namespace flexlink {
 
 struct DriveValue {
+  double t = 0;      // s, the time the value belongs to
   double theta = 0;  // rad
   double omega = 0;  // rad/s
   double alpha = 0;  // rad/s^2
@@ -30,11 +31,18 @@ class DriveLaw {
   virtual std::string describe() const = 0;
   // The input link's angle, speed and acceleration at time t >= 0 (s). Throws KinematicsError
   // naming t when the law is not defined there (a table that ends before t).
-  virtual DriveValue at(double t) const = 0;
+  virtual DriveValue at(double t) const = 0;  // result.t = t
   // Times (s) where the law changes formula: the end of a ramp, the interior knots of a spline.
   // Empty for laws given by one formula.
   virtual std::vector<double> breakpoints() const { return {}; }
 };
+
+// The laws from plain values (angles in rad, times in s); make_drive_law() reads them from YAML.
+std::unique_ptr<DriveLaw> constant_acceleration_law(double theta0, double omega0, double alpha);
+std::unique_ptr<DriveLaw> constant_speed_law(double theta0, double omega);
+std::unique_ptr<DriveLaw> spin_up_law(double theta0, double speed, double ramp_time);
+// times strictly increasing, times[0] <= 0, at least 4 points; `linear` joins them by straight lines.
+std::unique_ptr<DriveLaw> table_law(std::vector<double> times, std::vector<double> theta, bool linear = false);
 
 // Compares theta, theta' and theta'' just before and just after every breakpoint; returns "" when
 // all three are continuous, else one sentence naming the quantity, the time and the jump.

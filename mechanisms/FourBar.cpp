@@ -1,5 +1,6 @@
 #include "mechanisms/FourBar.hpp"
 
+#include <Eigen/Dense>
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -8,28 +9,18 @@
 #include <numbers>
 
 #include "core/Error.hpp"
-#include "elements/LumpedFdLink.hpp"
+#include "core/Geometry.hpp"
+#include "core/Scene.hpp"
+#include "elements/ElementRegistry.hpp"
 
 namespace flexlink {
 
 namespace {
-double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
-Eigen::Vector2d unit(double angle) { return {std::cos(angle), std::sin(angle)}; }
 double deg(double rad) { return rad * 180.0 / std::numbers::pi; }
 // Below this |sin(theta3 - theta2)| the coupler and rocker are treated as aligned (toggle): the
 // rigid hinge forces grow as 1/sin and the linearised model loses meaning long before.
 constexpr double kToggleSine = 1e-6;
 }  // namespace
-
-InertiaResultant inertia_resultant(const LinkElement& e, const LinkMotion& m) {
-  const Eigen::Vector2d ex = unit(m.theta), ey(-ex.y(), ex.x());
-  const double S1 = e.first_moment(), S2 = e.second_moment();
-  // sum_j -m_j a_j with a_j = R'' + x_j (alpha e_y - omega^2 e_x)
-  const Eigen::Vector2d force = -(e.mass() * m.origin_acc + S1 * (m.alpha * ey - m.omega * m.omega * ex));
-  // sum_j (x_j e_x) x (-m_j a_j)
-  const double moment = -(S1 * cross(ex, m.origin_acc) + S2 * m.alpha);
-  return {force, moment};
-}
 
 std::string grashof_class(double crank, double coupler, double rocker, double ground) {
   std::array<double, 4> l{crank, coupler, rocker, ground};
@@ -45,19 +36,30 @@ std::string grashof_class(double crank, double coupler, double rocker, double gr
   return "rocker-crank";
 }
 
-FourBar::FourBar(const SceneNode& node, const std::string& form) {
+FourBar::FourBar(const FourBarGeometry& g, std::vector<LinkInertia> links, std::unique_ptr<DriveLaw> drive)
+    : Mechanism(std::move(links), std::move(drive)), L_{g.crank, g.coupler, g.rocker}, ground_(g.ground),
+      branch_(g.branch) {
+  if (link_count() != 3) throw Error("four_bar: needs 3 links (crank, coupler, rocker)");
+}
+
+MechanismParts read_four_bar(const SceneNode& node, const std::string& form) {
   node.allow({"type", "ground_length", "branch", "material", "section", "links", "drive"});
-  ground_ = node.at("ground_length").positive();
-  branch_ = node.choice("branch", "open", {"open", "crossed"}) == "open" ? Branch::open : Branch::crossed;
+  FourBarGeometry g;
+  g.ground = node.at("ground_length").positive();
+  g.branch = node.choice("branch", "open", {"open", "crossed"}) == "open" ? Branch::open : Branch::crossed;
   node.at("links").allow({"crank", "coupler", "rocker"});
+  MechanismParts parts;
   const char* names[3] = {"crank", "coupler", "rocker"};
+  double* lengths[3] = {&g.crank, &g.coupler, &g.rocker};
   for (int k = 0; k < 3; ++k) {
     const LinkSpec spec = parse_link(node, names[k], form);
-    L_[k] = spec.length;
-    add_element(make_link_element(spec, form));
+    *lengths[k] = spec.length;
+    parts.elements.push_back(make_link_element(spec, form));
   }
-  read_drive(node);
-  check_start(node);
+  auto drive = make_drive_law(node.at("drive"));
+  parts.mechanism = std::make_unique<FourBar>(g, link_inertias(parts.elements), std::move(drive));
+  check_start(*parts.mechanism, node);
+  return parts;
 }
 
 std::string FourBar::describe() const {
@@ -108,8 +110,9 @@ FourBarKinematics FourBar::kinematics(double th1, double w1, double a1, double t
   return k;
 }
 
-void FourBar::evaluate(double t, RigidState& out) const {
-  const DriveValue d = begin_state(t, out, 4);
+void FourBar::evaluate(const DriveValue& d, RigidState& out) const {
+  begin_state(d, out, 4);
+  const double t = d.t;
   const double th1 = d.theta, w1 = d.omega;
   const FourBarKinematics k = kinematics(th1, w1, d.alpha, t);
   const Eigen::Vector2d origins[3] = {Eigen::Vector2d::Zero(), k.A, Eigen::Vector2d(ground_, 0)};
@@ -117,7 +120,7 @@ void FourBar::evaluate(double t, RigidState& out) const {
   InertiaResultant D[3];
   for (int i = 0; i < 3; ++i) {
     out.motion[i] = {k.theta[i], k.omega[i], k.alpha[i], origins[i], origin_acc[i]};
-    D[i] = inertia_resultant(element(i), out.motion[i]);
+    D[i] = inertia_resultant(link(i), out.motion[i]);
   }
   const Eigen::Vector2d e1 = unit(k.theta[0]), e2 = unit(k.theta[1]), e3 = unit(k.theta[2]);
   // F_A: force of the crank on the coupler at A; F_B: force of the coupler on the rocker at B.

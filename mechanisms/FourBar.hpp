@@ -2,6 +2,7 @@
 // The seed's four-bar: crank O1->A (link 1), coupler A->B (link 2), rocker O2->B (link 3),
 // ground O1 = (0,0), O2 = (L4, 0). Rigid kinematics by circle intersection on the chosen branch,
 // rigid hinge reactions from the three free bodies (seed 8-29, corrected), drive torque T.
+// Links, in order: 0 crank, 1 coupler, 2 rocker. Hinges: O1, A, B, O2 (see hinge_names()).
 #include <Eigen/Core>
 
 #include <memory>
@@ -24,14 +25,21 @@ struct FourBarKinematics {
   Eigen::Vector2d A, B, A_acc;
 };
 
+struct FourBarGeometry {
+  double crank = 0, coupler = 0, rocker = 0, ground = 0;  // m
+  Branch branch = Branch::open;
+};
+
 class FourBar final : public Mechanism {
  public:
-  FourBar(const SceneNode& node, const std::string& form);
+  // links: crank, coupler, rocker (their lengths must equal the geometry's).
+  FourBar(const FourBarGeometry& geometry, std::vector<LinkInertia> links, std::unique_ptr<DriveLaw> drive);
 
   std::string type() const override { return "four_bar"; }
   std::string describe() const override;
   std::vector<std::string> hinge_names() const override { return {"O1", "A", "B", "O2"}; }
-  void evaluate(double t, RigidState& out) const override;
+  using Mechanism::evaluate;
+  void evaluate(const DriveValue& drive, RigidState& out) const override;
 
   // Kinematics at crank angle/speed/acceleration; throws KinematicsError on failure.
   FourBarKinematics kinematics(double theta1, double omega1, double alpha1, double t) const;
@@ -44,5 +52,9 @@ class FourBar final : public Mechanism {
   double ground_;
   Branch branch_;
 };
+
+// The YAML adapter: reads a `mechanism:` map of type four_bar, builds the link elements in the model
+// form ("load" | "moment") and the mechanism, and checks that it can start.
+MechanismParts read_four_bar(const SceneNode& node, const std::string& form);
 
 }  // namespace flexlink

@@ -1,35 +1,56 @@
 #include "mechanisms/Mechanism.hpp"
 
-#include "elements/LumpedFdLink.hpp"
-#include "elements/RigidLink.hpp"
-
 #include "core/Error.hpp"
+#include "core/Geometry.hpp"
 
 namespace flexlink {
 
-void Mechanism::check_start(const SceneNode& node) const {
+LinkInertia link_inertia(const LinkElement& e) {
+  return {e.name(), e.length(), e.mass(), e.first_moment(), e.second_moment()};
+}
+
+std::vector<LinkInertia> link_inertias(const std::vector<std::unique_ptr<LinkElement>>& elements) {
+  std::vector<LinkInertia> out;
+  for (const auto& e : elements) out.push_back(link_inertia(*e));
+  return out;
+}
+
+Mechanism::Mechanism(std::vector<LinkInertia> links, std::unique_ptr<DriveLaw> drive)
+    : drive_(std::move(drive)), links_(std::move(links)) {
+  if (!drive_) throw Error("a mechanism needs a drive law");
+}
+
+std::vector<std::string> Mechanism::link_names() const {
+  std::vector<std::string> out;
+  for (const LinkInertia& l : links_) out.push_back(l.name);
+  return out;
+}
+
+void check_start(const Mechanism& m, const SceneNode& node) {
   RigidState r;
   try {
-    evaluate(0.0, r);
+    m.evaluate(0.0, r);
   } catch (const KinematicsError& e) {
     node.fail(e.what());
   }
 }
 
-DriveValue Mechanism::begin_state(double t, RigidState& out, int hinges) const {
-  const DriveValue d = drive_->at(t);
-  out.t = t;
+void Mechanism::begin_state(const DriveValue& d, RigidState& out, int hinges) const {
+  out.t = d.t;
   out.drive_angle = d.theta, out.drive_speed = d.omega, out.drive_acceleration = d.alpha;
   out.motion.resize(link_count());
   out.coupling.resize(link_count());
   out.hinge_force.resize(hinges);
-  return d;
 }
 
-std::unique_ptr<LinkElement> make_link_element(const LinkSpec& spec, const std::string& form) {
-  if (spec.rigid) return std::make_unique<RigidLink>(spec);
-  if (form == "moment") return std::make_unique<LumpedFdMomentLink>(spec);
-  return std::make_unique<LumpedFdLink>(spec);
+InertiaResultant inertia_resultant(const LinkInertia& link, const LinkMotion& m) {
+  const Eigen::Vector2d ex = unit(m.theta), ey(-ex.y(), ex.x());
+  const double S1 = link.first_moment, S2 = link.second_moment;
+  // sum_j -m_j a_j with a_j = R'' + x_j (alpha e_y - omega^2 e_x)
+  const Eigen::Vector2d force = -(link.mass * m.origin_acc + S1 * (m.alpha * ey - m.omega * m.omega * ex));
+  // sum_j (x_j e_x) x (-m_j a_j)
+  const double moment = -(S1 * cross(ex, m.origin_acc) + S2 * m.alpha);
+  return {force, moment};
 }
 
 }  // namespace flexlink

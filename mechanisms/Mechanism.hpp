@@ -1,18 +1,23 @@
 #pragma once
-// A mechanism: rigid kinematics of its links, their rigid-body hinge reactions and drive torque,
-// and the link elements it owns. It numbers the DOFs: element k's block starts at offset(k).
+// A mechanism: a rigid-kinematics provider. Given the drive state of its input link (or a time,
+// through its drive law) it returns every link's chord frame and rigid accelerations, the rigid
+// hinge loads acting on every link, the hinge forces and the drive torque. It owns no elements:
+// it is built from each link's rigid inertia as plain values (LinkInertia), so it can be evaluated
+// at any crank angle without a model or a run (modal analysis, steady state).
 //
-// Contract of evaluate(t): fills `out` with the rigid state at time t (kinematics of every link's
-// chord frame, rigid hinge loads acting on every link, drive torque, hinge forces) from the
-// lumped mass distribution of the elements. Throws KinematicsError, naming the crank angle and t,
-// when the linkage cannot assemble or is at a toggle position.
+// Contract of evaluate(drive, out): fills `out` with the rigid state for the drive value (kinematics
+// of every link's chord frame, rigid hinge loads acting on every link, drive torque, hinge forces),
+// out.t = drive.t. Throws KinematicsError, naming the crank angle and drive.t, when the linkage
+// cannot assemble or is at a toggle position. evaluate(t, out) is evaluate(drive().at(t), out).
+//
+// Building from YAML is a separate adapter per mechanism (read_four_bar() etc.) that also builds
+// the link elements; the registry (MechanismRegistry.hpp) calls the adapters.
 #include <Eigen/Core>
 
 #include <memory>
 #include <string>
 #include <vector>
 
-#include "core/Scene.hpp"
 #include "core/SceneReader.hpp"
 #include "elements/LinkElement.hpp"
 #include "mechanisms/DriveLaw.hpp"
@@ -28,8 +33,21 @@ struct RigidState {
   std::vector<Eigen::Vector2d> hinge_force;  // global frame, see hinge_names()
 };
 
+// A link's rigid inertia along its chord, about its start hinge: what the rigid reactions need.
+struct LinkInertia {
+  std::string name;
+  double length = 0;         // m, hinge to hinge
+  double mass = 0;           // kg
+  double first_moment = 0;   // kg m, sum m_j x_j
+  double second_moment = 0;  // kg m^2, sum m_j x_j^2
+};
+// The inertia of an element's mass distribution.
+LinkInertia link_inertia(const LinkElement& e);
+
 class Mechanism {
  public:
+  // links: one per link in the mechanism's link order (documented per mechanism).
+  Mechanism(std::vector<LinkInertia> links, std::unique_ptr<DriveLaw> drive);
   virtual ~Mechanism() = default;
 
   virtual std::string type() const = 0;
@@ -38,48 +56,43 @@ class Mechanism {
   // Names of the hinge forces in RigidState::hinge_force, each "X" meaning "force on ... by ...";
   // documented per mechanism in docs/.
   virtual std::vector<std::string> hinge_names() const = 0;
-  virtual void evaluate(double t, RigidState& out) const = 0;
+  // See the contract above.
+  virtual void evaluate(const DriveValue& drive, RigidState& out) const = 0;
+  void evaluate(double t, RigidState& out) const { evaluate(drive_->at(t), out); }
 
-  int link_count() const { return static_cast<int>(elements_.size()); }
-  LinkElement& element(int k) { return *elements_[k]; }
-  const LinkElement& element(int k) const { return *elements_[k]; }
-  int offset(int k) const { return offsets_[k]; }
-  int dofs() const { return offsets_.empty() ? 0 : offsets_.back(); }
-
- const DriveLaw& drive() const { return *drive_; }
+  int link_count() const { return static_cast<int>(links_.size()); }
+  const LinkInertia& link(int k) const { return links_[k]; }
+  std::vector<std::string> link_names() const;
+  const DriveLaw& drive() const { return *drive_; }
 
  protected:
-  // Reads the input link's law from the mechanism's `drive` map.
-  void read_drive(const SceneNode& mechanism) { drive_ = make_drive_law(mechanism.at("drive")); }
-  // Evaluates the rigid state at t = 0: a linkage that cannot start is an error in the file, at `node`.
-  void check_start(const SceneNode& node) const;
-  // Starts filling `out` at time t: the drive's values and the sizes of its arrays.
-  DriveValue begin_state(double t, RigidState& out, int hinges) const;
+  // Starts filling `out` for the drive value: its values and the sizes of the arrays.
+  void begin_state(const DriveValue& d, RigidState& out, int hinges) const;
 
   std::unique_ptr<DriveLaw> drive_;
 
-  void add_element(std::unique_ptr<LinkElement> e) {
-    if (offsets_.empty()) offsets_.push_back(0);
-    offsets_.push_back(offsets_.back() + e->dofs());
-    elements_.push_back(std::move(e));
-  }
-
  private:
-  std::vector<std::unique_ptr<LinkElement>> elements_;
-  std::vector<int> offsets_;  // size link_count()+1
+  std::vector<LinkInertia> links_;
 };
 
-// Rigid-body d'Alembert resultant of a link's lumped masses: force (global) and moment about the
-// link's start hinge, from the element's mass, first and second moments.
+// Rigid-body d'Alembert resultant of a link's mass distribution: force (global) and moment about
+// the link's start hinge, from its mass, first and second moments.
 struct InertiaResultant {
   Eigen::Vector2d force;
   double moment_about_start;
 };
-InertiaResultant inertia_resultant(const LinkElement& e, const LinkMotion& m);
+InertiaResultant inertia_resultant(const LinkInertia& link, const LinkMotion& m);
 
-// The element a link spec asks for: RigidLink when spec.rigid, else the lumped_fd link in the
-// model form ("load" -> LumpedFdLink, "moment" -> LumpedFdMomentLink). Every mechanism builds its
-// links through this, so `rigid: true` works everywhere.
-std::unique_ptr<LinkElement> make_link_element(const LinkSpec& spec, const std::string& form);
+// What a mechanism's YAML adapter builds: the mechanism and its link elements, in link order.
+struct MechanismParts {
+  std::unique_ptr<Mechanism> mechanism;
+  std::vector<std::unique_ptr<LinkElement>> elements;
+};
+
+// Evaluates the rigid state at t = 0: a linkage that cannot start is an error in the file, at `node`.
+void check_start(const Mechanism& m, const SceneNode& node);
+
+// The inertias of a list of elements, in order.
+std::vector<LinkInertia> link_inertias(const std::vector<std::unique_ptr<LinkElement>>& elements);
 
 }  // namespace flexlink

@@ -10,11 +10,17 @@ const MechanismRegistry& mechanisms() {
   static const MechanismRegistry registry = [] {
     MechanismRegistry r;
     r.add("four_bar", "planar four-bar: crank, coupler, rocker on a ground link",
-          [](const SceneNode& n, const std::string& form) { return std::make_unique<FourBar>(n, form); });
+          [](const SceneNode& n, const std::string& form) {
+            return std::make_unique<MechanismParts>(read_four_bar(n, form));
+          });
     r.add("slider_crank", "slider-crank: crank, connecting rod, slider on a straight guide",
-          [](const SceneNode& n, const std::string& form) { return std::make_unique<SliderCrank>(n, form); });
+          [](const SceneNode& n, const std::string& form) {
+            return std::make_unique<MechanismParts>(read_slider_crank(n, form));
+          });
     r.add("quick_return", "crank-shaper quick-return: crank, sliding block in a slotted rocker, link, ram",
-          [](const SceneNode& n, const std::string& form) { return std::make_unique<QuickReturn>(n, form); });
+          [](const SceneNode& n, const std::string& form) {
+            return std::make_unique<MechanismParts>(read_quick_return(n, form));
+          });
     return r;
   }();
   return registry;

@@ -7,8 +7,9 @@
 
 namespace flexlink {
 
-// mechanism.type -> Mechanism. The second argument is the model form ("load" | "moment").
-using MechanismRegistry = Registry<Mechanism, const std::string&>;
+// mechanism.type -> MechanismParts (the mechanism and its link elements), through the mechanism's
+// YAML adapter (read_four_bar() etc.). The second argument is the model form ("load" | "moment").
+using MechanismRegistry = Registry<MechanismParts, const std::string&>;
 const MechanismRegistry& mechanisms();
 
 }  // namespace flexlink

@@ -6,21 +6,13 @@
 #include <numbers>
 
 #include "core/Error.hpp"
+#include "core/Geometry.hpp"
+#include "core/Scene.hpp"
+#include "elements/ElementRegistry.hpp"
 
 namespace flexlink {
 
 namespace {
-Eigen::Vector2d unit(double angle) { return {std::cos(angle), std::sin(angle)}; }
-double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
-
-SliderDyad read_ram_dyad(const SceneNode& node) {
-  node.allow({"type", "pivot_distance", "ram_height", "branch", "material", "section", "links", "block", "ram",
-              "drive"});
-  node.at("links").allow({"crank", "rocker", "link"});
-  const int side = node.choice("branch", "right", {"right", "left"}) == "right" ? 1 : -1;
-  return SliderDyad(parse_link(node, "link").length, node.at("ram_height").number(), side);
-}
-
 double point_mass(const SceneNode& node, const char* key) {
   const SceneNode n = node.at(key);
   n.allow({"mass"});
@@ -28,26 +20,43 @@ double point_mass(const SceneNode& node, const char* key) {
 }
 }  // namespace
 
-QuickReturn::QuickReturn(const SceneNode& node, const std::string& form) : dyad_(read_ram_dyad(node)) {
-  d_ = node.at("pivot_distance").positive();
+QuickReturn::QuickReturn(const QuickReturnGeometry& g, std::vector<LinkInertia> links, std::unique_ptr<DriveLaw> drive)
+    : Mechanism(std::move(links), std::move(drive)), d_(g.pivot_distance), r_(g.crank), rocker_(g.rocker),
+      dyad_(g.link, g.ram_height, g.side), block_mass_(g.block_mass), ram_mass_(g.ram_mass) {
+  if (link_count() != 3) throw Error("quick_return: needs 3 links (crank, rocker, link)");
+}
+
+MechanismParts read_quick_return(const SceneNode& node, const std::string& form) {
+  node.allow({"type", "pivot_distance", "ram_height", "branch", "material", "section", "links", "block", "ram",
+              "drive"});
+  node.at("links").allow({"crank", "rocker", "link"});
+  QuickReturnGeometry g;
+  g.side = node.choice("branch", "right", {"right", "left"}) == "right" ? 1 : -1;
+  g.link = parse_link(node, "link").length;
+  g.ram_height = node.at("ram_height").number();
+  g.pivot_distance = node.at("pivot_distance").positive();
   const LinkSpec crank = parse_link(node, "crank", form), rocker = parse_link(node, "rocker", form);
-  r_ = crank.length;
-  rocker_ = rocker.length;
-  if (!(r_ < d_))
+  g.crank = crank.length;
+  g.rocker = rocker.length;
+  if (!(g.crank < g.pivot_distance))
     node.at("pivot_distance").fail(fmt::format(
         "must exceed the crank length {:g} m: otherwise the rocker turns fully (a Whitworth drive), not a "
         "crank-shaper",
-        r_));
-  if (!(d_ + r_ < rocker_))
+        g.crank));
+  if (!(g.pivot_distance + g.crank < g.rocker))
     node.at("links").at("rocker").at("length").fail(fmt::format(
-        "the block reaches {:g} m from O1 (pivot_distance + crank length): the rocker must be longer", d_ + r_));
-  add_element(make_link_element(crank, form));
-  add_element(make_link_element(rocker, form));
-  add_element(make_link_element(parse_link(node, "link", form), form));
-  block_mass_ = point_mass(node, "block");
-  ram_mass_ = point_mass(node, "ram");
-  read_drive(node);
-  check_start(node);
+        "the block reaches {:g} m from O1 (pivot_distance + crank length): the rocker must be longer",
+        g.pivot_distance + g.crank));
+  MechanismParts parts;
+  parts.elements.push_back(make_link_element(crank, form));
+  parts.elements.push_back(make_link_element(rocker, form));
+  parts.elements.push_back(make_link_element(parse_link(node, "link", form), form));
+  g.block_mass = point_mass(node, "block");
+  g.ram_mass = point_mass(node, "ram");
+  auto drive = make_drive_law(node.at("drive"));
+  parts.mechanism = std::make_unique<QuickReturn>(g, link_inertias(parts.elements), std::move(drive));
+  check_start(*parts.mechanism, node);
+  return parts;
 }
 
 double QuickReturn::time_ratio() const {
@@ -91,14 +100,15 @@ QuickReturnKinematics QuickReturn::kinematics(double th, double w, double a, dou
   return k;
 }
 
-void QuickReturn::evaluate(double t, RigidState& out) const {
-  const DriveValue dv = begin_state(t, out, 7);
+void QuickReturn::evaluate(const DriveValue& dv, RigidState& out) const {
+  begin_state(dv, out, 7);
+  const double t = dv.t;
   const QuickReturnKinematics k = kinematics(dv.theta, dv.omega, dv.alpha, t);
   out.motion[0] = {k.theta[0], k.omega[0], k.alpha[0], Eigen::Vector2d(0.0, d_), Eigen::Vector2d::Zero()};
   out.motion[1] = {k.theta[1], k.omega[1], k.alpha[1], Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
   out.motion[2] = {k.theta[2], k.omega[2], k.alpha[2], k.C.p, k.C.a};
   InertiaResultant D[3];
-  for (int i = 0; i < 3; ++i) D[i] = inertia_resultant(element(i), out.motion[i]);
+  for (int i = 0; i < 3; ++i) D[i] = inertia_resultant(link(i), out.motion[i]);
   const Eigen::Vector2d e1 = unit(k.theta[0]), e2 = unit(k.theta[1]), n2(-e2.y(), e2.x());
   const Eigen::Vector2d e3 = unit(k.theta[2]);
   // Link and ram.

@@ -25,9 +25,19 @@ struct QuickReturnKinematics {
   PointMotion A, C, D;                  // crank pin (block), rocker tip, ram
 };
 
+struct QuickReturnGeometry {
+  double pivot_distance = 0;     // m, |O2 - O1| = d > crank
+  double crank = 0, rocker = 0;  // m
+  double link = 0;               // m, rocker tip C to ram D
+  double ram_height = 0;         // m, the ram's guide y = h
+  int side = 1;                  // +1: ram right of the rocker (branch right), -1: left
+  double block_mass = 0, ram_mass = 0;  // kg
+};
+
+// Links, in order: 0 crank, 1 rocker, 2 link.
 class QuickReturn final : public Mechanism {
  public:
-  QuickReturn(const SceneNode& node, const std::string& form);
+  QuickReturn(const QuickReturnGeometry& geometry, std::vector<LinkInertia> links, std::unique_ptr<DriveLaw> drive);
 
   std::string type() const override { return "quick_return"; }
   std::string describe() const override;
@@ -35,7 +45,8 @@ class QuickReturn final : public Mechanism {
   // (normal to the slot); O1: on the rocker by the ground; C: on the link by the rocker; D: on the
   // ram by the link; guide: on the ram by its guide (x = 0).
   std::vector<std::string> hinge_names() const override { return {"O2", "A", "block", "O1", "C", "D", "guide"}; }
-  void evaluate(double t, RigidState& out) const override;
+  using Mechanism::evaluate;
+  void evaluate(const DriveValue& drive, RigidState& out) const override;
 
   QuickReturnKinematics kinematics(double theta1, double omega1, double alpha1, double t) const;
 
@@ -53,5 +64,8 @@ class QuickReturn final : public Mechanism {
   SliderDyad dyad_;
   double block_mass_, ram_mass_;
 };
+
+// The YAML adapter (type quick_return): elements in the model form, the mechanism, a start check.
+MechanismParts read_quick_return(const SceneNode& node, const std::string& form);
 
 }  // namespace flexlink

@@ -6,31 +6,37 @@
 #include <numbers>
 
 #include "core/Error.hpp"
+#include "core/Geometry.hpp"
+#include "core/Scene.hpp"
+#include "elements/ElementRegistry.hpp"
 
 namespace flexlink {
 
-namespace {
-Eigen::Vector2d unit(double angle) { return {std::cos(angle), std::sin(angle)}; }
-double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
+SliderCrank::SliderCrank(const SliderCrankGeometry& g, std::vector<LinkInertia> links,
+                         std::unique_ptr<DriveLaw> drive)
+    : Mechanism(std::move(links), std::move(drive)), crank_(g.crank), dyad_(g.rod, g.offset, g.side),
+      slider_mass_(g.slider_mass) {
+  if (link_count() != 2) throw Error("slider_crank: needs 2 links (crank, rod)");
+}
 
-SliderDyad read_dyad(const SceneNode& node) {
+MechanismParts read_slider_crank(const SceneNode& node, const std::string& form) {
   node.allow({"type", "offset", "branch", "material", "section", "links", "slider", "drive"});
   node.at("links").allow({"crank", "rod"});
-  const double rod = parse_link(node, "rod").length;
-  const int side = node.choice("branch", "right", {"right", "left"}) == "right" ? 1 : -1;
-  return SliderDyad(rod, node.number("offset", 0.0), side);
-}
-}  // namespace
-
-SliderCrank::SliderCrank(const SceneNode& node, const std::string& form)
-    : crank_(parse_link(node, "crank").length), dyad_(read_dyad(node)) {
-  add_element(make_link_element(parse_link(node, "crank", form), form));
-  add_element(make_link_element(parse_link(node, "rod", form), form));
+  SliderCrankGeometry g;
+  g.rod = parse_link(node, "rod").length;
+  g.side = node.choice("branch", "right", {"right", "left"}) == "right" ? 1 : -1;
+  g.offset = node.number("offset", 0.0);
+  g.crank = parse_link(node, "crank").length;
+  MechanismParts parts;
+  parts.elements.push_back(make_link_element(parse_link(node, "crank", form), form));
+  parts.elements.push_back(make_link_element(parse_link(node, "rod", form), form));
   const SceneNode slider = node.at("slider");
   slider.allow({"mass"});
-  slider_mass_ = slider.at("mass").non_negative();
-  read_drive(node);
-  check_start(node);
+  g.slider_mass = slider.at("mass").non_negative();
+  auto drive = make_drive_law(node.at("drive"));
+  parts.mechanism = std::make_unique<SliderCrank>(g, link_inertias(parts.elements), std::move(drive));
+  check_start(*parts.mechanism, node);
+  return parts;
 }
 
 std::string SliderCrank::describe() const {
@@ -54,13 +60,14 @@ SliderCrankKinematics SliderCrank::kinematics(double th, double w, double a, dou
   return k;
 }
 
-void SliderCrank::evaluate(double t, RigidState& out) const {
-  const DriveValue d = begin_state(t, out, 4);
+void SliderCrank::evaluate(const DriveValue& d, RigidState& out) const {
+  begin_state(d, out, 4);
+  const double t = d.t;
   const SliderCrankKinematics k = kinematics(d.theta, d.omega, d.alpha, t);
   out.motion[0] = {k.theta[0], k.omega[0], k.alpha[0], Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
   out.motion[1] = {k.theta[1], k.omega[1], k.alpha[1], k.A.p, k.A.a};
-  const InertiaResultant D0 = inertia_resultant(element(0), out.motion[0]);
-  const InertiaResultant D1 = inertia_resultant(element(1), out.motion[1]);
+  const InertiaResultant D0 = inertia_resultant(link(0), out.motion[0]);
+  const InertiaResultant D1 = inertia_resultant(link(1), out.motion[1]);
   SliderDyadKinematics rod;
   rod.phi = k.theta[1], rod.omega = k.omega[1], rod.alpha = k.alpha[1], rod.slider = k.B;
   const SliderDyadReactions r = dyad_.reactions(rod, D1, slider_mass_);

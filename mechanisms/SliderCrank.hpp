@@ -19,16 +19,25 @@ struct SliderCrankKinematics {
   PointMotion A, B;                     // crank pin, slider
 };
 
+struct SliderCrankGeometry {
+  double crank = 0, rod = 0;  // m
+  double offset = 0;          // m, the guide's height y = offset
+  int side = 1;               // +1: slider right of the crank pin (branch right), -1: left
+  double slider_mass = 0;     // kg
+};
+
+// Links, in order: 0 crank, 1 rod.
 class SliderCrank final : public Mechanism {
  public:
-  SliderCrank(const SceneNode& node, const std::string& form);
+  SliderCrank(const SliderCrankGeometry& geometry, std::vector<LinkInertia> links, std::unique_ptr<DriveLaw> drive);
 
   std::string type() const override { return "slider_crank"; }
   std::string describe() const override;
   // O: on the crank by the ground; A: on the rod by the crank; B: on the slider by the rod;
   // guide: on the slider by its guide (x = 0).
   std::vector<std::string> hinge_names() const override { return {"O", "A", "B", "guide"}; }
-  void evaluate(double t, RigidState& out) const override;
+  using Mechanism::evaluate;
+  void evaluate(const DriveValue& drive, RigidState& out) const override;
 
   // Kinematics at crank angle/speed/acceleration; throws KinematicsError on failure.
   SliderCrankKinematics kinematics(double theta1, double omega1, double alpha1, double t) const;
@@ -43,5 +52,8 @@ class SliderCrank final : public Mechanism {
   SliderDyad dyad_;
   double slider_mass_;
 };
+
+// The YAML adapter (type slider_crank): elements in the model form, the mechanism, a start check.
+MechanismParts read_slider_crank(const SceneNode& node, const std::string& form);
 
 }  // namespace flexlink

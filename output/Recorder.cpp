@@ -46,92 +46,95 @@ void AtomicFile::commit() {
 }
 
 namespace {
-void header(fmt::memory_buffer& b, const Mechanism& m, const std::vector<int>& columns) {
+template <class Columns>
+void header(fmt::memory_buffer& b, const ElasticModel& m, const Columns& columns) {
   fmt::format_to(std::back_inserter(b), "t");
-  for (int dof : columns)
-    for (int k = 0; k < m.link_count(); ++k)
-      if (dof >= m.offset(k) && dof < m.offset(k + 1))
-        fmt::format_to(std::back_inserter(b), ",{}.{}", m.element(k).name(), dof - m.offset(k) + 1);
+  for (const auto& c : columns) fmt::format_to(std::back_inserter(b), ",{}.{}", m.element(c.link).name(), c.station + 1);
   b.push_back('\n');
 }
 inline void number(fmt::memory_buffer& b, double x) { fmt::format_to(std::back_inserter(b), ",{:.17g}", x); }
 }  // namespace
 
-Recorder::Recorder(const Scene& scene, const Mechanism& mechanism, const fs::path& dir)
-    : mechanism_(mechanism), spec_(scene.output) {
+Recorder::Recorder(const Scene& scene, const ElasticModel& model, const fs::path& dir)
+    : model_(model), spec_(scene.output) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec || !fs::is_directory(dir))
     throw Error(fmt::format("{}: cannot create the output directory: {}", dir.string(), ec.message()));
-  const int links = mechanism.link_count();
+  const int links = model.element_count();
   extremes_.resize(links);
+  values_.resize(links);
   for (int k = 0; k < links; ++k) {
-    extremes_[k].name = mechanism.element(k).name();
-    extremes_[k].rigid = mechanism.element(k).dofs() == 0;
-    fibre_.push_back(mechanism.element(k).stress_per_moment());
+    extremes_[k].name = model.element(k).name();
+    extremes_[k].rigid = model.element(k).dofs() == 0;
   }
   select_columns(scene.output);
-  for (int dof : columns_)
-    if (fibre_[column_link_[dof]] > 0) stress_columns_.push_back(dof);
+  for (const Column& c : columns_)
+    if (model.element(c.link).output_fields() & kStress) stress_columns_.push_back(c);
   if (spec_.stress && stress_columns_.empty())
     throw InputError(scene.file, "output.fields asks for stress, but no selected link's section gives the "
                                  "outer-fibre distance (section.fibre_distance, or a circle/rectangle section)");
-  need_moment_ = spec_.moment || spec_.stress;
-  moment_link_.assign(links, false);
-  for (int dof : columns_) moment_link_[column_link_[dof]] = need_moment_;
-  for (int k = 0; k < links; ++k) extremes_[k].has_moment = moment_link_[k];
-  for (int k = 0; k < links; ++k) extremes_[k].has_stress = moment_link_[k] && spec_.stress && fibre_[k] > 0;
+  const bool need_moment = spec_.moment || spec_.stress;
+  std::vector<bool> moment_link(links, false);
+  for (const Column& c : columns_) moment_link[c.link] = need_moment;
+  fields_.assign(links, 0u);
+  for (int k = 0; k < links; ++k) {
+    const unsigned has = model.element(k).output_fields();
+    extremes_[k].has_moment = moment_link[k] && (has & kMoment);
+    extremes_[k].has_stress = moment_link[k] && spec_.stress && (has & kStress);
+    fields_[k] = (has & kDeflection) | (extremes_[k].has_moment ? kMoment : 0u) | (extremes_[k].has_stress ? kStress : 0u);
+  }
   auto open = [&](const char* name) {
     files_.push_back(std::make_unique<AtomicFile>(dir, name));
     return files_.back().get();
   };
-  if (spec_.deflection) header((deflection_ = open("deflection.csv"))->buffer(), mechanism, columns_);
-  if (spec_.moment) header((moment_ = open("moment.csv"))->buffer(), mechanism, columns_);
-  if (spec_.stress) header((stress_ = open("stress.csv"))->buffer(), mechanism, stress_columns_);
+  if (spec_.deflection) header((deflection_ = open("deflection.csv"))->buffer(), model, columns_);
+  if (spec_.moment) header((moment_ = open("moment.csv"))->buffer(), model, columns_);
+  if (spec_.stress) header((stress_ = open("stress.csv"))->buffer(), model, stress_columns_);
   if (spec_.reactions) {
     reactions_ = open("reactions.csv");
     auto& b = reactions_->buffer();
     fmt::format_to(std::back_inserter(b), "t,T");
-    for (const auto& h : mechanism.hinge_names()) fmt::format_to(std::back_inserter(b), ",{0}.x,{0}.y", h);
+    for (const auto& h : model.mechanism().hinge_names()) fmt::format_to(std::back_inserter(b), ",{0}.x,{0}.y", h);
     b.push_back('\n');
   }
-  moment_values_.resize(mechanism.dofs());
 }
 
 void Recorder::record(const RigidState& rigid, const Vector& u) {
   const double t = rigid.t;
-  const int links = mechanism_.link_count();
+  const int links = model_.element_count();
   for (int k = 0; k < links; ++k) {
-    const LinkElement& e = mechanism_.element(k);
-    const int off = mechanism_.offset(k), n = e.dofs();
+    if (!fields_[k]) continue;
+    const LinkElement& e = model_.element(k);
+    model_.local_values(k, u, local_);
+    StationOutput& out = values_[k];
+    e.output(local_, fields_[k], out);
     LinkExtremes& x = extremes_[k];
-    for (int p = 0; p < n; ++p) {
-      const double d = std::abs(u[off + p]);
-      if (d > x.max_deflection) x.max_deflection = d, x.max_deflection_point = p + 1, x.max_deflection_t = t;
-    }
-    if (moment_link_[k]) {
-      e.moment(u.segment(off, n), moment_values_.segment(off, n));
+    const int n = e.station_count();
+    if (fields_[k] & kDeflection)
       for (int p = 0; p < n; ++p) {
-        const double m = std::abs(moment_values_[off + p]);
-        x.max_moment = std::max(x.max_moment, m);
-        if (x.has_stress) {
-          const double s = m * fibre_[k];
-          if (s > x.max_stress) x.max_stress = s, x.max_stress_point = p + 1, x.max_stress_t = t;
-        }
+        const double d = std::abs(out.deflection[p]);
+        if (d > x.max_deflection) x.max_deflection = d, x.max_deflection_point = p + 1, x.max_deflection_t = t;
       }
-    }
+    if (x.has_moment)
+      for (int p = 0; p < n; ++p) x.max_moment = std::max(x.max_moment, std::abs(out.moment[p]));
+    if (x.has_stress)
+      for (int p = 0; p < n; ++p) {
+        const double s = std::abs(out.stress[p]);
+        if (s > x.max_stress) x.max_stress = s, x.max_stress_point = p + 1, x.max_stress_t = t;
+      }
   }
-  auto row = [&](AtomicFile* f, const std::vector<int>& columns, auto value) {
+  auto row = [&](AtomicFile* f, const std::vector<Column>& columns, auto value) {
     if (!f) return;
     auto& b = f->buffer();
     fmt::format_to(std::back_inserter(b), "{:.17g}", t);
-    for (int i : columns) number(b, value(i));
+    for (const Column& c : columns) number(b, value(values_[c.link], c.station));
     b.push_back('\n');
     f->flush_if_large();
   };
-  row(deflection_, columns_, [&](int i) { return u[i]; });
-  row(moment_, columns_, [&](int i) { return moment_values_[i]; });
-  row(stress_, stress_columns_, [&](int i) { return moment_values_[i] * fibre_[column_link_[i]]; });
+  row(deflection_, columns_, [](const StationOutput& o, int p) { return o.deflection[p]; });
+  row(moment_, columns_, [](const StationOutput& o, int p) { return o.moment[p]; });
+  row(stress_, stress_columns_, [](const StationOutput& o, int p) { return o.stress[p]; });
   if (reactions_) {
     auto& b = reactions_->buffer();
     fmt::format_to(std::back_inserter(b), "{:.17g}", t);
@@ -143,12 +146,9 @@ void Recorder::record(const RigidState& rigid, const Vector& u) {
 }
 
 void Recorder::select_columns(const OutputSpec& spec) {
-  const Mechanism& m = mechanism_;
+  const ElasticModel& m = model_;
   std::vector<std::string> names;
-  for (int k = 0; k < m.link_count(); ++k) {
-    names.push_back(m.element(k).name());
-    for (int p = 0; p < m.element(k).dofs(); ++p) column_link_.push_back(k);
-  }
+  for (int k = 0; k < m.element_count(); ++k) names.push_back(m.element(k).name());
   auto link_of = [&](const SceneNode& node, const std::string& name) {
     const auto it = std::find(names.begin(), names.end(), name);
     if (it == names.end()) {
@@ -168,17 +168,17 @@ void Recorder::select_columns(const OutputSpec& spec) {
       const int k = link_of(item, text.substr(0, dot));
       char* end = nullptr;
       const long p = std::strtol(text.c_str() + dot + 1, &end, 10);
-      if (*end != '\0' || p < 1 || p > m.element(k).dofs())
-        item.fail(fmt::format("the {} has points 1 to {}", names[k], m.element(k).dofs()));
-      columns_.push_back(m.offset(k) + static_cast<int>(p) - 1);
+      if (*end != '\0' || p < 1 || p > m.element(k).station_count())
+        item.fail(fmt::format("the {} has points 1 to {}", names[k], m.element(k).station_count()));
+      columns_.push_back({k, static_cast<int>(p) - 1});
     }
     return;
   }
-  std::vector<bool> chosen(m.link_count(), !spec.links);
+  std::vector<bool> chosen(m.element_count(), !spec.links);
   if (spec.links)
     for (const SceneNode& item : spec.links->items()) chosen[link_of(item, item.text())] = true;
-  for (int k = 0; k < m.link_count(); ++k)
-    for (int p = 0; chosen[k] && p < m.element(k).dofs(); ++p) columns_.push_back(m.offset(k) + p);
+  for (int k = 0; k < m.element_count(); ++k)
+    for (int p = 0; chosen[k] && p < m.element(k).station_count(); ++p) columns_.push_back({k, p});
 }
 
 void Recorder::commit() {

@@ -10,7 +10,7 @@
 
 #include "core/Scene.hpp"
 #include "core/SecondOrderSystem.hpp"
-#include "mechanisms/Mechanism.hpp"
+#include "model/ElasticModel.hpp"
 
 namespace flexlink {
 
@@ -35,7 +35,7 @@ class AtomicFile {
   fmt::memory_buffer buffer_;
 };
 
-// Per-link extreme values seen at the recorded steps.
+// Per-link extreme values seen at the recorded steps (from each element's output mapping).
 struct LinkExtremes {
   std::string name;
   bool rigid = false;  // no DOFs: no columns in the CSV files, nothing but the name in the summary
@@ -47,31 +47,33 @@ struct LinkExtremes {
   double max_moment = 0;
 };
 
-// Writes the fields the scene asks for at each recorded step.
+// Writes the fields the scene asks for at each recorded step. Columns are output stations of the
+// elements ("coupler.7" = the coupler's 7th station); values come from LinkElement::output().
 class Recorder {
  public:
-  Recorder(const Scene& scene, const Mechanism& mechanism, const std::filesystem::path& dir);
-  // u: deflections of all DOFs at rigid.t.
+  Recorder(const Scene& scene, const ElasticModel& model, const std::filesystem::path& dir);
+  // u: the model's global DOF values at rigid.t (the model's elements are at rigid.t).
   void record(const RigidState& rigid, const Vector& u);
   void commit();
   const std::vector<LinkExtremes>& extremes() const { return extremes_; }
   std::vector<std::string> files() const;
 
  private:
+  struct Column {
+    int link, station;
+  };
   void select_columns(const OutputSpec& spec);
 
-  const Mechanism& mechanism_;
+  const ElasticModel& model_;
   OutputSpec spec_;
-  bool need_moment_ = false;  // moment or stress asked for
-  std::vector<int> columns_;         // global DOF of each field column, in file order
-  std::vector<int> stress_columns_;  // the columns of links with a fibre distance
-  std::vector<int> column_link_;     // link of each global DOF
-  std::vector<bool> moment_link_;    // links whose moment is computed at recorded steps
-  std::vector<double> fibre_;  // per link: stress per moment c/I, 0 = unknown
+  std::vector<Column> columns_;         // field columns, in file order
+  std::vector<Column> stress_columns_;  // the columns of links that give stress
+  std::vector<unsigned> fields_;        // per link: the fields computed at recorded steps
   std::vector<std::unique_ptr<AtomicFile>> files_;
   AtomicFile *deflection_ = nullptr, *moment_ = nullptr, *stress_ = nullptr, *reactions_ = nullptr;
   std::vector<LinkExtremes> extremes_;
-  Vector moment_values_;
+  std::vector<StationOutput> values_;  // per link, at the current recorded step
+  Eigen::VectorXd local_;
 };
 
 }  // namespace flexlink

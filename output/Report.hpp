@@ -22,7 +22,7 @@
 
 #include "output/Recorder.hpp"
 #include "core/Scene.hpp"
-#include "mechanisms/Mechanism.hpp"
+#include "model/ElasticModel.hpp"
 
 namespace flexlink {
 
@@ -31,16 +31,17 @@ class Report {
   static constexpr std::size_t kMaxFrames = 512;
   static constexpr int kMaxStations = 200;
 
-  Report(const Scene& scene, const Mechanism& mechanism, const std::filesystem::path& dir);
+  Report(const Scene& scene, const ElasticModel& model, const std::filesystem::path& dir);
   ~Report();
   Report(const Report&) = delete;
   Report& operator=(const Report&) = delete;
 
   // Checks the scene's output.report keys against the mechanism without writing anything (for
   // `flexlink validate`); throws InputError like the constructor would.
-  static void check_options(const Scene& scene, const Mechanism& mechanism);
+  static void check_options(const Scene& scene, const ElasticModel& model);
 
-  // The state at a recorded step: rigid motion at rigid.t and deflections u of all DOFs.
+  // The state at a recorded step: rigid motion at rigid.t and the model's global DOF values u
+  // (turned into station values by each element's output mapping).
   void observe(const RigidState& rigid, const Vector& u);
   // Writes report.html; `summary_lines` are shown as a key/value table at the top.
   void commit(const std::vector<std::pair<std::string, std::string>>& summary_lines);

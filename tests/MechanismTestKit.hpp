@@ -12,6 +12,7 @@
 #include "core/Scene.hpp"
 #include "core/SceneReader.hpp"
 #include "elements/LinkElement.hpp"
+#include "mechanisms/Mechanism.hpp"
 
 namespace flexlink::testkit {
 
@@ -52,6 +53,15 @@ inline double kinetic_energy(const LinkElement& e, double theta, double omega, c
   return 0.5 * e.mass() * origin_vel.squaredNorm() + e.first_moment() * omega * origin_vel.dot(ey) +
          0.5 * e.second_moment() * omega * omega;
 }
+
+// A mechanism built by its YAML adapter, with its elements: get() is the mechanism.
+template <class M>
+struct Built {
+  MechanismParts parts;
+  const M& get() const { return static_cast<const M&>(*parts.mechanism); }
+  const M* operator->() const { return &get(); }
+  const LinkElement& element(int k) const { return *parts.elements[k]; }
+};
 
 inline double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
 inline Eigen::Vector2d unit(double angle) { return {std::cos(angle), std::sin(angle)}; }

@@ -78,13 +78,13 @@ TEST(RigidLink, InertiaResultantIsTheSumOverTheMasses) {
     return InertiaResultant{f, mo};
   };
   const LumpedFdLink lumped(parse_link(m, "a"));
-  const InertiaResultant dl = inertia_resultant(lumped, motion);
+  const InertiaResultant dl = inertia_resultant(link_inertia(lumped), motion);
   const InertiaResultant sl = sum(7, 0.2 / 7, [&](int j) { return lumped.stations()[j]; });
   EXPECT_LE((dl.force - sl.force).norm(), 1e-13);
   EXPECT_NEAR(dl.moment_about_start, sl.moment_about_start, 1e-13);
   const RigidLink rigid(parse_link(m, "b"));
   const int n = 200000;
-  const InertiaResultant dr = inertia_resultant(rigid, motion);
+  const InertiaResultant dr = inertia_resultant(link_inertia(rigid), motion);
   const InertiaResultant sr = sum(n, 0.2 / n, [&](int j) { return 0.4 * (j + 0.5) / n; });
   EXPECT_LE((dr.force - sr.force).norm(), 1e-9);
   EXPECT_NEAR(dr.moment_about_start, sr.moment_about_start, 1e-9);  // midpoint rule error ~ 1/n^2

@@ -16,12 +16,12 @@ TEST(InputScenes, SliderCrankEllenbroekHasTheBenchmarkData) {
   const Scene scene = load_scene(FLEXLINK_SOURCE_DIR "/input/slider_crank_ellenbroek.yaml");
   Model model = build_model(scene);
   const auto& sc = dynamic_cast<const SliderCrank&>(*model.mechanism);
-  EXPECT_EQ(sc.element(0).dofs(), 0);  // rigid crank
+  EXPECT_EQ(model.system->element(0).dofs(), 0);  // rigid crank
   EXPECT_EQ(sc.crank_length(), 0.15);
   EXPECT_EQ(sc.rod_length(), 0.3);
   EXPECT_EQ(sc.offset(), 0.0);
   const double rod_mass = 7870 * kPi * 0.006 * 0.006 / 4 * 0.3;
-  EXPECT_NEAR(sc.element(1).mass(), rod_mass, 1e-15);
+  EXPECT_NEAR(model.system->element(1).mass(), rod_mass, 1e-15);
   EXPECT_NEAR(sc.slider_mass(), rod_mass / 2, 1e-15);
   for (double t : {0.0, 0.01, 0.1}) {
     EXPECT_EQ(sc.drive().at(t).omega, 150.0);
@@ -41,7 +41,7 @@ TEST(InputScenes, QuickReturnShaperBuilds) {
   const Scene scene = load_scene(FLEXLINK_SOURCE_DIR "/input/quick_return_shaper.yaml");
   Model model = build_model(scene);
   EXPECT_EQ(model.system->size(), 15 + 9);  // rigid crank, rocker, link
-  EXPECT_EQ(model.mechanism->element(0).dofs(), 0);
+  EXPECT_EQ(model.system->element(0).dofs(), 0);
 }
 
 }  // namespace

@@ -111,7 +111,7 @@ TEST(DriveLaw, ContinuityCheckFindsAJumpInAcceleration) {
   struct Switched final : DriveLaw {
     std::string describe() const override { return "switched"; }
     DriveValue at(double t) const override {
-      return t < 1 ? DriveValue{t * t, 2 * t, 2} : DriveValue{1 + 2 * (t - 1), 2, 0};
+      return t < 1 ? DriveValue{t, t * t, 2 * t, 2} : DriveValue{t, 1 + 2 * (t - 1), 2, 0};
     }
     std::vector<double> breakpoints() const override { return {1.0}; }
   } s;

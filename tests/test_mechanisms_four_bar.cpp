@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "MechanismTestKit.hpp"
 #include "TestSupport.hpp"
 #include "core/Error.hpp"
 #include "mechanisms/FourBar.hpp"
@@ -15,9 +16,9 @@ constexpr double kPi = std::numbers::pi;
 double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
 Eigen::Vector2d unit(double a) { return {std::cos(a), std::sin(a)}; }
 
-std::unique_ptr<FourBar> seed_four_bar(const std::string& branch = "open", const std::string& form = "load") {
+testkit::Built<FourBar> seed_four_bar(const std::string& branch = "open", const std::string& form = "load") {
   const Scene s = load_scene(test::seed_scene_path(), {"mechanism.branch=" + branch});
-  return std::make_unique<FourBar>(s.mechanism, form);
+  return {read_four_bar(s.mechanism, form)};
 }
 
 TEST(FourBar, SeedBranchAnglesAtThirtyDegrees) {
@@ -100,7 +101,7 @@ TEST(FourBar, EveryFreeBodyIsInEquilibrium) {
         {2, FO2 + FB, B, cross(O2 - B, FO2)},
     };
     for (const Body& b : bodies) {
-      const LinkElement& e = fb->element(b.link);
+      const LinkElement& e = fb.element(b.link);
       const LinkMotion& m = r.motion[b.link];
       const Eigen::Vector2d ex = unit(m.theta), ey(-ex.y(), ex.x());
       Eigen::Vector2d force = b.force;
@@ -132,7 +133,7 @@ TEST(FourBar, DriveTorqueBalancesTheRateOfKineticEnergy) {
         Eigen::Vector2d::Zero()};
     double ke = 0;
     for (int i = 0; i < 3; ++i) {
-      const LinkElement& e = fb->element(i);
+      const LinkElement& e = fb.element(i);
       const Eigen::Vector2d ey(-std::sin(k.theta[i]), std::cos(k.theta[i]));
       for (int j = 0; j < e.dofs(); ++j) {
         const Eigen::Vector2d v = origin_vel[i] + e.stations()[j] * k.omega[i] * ey;
@@ -157,7 +158,7 @@ TEST(FourBar, AssemblyFailureAtStartIsAnInputError) {
                              {"mechanism.links.crank.length=0.9", "mechanism.links.coupler.length=0.2",
                               "mechanism.links.rocker.length=0.2"});
   try {
-    FourBar fb(s.mechanism, "load");
+    read_four_bar(s.mechanism, "load");
     FAIL() << "no error";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("cannot assemble at crank angle 30 deg"), std::string::npos) << e.what();

@@ -26,13 +26,14 @@ std::string mechanism_yaml(const std::string& branch, const std::string& drive) 
 }
 const char* kAccelerating = "{theta0_deg: 10, omega0: 5, alpha: 8}";
 
-QuickReturn make(const std::string& branch = "right", const std::string& drive = kAccelerating) {
-  return QuickReturn(testkit::yaml_node(mechanism_yaml(branch, drive)), "load");
+testkit::Built<QuickReturn> make(const std::string& branch = "right", const std::string& drive = kAccelerating) {
+  return {read_quick_return(testkit::yaml_node(mechanism_yaml(branch, drive)), "load")};
 }
 
 TEST(QuickReturn, LoopClosesOverAFullTurnOnBothBranches) {
   for (const char* branch : {"right", "left"}) {
-    const QuickReturn q = make(branch);
+    const auto built = make(branch);
+    const QuickReturn& q = built.get();
     const Eigen::Vector2d O2(0, q.pivot_distance());
     double worst = 0;
     for (int i = 0; i < 3600; ++i) {
@@ -51,7 +52,8 @@ TEST(QuickReturn, LoopClosesOverAFullTurnOnBothBranches) {
 
 TEST(QuickReturn, VelocitiesAndAccelerationsEqualFiniteDifferences) {
   for (const char* branch : {"right", "left"}) {
-    const QuickReturn q = make(branch);
+    const auto built = make(branch);
+    const QuickReturn& q = built.get();
     const double h = 1e-5;
     double worst = 0;
     auto at = [&](double t) {
@@ -81,7 +83,8 @@ TEST(QuickReturn, VelocitiesAndAccelerationsEqualFiniteDifferences) {
 
 TEST(QuickReturn, EveryFreeBodyIsInEquilibrium) {
   for (const char* branch : {"right", "left"}) {
-    const QuickReturn q = make(branch);
+    const auto built = make(branch);
+    const QuickReturn& q = built.get();
     RigidState s;
     double worst = 0, scale = 0;
     for (int i = 0; i <= 100; ++i) {
@@ -90,7 +93,7 @@ TEST(QuickReturn, EveryFreeBodyIsInEquilibrium) {
       const DriveValue d = q.drive().at(t);
       const QuickReturnKinematics k = q.kinematics(d.theta, d.omega, d.alpha, t);
       InertiaResultant D[3];
-      for (int j = 0; j < 3; ++j) D[j] = inertia_resultant(q.element(j), s.motion[j]);
+      for (int j = 0; j < 3; ++j) D[j] = inertia_resultant(q.link(j), s.motion[j]);
       const auto& f = s.hinge_force;  // O2, A, block, O1, C, D, guide
       for (const auto& x : f) scale = std::max(scale, x.norm());
       const double r = q.crank_length(), L = q.rocker_length(), l = q.ram_dyad().rod_length();
@@ -120,13 +123,14 @@ TEST(QuickReturn, EveryFreeBodyIsInEquilibrium) {
 }
 
 TEST(QuickReturn, DrivePowerEqualsRateOfKineticEnergy) {
-  const QuickReturn q = make("right");
+  const auto built = make("right");
+  const QuickReturn& q = built.get();
   auto energy = [&](double t) {
     const DriveValue d = q.drive().at(t);
     const QuickReturnKinematics k = q.kinematics(d.theta, d.omega, d.alpha, t);
-    return testkit::kinetic_energy(q.element(0), k.theta[0], k.omega[0], Eigen::Vector2d::Zero()) +
-           testkit::kinetic_energy(q.element(1), k.theta[1], k.omega[1], Eigen::Vector2d::Zero()) +
-           testkit::kinetic_energy(q.element(2), k.theta[2], k.omega[2], k.C.v) +
+    return testkit::kinetic_energy(built.element(0), k.theta[0], k.omega[0], Eigen::Vector2d::Zero()) +
+           testkit::kinetic_energy(built.element(1), k.theta[1], k.omega[1], Eigen::Vector2d::Zero()) +
+           testkit::kinetic_energy(built.element(2), k.theta[2], k.omega[2], k.C.v) +
            0.5 * q.block_mass() * k.A.v.squaredNorm() + 0.5 * q.ram_mass() * k.D.v.squaredNorm();
   };
   RigidState s;
@@ -146,7 +150,8 @@ TEST(QuickReturn, DrivePowerEqualsRateOfKineticEnergy) {
 TEST(QuickReturn, ForwardAndReturnStrokesTakeTheQuickReturnTimeRatio) {
   // At constant crank speed the ram reverses where the rocker does (phi' = 0); time the strokes
   // between the two reversals of one turn, located by bisection.
-  const QuickReturn q = make("right", "{law: constant_speed, omega: 1.0}");
+  const auto built = make("right", "{law: constant_speed, omega: 1.0}");
+  const QuickReturn& q = built.get();
   auto rocker_rate = [&](double th) { return q.kinematics(th, 1.0, 0.0, 0.0).omega[1]; };
   std::vector<double> reversals;
   const int n = 720;

@@ -7,7 +7,7 @@
 #include <numbers>
 
 #include "MechanismTestKit.hpp"
-#include "model/ElasticSystem.hpp"
+#include "model/ElasticModel.hpp"
 #include "core/Error.hpp"
 #include "analyses/Simulation.hpp"
 #include "mechanisms/MechanismRegistry.hpp"
@@ -29,13 +29,14 @@ std::string mechanism_yaml(const std::string& branch, const std::string& drive, 
 }
 const char* kAccelerating = "{theta0_deg: 20, omega0: 30, alpha: 40}";
 
-SliderCrank make(const std::string& branch = "right", const char* drive = kAccelerating) {
-  return SliderCrank(testkit::yaml_node(mechanism_yaml(branch, drive)), "load");
+testkit::Built<SliderCrank> make(const std::string& branch = "right", const char* drive = kAccelerating) {
+  return {read_slider_crank(testkit::yaml_node(mechanism_yaml(branch, drive)), "load")};
 }
 
 TEST(SliderCrank, LoopClosesOverAFullTurnOnBothBranches) {
   for (const char* branch : {"right", "left"}) {
-    const SliderCrank sc = make(branch);
+    const auto built = make(branch);
+    const SliderCrank& sc = built.get();
     const double r = sc.crank_length(), l = sc.rod_length(), e = sc.offset();
     double worst = 0;
     for (int i = 0; i < 3600; ++i) {
@@ -51,7 +52,8 @@ TEST(SliderCrank, LoopClosesOverAFullTurnOnBothBranches) {
 
 TEST(SliderCrank, SliderPositionIsTheClosedForm) {
   for (const char* branch : {"right", "left"}) {
-    const SliderCrank sc = make(branch);
+    const auto built = make(branch);
+    const SliderCrank& sc = built.get();
     const double r = sc.crank_length(), l = sc.rod_length(), e = sc.offset();
     const double sign = std::string(branch) == "right" ? 1.0 : -1.0;
     for (int i = 0; i < 360; ++i) {
@@ -64,7 +66,8 @@ TEST(SliderCrank, SliderPositionIsTheClosedForm) {
 
 TEST(SliderCrank, VelocitiesAndAccelerationsEqualFiniteDifferences) {
   for (const char* branch : {"right", "left"}) {
-    const SliderCrank sc = make(branch);
+    const auto built = make(branch);
+    const SliderCrank& sc = built.get();
     const double h = 1e-6;  // truncation h^2 r omega^4 / 6 and round-off eps r omega / h both < 1e-8 relative
     double worst = 0;
     for (int i = 0; i <= 40; ++i) {
@@ -90,7 +93,8 @@ TEST(SliderCrank, VelocitiesAndAccelerationsEqualFiniteDifferences) {
 
 TEST(SliderCrank, EveryFreeBodyIsInEquilibrium) {
   for (const char* branch : {"right", "left"}) {
-    const SliderCrank sc = make(branch);
+    const auto built = make(branch);
+    const SliderCrank& sc = built.get();
     RigidState s;
     double worst = 0, scale = 0;
     for (int i = 0; i <= 100; ++i) {
@@ -98,8 +102,8 @@ TEST(SliderCrank, EveryFreeBodyIsInEquilibrium) {
       sc.evaluate(t, s);
       const DriveValue d = sc.drive().at(t);
       const SliderCrankKinematics k = sc.kinematics(d.theta, d.omega, d.alpha, t);
-      const InertiaResultant D0 = inertia_resultant(sc.element(0), s.motion[0]);
-      const InertiaResultant D1 = inertia_resultant(sc.element(1), s.motion[1]);
+      const InertiaResultant D0 = inertia_resultant(sc.link(0), s.motion[0]);
+      const InertiaResultant D1 = inertia_resultant(sc.link(1), s.motion[1]);
       const Eigen::Vector2d FO = s.hinge_force[0], FA = s.hinge_force[1], FB = s.hinge_force[2];
       const Eigen::Vector2d N = s.hinge_force[3];
       const double r = sc.crank_length(), l = sc.rod_length();
@@ -124,8 +128,9 @@ TEST(SliderCrank, SliderMassEntersTheRodsEndLoadAndAxialForce) {
   // The rod's axial force starts at Q_A = F_A . e2 and grows by the chord-x d'Alembert forces of
   // its masses, D_xj = -m_j (a_A . e2 - x_j omega^2); past the last mass it must balance the
   // slider, whose pull on the rod is -F_B: N_N = F_B . e2.
-  const SliderCrank sc = make("right");
-  const LinkElement& rod = sc.element(1);
+  const auto built = make("right");
+  const SliderCrank& sc = built.get();
+  const LinkElement& rod = built.element(1);
   RigidState s;
   double worst = 0, scale = 0;
   for (int i = 0; i <= 50; ++i) {
@@ -147,12 +152,13 @@ TEST(SliderCrank, SliderMassEntersTheRodsEndLoadAndAxialForce) {
 }
 
 TEST(SliderCrank, DrivePowerEqualsRateOfKineticEnergy) {
-  const SliderCrank sc = make("right");
+  const auto built = make("right");
+  const SliderCrank& sc = built.get();
   auto energy = [&](double t) {
     const DriveValue d = sc.drive().at(t);
     const SliderCrankKinematics k = sc.kinematics(d.theta, d.omega, d.alpha, t);
-    return testkit::kinetic_energy(sc.element(0), k.theta[0], k.omega[0], Eigen::Vector2d::Zero()) +
-           testkit::kinetic_energy(sc.element(1), k.theta[1], k.omega[1], k.A.v) +
+    return testkit::kinetic_energy(built.element(0), k.theta[0], k.omega[0], Eigen::Vector2d::Zero()) +
+           testkit::kinetic_energy(built.element(1), k.theta[1], k.omega[1], k.A.v) +
            0.5 * sc.slider_mass() * k.B.v.squaredNorm();
   };
   RigidState s;
@@ -172,9 +178,10 @@ TEST(SliderCrank, DrivePowerEqualsRateOfKineticEnergy) {
 
 // Lowest frequency of the rod at rest (no rigid motion: no axial force, no centrifugal term).
 double rod_first_frequency(int n) {
-  SliderCrank sc(testkit::yaml_node(mechanism_yaml("right", "{theta0_deg: 60}", n, "{length: 0.15, rigid: true}")),
-                 "load");
-  ElasticSystem sys(sc, 0.0, 0.0);
+  MechanismParts parts =
+      read_slider_crank(testkit::yaml_node(mechanism_yaml("right", "{theta0_deg: 60}", n, "{length: 0.15, rigid: true}")),
+                        "load");
+  ElasticModel sys(std::move(parts.mechanism), std::move(parts.elements), 0.0, 0.0);
   sys.set_time(0.0);
   SparseMatrix M = sys.pattern(), K = sys.pattern();
   sys.assemble(1.0, 0.0, 0.0, M);

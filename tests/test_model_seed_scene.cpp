@@ -100,7 +100,7 @@ TEST(SeedScene, SlowlyAcceleratedCrankReachesTheStaticPinnedBeam) {
     model.system->load(F);
     const Vector quasi_static = Eigen::SparseLU<SparseMatrix>(K).solve(F);
 
-    const LinkElement& crank = model.mechanism->element(0);
+    const LinkElement& crank = model.system->element(0);
     const double L = 0.3, EI = 200e9 * 2e-10, rhoA = 0.118 / L, alpha = 0.001, T = last.drive_torque;
     const double k = -rhoA * alpha / (6 * EI);
     double lag = 0, error = 0, scale = 0;

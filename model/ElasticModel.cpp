@@ -1,0 +1,158 @@
+#include "model/ElasticModel.hpp"
+
+#include <algorithm>
+
+#include "core/Error.hpp"
+
+namespace flexlink {
+
+namespace {
+DofMap block_numbering(const std::vector<std::unique_ptr<LinkElement>>& elements) {
+  DofMap map;
+  for (const auto& e : elements) map.add_element(e->dofs());
+  return map;
+}
+}  // namespace
+
+ElasticModel::ElasticModel(std::shared_ptr<const Mechanism> mechanism, std::vector<std::unique_ptr<LinkElement>> elements,
+                           double a, double b, bool geometric_stiffness)
+    : ElasticModel(mechanism, std::move(elements), DofMap(), a, b, geometric_stiffness) {}
+
+ElasticModel::ElasticModel(std::shared_ptr<const Mechanism> mechanism, std::vector<std::unique_ptr<LinkElement>> elements,
+                           DofMap dofs, double a, double b, bool geometric_stiffness)
+    : mechanism_(std::move(mechanism)), elements_(std::move(elements)), dofs_(std::move(dofs)), damped_(a != 0 || b != 0) {
+  if (dofs_.elements() == 0 && !elements_.empty()) dofs_ = block_numbering(elements_);
+  const int count = static_cast<int>(elements_.size());
+  if (!mechanism_ || mechanism_->link_count() != count || dofs_.elements() != count)
+    throw Error("elastic model: the mechanism, the elements and the DOF map must have one entry per link");
+  std::vector<Eigen::Triplet<double, int>> triplets;
+  std::size_t largest = 0;
+  for (int k = 0; k < count; ++k) {
+    LinkElement& e = *elements_[k];
+    if (dofs_.local_count(k) != e.dofs()) throw Error("elastic model: the DOF map disagrees with element " + e.name());
+    e.set_damping(a, b);
+    e.set_geometric_stiffness(geometric_stiffness);
+    symmetric_ = symmetric_ && e.is_symmetric();
+    mass_diagonal_ = mass_diagonal_ && e.mass_is_diagonal();
+    const std::vector<int>& idx = dofs_.indices(k);
+    for (const auto& [i, j] : e.pattern()) triplets.emplace_back(idx[i], idx[j], 0.0);
+    largest = std::max(largest, e.pattern().size());
+  }
+  const int n = dofs_.size();
+  pattern_.resize(n, n);
+  pattern_.setFromTriplets(triplets.begin(), triplets.end());
+  pattern_.makeCompressed();
+  position_.resize(count);
+  std::vector<int> writers(static_cast<std::size_t>(pattern_.nonZeros()), 0);
+  for (int k = 0; k < count; ++k) {
+    const std::vector<int>& idx = dofs_.indices(k);
+    for (const auto& [i, j] : elements_[k]->pattern()) {
+      const int col = idx[j];
+      const int* begin = pattern_.innerIndexPtr() + pattern_.outerIndexPtr()[col];
+      const int* end = pattern_.innerIndexPtr() + pattern_.outerIndexPtr()[col + 1];
+      const int p = static_cast<int>(std::lower_bound(begin, end, idx[i]) - pattern_.innerIndexPtr());
+      position_[k].push_back(p);
+      ++writers[p];
+    }
+  }
+  shared_value_.assign(writers.size(), 0);
+  for (std::size_t p = 0; p < writers.size(); ++p)
+    if (writers[p] > 1) shared_value_[p] = 1, shared_values_.push_back(static_cast<int>(p));
+  for (int k = 0; k < count; ++k) {
+    const std::vector<int>& pos = position_[k];
+    bool consecutive = !pos.empty();
+    for (std::size_t q = 0; q < pos.size() && consecutive; ++q)
+      consecutive = pos[q] == pos[0] + static_cast<int>(q) && !shared_value_[pos[q]];
+    contiguous_.push_back(consecutive ? pos[0] : -1);
+    simple_.push_back(dofs_.consecutive_from(k) >= 0 && dofs_.exclusive(k));
+    all_simple_ = all_simple_ && simple_.back();
+  }
+  scratch_.resize(largest);
+}
+
+void ElasticModel::set_time(double t) {
+  mechanism_->evaluate(t, rigid_);
+  update_elements();
+}
+
+void ElasticModel::set_drive(const DriveValue& drive) {
+  mechanism_->evaluate(drive, rigid_);
+  update_elements();
+}
+
+void ElasticModel::update_elements() {
+  bool changed = false;
+  for (int k = 0; k < element_count(); ++k)
+    changed = elements_[k]->update(rigid_.motion[k], rigid_.coupling[k]) || changed;
+  if (changed) ++revision_;
+}
+
+void ElasticModel::assemble(double cM, double cC, double cK, SparseMatrix& H) const {
+  double* values = H.valuePtr();
+  for (int p : shared_values_) values[p] = 0.0;
+  for (int k = 0; k < element_count(); ++k) {
+    const LinkElement& e = *elements_[k];
+    if (contiguous_[k] >= 0) {  // the element's block is a run of H's values, its own
+      e.values(cM, cC, cK, values + contiguous_[k]);
+      continue;
+    }
+    e.values(cM, cC, cK, scratch_.data());
+    const std::vector<int>& pos = position_[k];
+    for (std::size_t q = 0; q < pos.size(); ++q) {
+      if (shared_value_[pos[q]])
+        values[pos[q]] += scratch_[q];
+      else
+        values[pos[q]] = scratch_[q];
+    }
+  }
+}
+
+void ElasticModel::apply(double cM, double cC, double cK, const Vector& x, Vector& y) const {
+  y.resize(size());
+  if (!all_simple_) y.setZero();
+  for (int k = 0; k < element_count(); ++k) {
+    const LinkElement& e = *elements_[k];
+    const int n = e.dofs();
+    if (simple_[k]) {
+      const int off = dofs_.consecutive_from(k);
+      e.apply(cM, cC, cK, x.segment(off, n), y.segment(off, n));
+      continue;
+    }
+    const std::vector<int>& idx = dofs_.indices(k);
+    xs_.resize(n);
+    ys_.resize(n);
+    for (int i = 0; i < n; ++i) xs_[i] = x[idx[i]];
+    e.apply(cM, cC, cK, xs_, ys_);
+    for (int i = 0; i < n; ++i) y[idx[i]] += ys_[i];
+  }
+}
+
+void ElasticModel::load(Vector& F) const {
+  F.resize(size());
+  if (!all_simple_) F.setZero();
+  for (int k = 0; k < element_count(); ++k) {
+    const LinkElement& e = *elements_[k];
+    const int n = e.dofs();
+    if (simple_[k]) {
+      e.load(F.segment(dofs_.consecutive_from(k), n));
+      continue;
+    }
+    const std::vector<int>& idx = dofs_.indices(k);
+    ys_.resize(n);
+    e.load(ys_);
+    for (int i = 0; i < n; ++i) F[idx[i]] += ys_[i];
+  }
+}
+
+void ElasticModel::local_values(int k, const Vector& u, Eigen::VectorXd& out) const {
+  const int n = elements_[k]->dofs();
+  if (simple_[k]) {
+    out = u.segment(dofs_.consecutive_from(k), n);
+    return;
+  }
+  const std::vector<int>& idx = dofs_.indices(k);
+  out.resize(n);
+  for (int i = 0; i < n; ++i) out[i] = u[idx[i]];
+}
+
+}  // namespace flexlink

@@ -1,0 +1,132 @@
+#include "output/ReportSvg.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iterator>
+#include <limits>
+
+namespace flexlink::svg {
+
+const char* const kPalette[10] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd",
+                                    "#8c564b", "#e377c2", "#17becf", "#7f7f7f", "#bcbd22"};
+
+std::string escape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+// Largest of 1, 2, 5 times a power of ten not above x (x > 0).
+double nice_floor(double x) {
+  const double p = std::pow(10.0, std::floor(std::log10(x)));
+  for (double m : {5.0, 2.0, 1.0})
+    if (m * p <= x) return m * p;
+  return p;
+}
+
+// Tick step close to range/5 from 1, 2, 5 times a power of ten.
+double nice_step(double range) {
+  const double raw = range / 5;
+  const double p = std::pow(10.0, std::floor(std::log10(raw)));
+  for (double m : {1.0, 2.0, 5.0, 10.0})
+    if (m * p >= raw) return m * p;
+  return 10 * p;
+}
+
+// One line plot as inline SVG, with axes, ticks, labels and a legend.
+std::string svg_plot(const std::string& cls, const std::string& title, const std::string& xlabel,
+                     const std::string& ylabel, const std::vector<Series>& series) {
+  constexpr double W = 640, H = 300, left = 72, right = 150, top = 30, bottom = 46;
+  double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
+  for (const auto& s : series)
+    for (std::size_t i = 0; i < s.x.size(); ++i) {
+      x0 = std::min(x0, s.x[i]), x1 = std::max(x1, s.x[i]);
+      y0 = std::min(y0, s.y[i]), y1 = std::max(y1, s.y[i]);
+    }
+  if (!std::isfinite(x0)) x0 = 0, x1 = 1, y0 = -1, y1 = 1;
+  if (x1 - x0 <= 0) x0 -= 0.5, x1 += 0.5;
+  if (y1 - y0 <= std::max(std::abs(y0), std::abs(y1)) * 1e-12) {
+    const double pad = std::max(std::abs(y0) * 0.1, 1e-30);
+    y0 -= pad, y1 += pad;
+    if (y0 == y1) y0 = -1, y1 = 1;
+  }
+  const double yr = y1 - y0;
+  y0 -= 0.05 * yr, y1 += 0.05 * yr;
+  const double pw = W - left - right, ph = H - top - bottom;
+  auto X = [&](double x) { return left + (x - x0) / (x1 - x0) * pw; };
+  auto Y = [&](double y) { return top + (y1 - y) / (y1 - y0) * ph; };
+  fmt::memory_buffer b;
+  auto out = std::back_inserter(b);
+  fmt::format_to(out,
+                 "<svg class=\"plot {}\" xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 {} {}\" "
+                 "width=\"{}\" height=\"{}\" role=\"img\">\n<title>{}</title>\n",
+                 cls, W, H, W, H, escape(title));
+  fmt::format_to(out, "<text x=\"{}\" y=\"18\" class=\"title\">{}</text>\n", left, escape(title));
+  fmt::format_to(out, "<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" class=\"frame\"/>\n", left, top, pw, ph);
+  const double xs = nice_step(x1 - x0), ys = nice_step(y1 - y0);
+  for (double t = std::ceil(x0 / xs) * xs; t <= x1 + 1e-9 * xs; t += xs) {
+    const double v = std::abs(t) < 1e-9 * xs ? 0.0 : t;
+    fmt::format_to(out, "<line x1=\"{0:.2f}\" y1=\"{1}\" x2=\"{0:.2f}\" y2=\"{2}\" class=\"grid\"/>"
+                        "<text x=\"{0:.2f}\" y=\"{3}\" class=\"tick\" text-anchor=\"middle\">{4:.4g}</text>\n",
+                   X(v), top, top + ph, top + ph + 16, v);
+  }
+  for (double t = std::ceil(y0 / ys) * ys; t <= y1 + 1e-9 * ys; t += ys) {
+    const double v = std::abs(t) < 1e-9 * ys ? 0.0 : t;
+    fmt::format_to(out, "<line x1=\"{1}\" y1=\"{0:.2f}\" x2=\"{2}\" y2=\"{0:.2f}\" class=\"grid\"/>"
+                        "<text x=\"{3}\" y=\"{0:.2f}\" class=\"tick\" text-anchor=\"end\" dy=\"4\">{4:.4g}</text>\n",
+                   Y(v), left, left + pw, left - 6, v);
+  }
+  if (y0 < 0 && y1 > 0)
+    fmt::format_to(out, "<line x1=\"{}\" y1=\"{:.2f}\" x2=\"{}\" y2=\"{:.2f}\" class=\"zero\"/>\n", left, Y(0),
+                   left + pw, Y(0));
+  fmt::format_to(out, "<text x=\"{}\" y=\"{}\" class=\"label\" text-anchor=\"middle\">{}</text>\n",
+                 left + pw / 2, H - 8, escape(xlabel));
+  fmt::format_to(out,
+                 "<text transform=\"translate(16 {}) rotate(-90)\" class=\"label\" "
+                 "text-anchor=\"middle\">{}</text>\n",
+                 top + ph / 2, escape(ylabel));
+  for (std::size_t k = 0; k < series.size(); ++k) {
+    const auto& s = series[k];
+    const char* color = kPalette[k % std::size(kPalette)];
+    fmt::format_to(out, "<polyline class=\"series\" fill=\"none\" stroke=\"{}\" stroke-width=\"1.5\" points=\"",
+                   color);
+    for (std::size_t i = 0; i < s.x.size(); ++i)
+      fmt::format_to(out, "{}{:.2f},{:.2f}", i ? " " : "", X(s.x[i]), Y(s.y[i]));
+    fmt::format_to(out, "\"/>\n");
+    if (s.x.size() <= 40)
+      for (std::size_t i = 0; i < s.x.size(); ++i)
+        fmt::format_to(out, "<circle cx=\"{:.2f}\" cy=\"{:.2f}\" r=\"2.2\" fill=\"{}\"/>", X(s.x[i]), Y(s.y[i]),
+                       color);
+    const double ly = top + 10 + 18.0 * static_cast<double>(k);
+    fmt::format_to(out,
+                   "<line x1=\"{0}\" y1=\"{1}\" x2=\"{2}\" y2=\"{1}\" stroke=\"{3}\" stroke-width=\"2\"/>"
+                   "<text x=\"{4}\" y=\"{1}\" dy=\"4\" class=\"legend\">{5}</text>\n",
+                   left + pw + 10, ly, left + pw + 30, color, left + pw + 36, escape(s.name));
+  }
+  fmt::format_to(out, "</svg>\n");
+  return fmt::to_string(b);
+}
+
+// Evenly spaced indices 0..n-1, at most `max` of them, always including the first and last.
+std::vector<int> sample(int n, int max) {
+  std::vector<int> idx;
+  if (n <= max) {
+    for (int i = 0; i < n; ++i) idx.push_back(i);
+    return idx;
+  }
+  for (int k = 0; k < max; ++k)
+    idx.push_back(static_cast<int>(std::lround(static_cast<double>(k) * (n - 1) / (max - 1))));
+  return idx;
+}
+
+}  // namespace flexlink::svg
