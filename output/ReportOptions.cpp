@@ -29,9 +29,10 @@ ReportOptions parse_options(const Scene& scene, const ElasticModel& m) {
       for (const SceneNode& item : c->items()) chosen.push_back(static_cast<int>(item.integer(1, n)) - 1);
       if (chosen.empty() || chosen.size() > 8) c->fail("give 1 to 8 points per link");
     } else {
-      // Default: first, middle and last mass point (the seed's figures compare such points).
+      // Default: first, middle and last station (the seed's figures compare such points); none
+      // for a link without stations (a rigid link).
       for (int p : {0, (n - 1) / 2, n - 1})
-        if (std::find(chosen.begin(), chosen.end(), p) == chosen.end()) chosen.push_back(p);
+        if (n > 0 && std::find(chosen.begin(), chosen.end(), p) == chosen.end()) chosen.push_back(p);
     }
     o.points.push_back(std::move(chosen));
   }

@@ -171,14 +171,14 @@ TEST(QuickReturn, ForwardAndReturnStrokesTakeTheQuickReturnTimeRatio) {
 }
 
 TEST(QuickReturn, RegisteredAndRefusesImpossibleProportions) {
-  EXPECT_EQ(mechanisms().make(testkit::yaml_node(mechanism_yaml("right", kAccelerating)), "load")->type(),
+  EXPECT_EQ(mechanisms().make(testkit::yaml_node(mechanism_yaml("right", kAccelerating)), "load")->mechanism->type(),
             "quick_return");
   std::string text = mechanism_yaml("right", kAccelerating);
   text.replace(text.find("pivot_distance: 0.3"), 19, "pivot_distance: 0.05");
-  EXPECT_THROW(QuickReturn(testkit::yaml_node(text), "load"), InputError);  // crank longer than d
+  EXPECT_THROW(read_quick_return(testkit::yaml_node(text), "load"), InputError);  // crank longer than d
   text = mechanism_yaml("right", kAccelerating);
   text.replace(text.find("rocker: {length: 0.5"), 20, "rocker: {length: 0.35");
-  EXPECT_THROW(QuickReturn(testkit::yaml_node(text), "load"), InputError);  // block runs off the rocker
+  EXPECT_THROW(read_quick_return(testkit::yaml_node(text), "load"), InputError);  // block runs off the rocker
 }
 
 TEST(QuickReturn, LoadFormAndMomentFormGiveTheSameTrajectory) {

@@ -246,13 +246,13 @@ TEST(SliderCrank, LoadFormAndMomentFormGiveTheSameTrajectory) {
 }
 
 TEST(SliderCrank, RegisteredAndRefusesAnUnreachableGuide) {
-  EXPECT_EQ(mechanisms().make(testkit::yaml_node(mechanism_yaml("right", kAccelerating)), "load")->type(),
+  EXPECT_EQ(mechanisms().make(testkit::yaml_node(mechanism_yaml("right", kAccelerating)), "load")->mechanism->type(),
             "slider_crank");
   // Offset 0.5 m: the 0.3 m rod cannot reach the guide from a 0.15 m crank.
   std::string text = mechanism_yaml("right", kAccelerating);
   text.replace(text.find("offset: 0.04"), 12, "offset: 0.5");
   try {
-    SliderCrank bad(testkit::yaml_node(text), "load");
+    read_slider_crank(testkit::yaml_node(text), "load");
     FAIL() << "accepted an unreachable guide";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("cannot reach the slider guide"), std::string::npos) << e.what();
