@@ -40,6 +40,14 @@ class SecondOrderSystem {
     Vector ones = Vector::Ones(size());
     apply(1.0, 0.0, 0.0, ones, d);
   }
+  // Optional: the time-invariant part H0 = cM M + cC C + cK K_e, where M and C are constant and K_e
+  // is the constant part of K(t) (K(t) - K_e is the time-varying stiffness). Writes H0 into H (which
+  // must have pattern()'s structure) and returns true; returns false and leaves H untouched when the
+  // system does not separate a constant part (the default). Schemes that work in the modal basis of
+  // (K_e, M) need it.
+  virtual bool constant_part(double /*cM*/, double /*cC*/, double /*cK*/, SparseMatrix& /*H*/) const {
+    return false;
+  }
 };
 
 }  // namespace flexlink

@@ -4,6 +4,7 @@
 #include "integrators/DormandPrince.hpp"
 #include "integrators/ExponentialMidpoint.hpp"
 #include "integrators/GeneralizedAlpha.hpp"
+#include "integrators/ModalExponential.hpp"
 #include "integrators/Newmark.hpp"
 #include "integrators/RungeKutta4.hpp"
 #include "integrators/WilsonTheta.hpp"
@@ -30,6 +31,9 @@ const IntegratorRegistry& integrators() {
     r.add("exponential_midpoint",
           "exact step of the system frozen at the step's midpoint (load linear), per link; large steps",
           [](const SceneNode& n) { return std::make_unique<ExponentialMidpoint>(n); });
+    r.add("modal_exponential",
+          "exponential Runge-Kutta in each link's constant modal basis (order 2 or 4), damped or not; large steps",
+          [](const SceneNode& n) { return std::make_unique<ModalExponential>(n); });
     return r;
   }();
   return registry;

@@ -5,7 +5,7 @@
 namespace flexlink {
 
 ElasticSystem::ElasticSystem(Mechanism& mechanism, double a, double b, bool geometric_stiffness)
-    : mechanism_(mechanism), damped_(a != 0 || b != 0) {
+    : mechanism_(mechanism), damped_(a != 0 || b != 0), damp_a_(a), damp_b_(b) {
   std::vector<Eigen::Triplet<double, int>> triplets;
   std::size_t largest = 0;
   for (int k = 0; k < mechanism_.link_count(); ++k) {
@@ -37,6 +37,19 @@ ElasticSystem::ElasticSystem(Mechanism& mechanism, double a, double b, bool geom
     contiguous_.push_back(consecutive ? pos[0] : -1);
   }
   scratch_.resize(largest);
+  // Before the first update() an element's time-varying part (centrifugal, axial-force stiffness)
+  // is zero, so H(1, 0, 0) is M and H(0, 0, 1) is the constant elastic stiffness K_e.
+  mass0_ = stiffness0_ = pattern_;
+  assemble(1.0, 0.0, 0.0, mass0_);
+  assemble(0.0, 0.0, 1.0, stiffness0_);
+}
+
+bool ElasticSystem::constant_part(double cM, double cC, double cK, SparseMatrix& H) const {
+  const double cm = cM + cC * damp_a_, ce = cK + cC * damp_b_;
+  const double *m = mass0_.valuePtr(), *k = stiffness0_.valuePtr();
+  double* h = H.valuePtr();
+  for (Eigen::Index q = 0; q < mass0_.nonZeros(); ++q) h[q] = cm * m[q] + ce * k[q];
+  return true;
 }
 
 void ElasticSystem::set_time(double t) {

@@ -27,6 +27,8 @@ class ElasticSystem final : public SecondOrderSystem {
   std::uint64_t matrix_revision() const override { return revision_; }
   bool has_damping() const override { return damped_; }
   bool mass_is_diagonal() const override { return mass_diagonal_; }
+  // M, C = a M + b K_e and K_e as captured at construction (before any set_time()).
+  bool constant_part(double cM, double cC, double cK, SparseMatrix& H) const override;
 
   const RigidState& rigid() const { return rigid_; }
   const Mechanism& mechanism() const { return mechanism_; }
@@ -41,6 +43,8 @@ class ElasticSystem final : public SecondOrderSystem {
   std::vector<int> contiguous_;             // per element: first index if its entries are
                                             // consecutive in valuePtr, else -1
   mutable std::vector<double> scratch_;
+  double damp_a_ = 0, damp_b_ = 0;
+  SparseMatrix mass0_, stiffness0_;  // M and K_e, values in pattern_'s structure
 };
 
 }  // namespace flexlink
