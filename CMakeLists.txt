@@ -67,6 +67,34 @@ target_compile_options(flexlink PRIVATE -Wall -Wextra)
 add_executable(flexlink_cli app/main.cpp)
 set_target_properties(flexlink_cli PROPERTIES OUTPUT_NAME flexlink)
 target_link_libraries(flexlink_cli PRIVATE flexlink CLI11::CLI11)
+# Process start: the CLI takes yaml-cpp, SuiteSparse, reference LAPACK/BLAS and libgfortran from
+# Debian's static archives when they are installed. Placed before the shared libraries on the link
+# line, they resolve every symbol, and --as-needed then drops the 13 shared objects that would
+# otherwise be loaded (and relocated) by every run: 8 remain (docs/performance.md, process start).
+option(FLEXLINK_STATIC_CLI "Link the CLI's dependencies from static archives where available" ON)
+if(FLEXLINK_STATIC_CLI AND NOT FLEXLINK_SANITIZE AND NOT FLEXLINK_BUILD_FUZZER)
+  set(_archives)
+  foreach(lib yaml-cpp umfpack cholmod amd colamd camd ccolamd suitesparseconfig lapack blas)
+    find_library(FLEXLINK_${lib}_ARCHIVE NAMES lib${lib}.a)
+    list(APPEND _archives ${FLEXLINK_${lib}_ARCHIVE})
+  endforeach()
+  foreach(lib gfortran quadmath)
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=lib${lib}.a OUTPUT_VARIABLE _a
+                    OUTPUT_STRIP_TRAILING_WHITESPACE)
+    if(NOT IS_ABSOLUTE "${_a}")
+      set(_a FLEXLINK_${lib}_ARCHIVE-NOTFOUND)
+    endif()
+    list(APPEND _archives ${_a})
+  endforeach()
+  find_library(FLEXLINK_metis_LIBRARY NAMES metis libmetis.so.5)  # the runtime package has no libmetis.so
+  if(NOT "${_archives}" MATCHES "NOTFOUND" AND FLEXLINK_metis_LIBRARY)
+    # CHOLMOD's archive needs METIS (shared only on Debian) and OpenMP's runtime (-fopenmp links it).
+    target_link_libraries(flexlink_cli PRIVATE ${_archives} ${FLEXLINK_metis_LIBRARY})
+    target_link_options(flexlink_cli PRIVATE -Wl,--as-needed -fopenmp)
+  else()
+    message(STATUS "static archives of the CLI's dependencies not all found: it links them shared")
+  endif()
+endif()
 
 if(FLEXLINK_BUILD_FUZZER)
   add_executable(fuzz_scene_loader tests/fuzz/fuzz_scene_loader.cpp)

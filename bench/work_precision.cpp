@@ -1,16 +1,24 @@
 // Work-precision benchmark: every flexlink integrator over a ladder of steps or tolerances, and
-// SUNDIALS CVODE (BDF, dense and banded direct solvers, analytic Jacobian) over a ladder of
-// tolerances, on the seed scene undamped and with stiffness-proportional Rayleigh damping giving
-// 2 % at the coupler's first mode. Error = max over 300 sample times (every 0.01 s) and all mass
-// points of |v - v_ref| / max |v_ref|; the reference is computed here and its convergence shown by
-// two refinements. CPU seconds: std::clock, median of up to 5 repetitions for runs under 0.2 s.
+// SUNDIALS CVODE over ladders of tolerances in its three direct-solver configurations: BDF dense,
+// BDF banded, and Adams-Moulton with Newton iteration and the banded solver (all with the analytic
+// Jacobian, v and v' interleaved). The seed scene runs undamped and with stiffness-proportional
+// Rayleigh damping C = b K_e, b = 2 zeta / omega_1 = 2 * 0.02 / 155.0 s (2 % at the coupler's
+// first mode at t = 0). Error = max over 300 sample times (every 0.01 s) and all mass points of
+// |v - v_ref| / max |v_ref|; the reference is computed here and its convergence shown by two
+// refinements. CPU seconds: std::clock, median of 5 or more repetitions (at least 0.3 s in total).
 //
 // SciPy's solve_ivp (RK45, DOP853) runs the undamped scene through bench/scipy_peer.py when
 // /usr/bin/python3 has SciPy (its "steps" column is the number of right-hand-side evaluations).
 //
-//   build/bench/work_precision [--out DIR] [--quick] [--no-scipy]
+//   build/bench/work_precision [--out DIR] [--quick] [--no-scipy] [--methods a,b,...]
 // writes DIR/work_precision.csv, DIR/work_precision_<scene>.svg and DIR/work_precision.md
-// (default DIR = docs/bench).
+// (default DIR = docs/bench). --methods keeps only the named methods (the peers and the reference
+// always run where needed).
+//   build/bench/work_precision --single METHOD SETTING [--damped]
+// runs one configuration once, without reference or timing, for whole-process comparisons
+// (bench/whole_process.sh times such processes): METHOD is a flexlink integrator label of the
+// table with SETTING = steps (e.g. modal_exponential_4 600), or cvode_bdf_band, cvode_adams_band,
+// cvode_bdf_dense with SETTING = rtol.
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
 #include <sunlinsol/sunlinsol_band.h>
@@ -30,6 +38,7 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <tuple>
 #include <string>
 #include <vector>
 
@@ -56,7 +65,8 @@ struct Result {
 
 double cpu_now() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
 
-// Runs `once` until 5 repetitions or 0.2 s in total; returns the median CPU time.
+// Runs `once` at least 3 times and until 5 repetitions and 0.3 s in total (at most 25
+// repetitions); returns the median CPU time. Runs over 1 s are repeated 3 times only.
 double timed(const std::function<void()>& once) {
   std::vector<double> t;
   double total = 0;
@@ -65,7 +75,7 @@ double timed(const std::function<void()>& once) {
     once();
     t.push_back(cpu_now() - t0);
     total += t.back();
-  } while (t.size() < 5 && total < 0.2);
+  } while (t.size() < 3 || (t.back() < 1.0 && (t.size() < 5 || total < 0.3) && t.size() < 25));
   std::sort(t.begin(), t.end());
   return t[t.size() / 2];
 }
@@ -145,8 +155,11 @@ int cvode_jac(sunrealtype t, N_Vector, N_Vector, SUNMatrix J, void* data, N_Vect
   return 0;
 }
 
-Samples run_cvode(const std::vector<std::string>& base, double rtol, double atol, double atol_v, bool banded,
+enum class Peer { bdf_dense, bdf_band, adams_band };
+
+Samples run_cvode(const std::vector<std::string>& base, double rtol, double atol, double atol_v, Peer peer,
                   IntegratorStats& stats) {
+  const bool banded = peer != Peer::bdf_dense;
   const Scene scene = load_scene(seed, base);
   CvodeModel m{build_model(scene), {}, {}, {}, {}, {}, {}, {}, 0};
   ElasticSystem& sys = *m.model.system;
@@ -163,7 +176,8 @@ Samples run_cvode(const std::vector<std::string>& base, double rtol, double atol
   N_Vector y = N_VNew_Serial(2 * n, ctx), tol = N_VNew_Serial(2 * n, ctx);
   N_VConst(0.0, y);
   for (long i = 0; i < n; ++i) NV_Ith_S(tol, 2 * i) = atol, NV_Ith_S(tol, 2 * i + 1) = atol_v;
-  void* mem = CVodeCreate(CV_BDF, ctx);
+  // Adams-Moulton with the (default) Newton iteration once a linear solver is attached.
+  void* mem = CVodeCreate(peer == Peer::adams_band ? CV_ADAMS : CV_BDF, ctx);
   CVodeInit(mem, cvode_rhs, 0.0, y);
   CVodeSVtolerances(mem, rtol, tol);
   CVodeSetUserData(mem, &m);
@@ -296,27 +310,77 @@ std::string svg_plot(const std::vector<Result>& rs, const std::string& title) {
   return s + "</svg>\n";
 }
 
+// Flexlink integrators of the table: label -> YAML.
+const std::vector<std::pair<std::string, std::string>> kIntegrators = {
+    {"newmark_average", "{type: newmark}"},
+    {"wilson_theta", "{type: wilson_theta}"},
+    {"hht", "{type: hht, alpha: -0.05}"},
+    {"generalized_alpha", "{type: generalized_alpha, rho_inf: 0.8}"},
+    {"central_difference", "{type: central_difference}"},
+    {"rk4", "{type: rk4}"},
+    {"exponential_midpoint", "{type: exponential_midpoint}"},
+    {"modal_exponential_2", "{type: modal_exponential, order: 2}"},
+    {"modal_exponential_4", "{type: modal_exponential, order: 4}"}};
+
+std::vector<std::string> scene_overrides(bool damped, double b) {
+  std::vector<std::string> o = {"output={fields: [deflection]}"};
+  if (damped) o.push_back(fmt::format("damping.rayleigh_stiffness={:.17g}", b));
+  return o;
+}
+
+// --single: one configuration, once; prints its CPU time and a checksum of the samples.
+int run_single(const std::string& method, const std::string& setting, bool damped) {
+  const double b = damped ? coupler_damping(0.02) : 0.0;
+  const std::vector<std::string> base = scene_overrides(damped, b);
+  IntegratorStats st;
+  Samples x;
+  const double t0 = cpu_now();
+  const std::map<std::string, Peer> peers = {
+      {"cvode_bdf_dense", Peer::bdf_dense}, {"cvode_bdf_band", Peer::bdf_band}, {"cvode_adams_band", Peer::adams_band}};
+  if (const auto p = peers.find(method); p != peers.end()) {
+    const double tol = std::stod(setting);
+    x = run_cvode(base, tol, tol * 1e-5, tol * 1e-3, p->second, st);
+  } else {
+    const auto it = std::find_if(kIntegrators.begin(), kIntegrators.end(), [&](const auto& e) { return e.first == method; });
+    if (it == kIntegrators.end()) {
+      fmt::print(stderr, "work_precision --single: unknown method '{}'\n", method);
+      return 2;
+    }
+    x = run_flexlink(base, it->second, std::stol(setting), st);
+  }
+  fmt::print("{} {} {}: cpu {:.4f} s, steps {}, max |v| {:.6e}\n", method, setting, damped ? "damped" : "undamped",
+             cpu_now() - t0, st.steps, x.cwiseAbs().maxCoeff());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   fs::path out = FLEXLINK_SOURCE_DIR "/docs/bench";
-  bool quick = false, scipy = true;
+  bool quick = false, scipy = true, damped_single = false;
+  std::string methods, single_method, single_setting;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--out" && i + 1 < argc) out = argv[++i];
     else if (a == "--quick") quick = true;
     else if (a == "--no-scipy") scipy = false;
+    else if (a == "--methods" && i + 1 < argc) methods = "," + std::string(argv[++i]) + ",";
+    else if (a == "--single" && i + 2 < argc) single_method = argv[++i], single_setting = argv[++i];
+    else if (a == "--damped") damped_single = true;
     else {
-      fmt::print(stderr, "usage: work_precision [--out DIR] [--quick] [--no-scipy]\n");
+      fmt::print(stderr,
+                 "usage: work_precision [--out DIR] [--quick] [--no-scipy] [--methods a,b,...]\n"
+                 "       work_precision --single METHOD SETTING [--damped]\n");
       return 2;
     }
   }
+  if (!single_method.empty()) return run_single(single_method, single_setting, damped_single);
+  auto wanted = [&](const std::string& m) { return methods.empty() || methods.find("," + m + ",") != std::string::npos; };
   fs::create_directories(out);
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
   const double b = coupler_damping(0.02);
   const std::vector<std::pair<std::string, std::vector<std::string>>> scenes = {
-      {"undamped", {"output={fields: [deflection]}"}},
-      {"damped", {"output={fields: [deflection]}", fmt::format("damping.rayleigh_stiffness={:.17g}", b)}}};
+      {"undamped", scene_overrides(false, b)}, {"damped", scene_overrides(true, b)}};
 
   std::vector<Result> all;
   std::string md;
@@ -362,27 +426,38 @@ int main(int argc, char** argv) {
             [&, m](IntegratorStats& s) { return run_flexlink(base, yaml, kSamples * m, s); });
       }
     };
-    ladder("newmark_average", "{type: newmark}", {1, 4, 16, 64, 256});
-    ladder("wilson_theta", "{type: wilson_theta}", {4, 16, 64, 256});
-    ladder("hht", "{type: hht, alpha: -0.05}", {1, 4, 16, 64, 256});
-    ladder("generalized_alpha", "{type: generalized_alpha, rho_inf: 0.8}", {1, 4, 16, 64, 256});
-    ladder("central_difference", "{type: central_difference}", {64, 128, 256});
-    ladder("rk4", "{type: rk4}", {48, 64, 128, 256});
-    ladder("exponential_midpoint", "{type: exponential_midpoint}", {1, 2, 4, 8, 16, 32, 64});
-    for (double tol : {1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9}) {
-      // Deflections are ~1e-5 m and velocities ~1e-3 m/s: absolute tolerances scaled to match.
-      const std::string yaml = fmt::format("{{type: dopri5, rtol: {:g}, atol: {:g}, atol_velocity: {:g}}}", tol,
-                                           tol * 1e-5, tol * 1e-3);
-      add("dopri5", fmt::format("rtol={:g}", tol), [&](IntegratorStats& s) { return run_flexlink(base, yaml, kSamples, s); });
-    }
-    for (bool banded : {false, true})
+    const std::map<std::string, std::vector<long>> mults = {
+        {"newmark_average", {1, 4, 16, 64, 256}},    {"wilson_theta", {4, 16, 64, 256}},
+        {"hht", {1, 4, 16, 64, 256}},                {"generalized_alpha", {1, 4, 16, 64, 256}},
+        {"central_difference", {64, 128, 256}},      {"rk4", {48, 64, 128, 256}},
+        {"exponential_midpoint", {1, 2, 4, 8, 16, 32, 64}},
+        {"modal_exponential_2", {1, 2, 4, 8, 16, 32, 64}},
+        {"modal_exponential_4", {1, 2, 3, 4, 6, 8, 12, 16}}};
+    for (const auto& [label, yaml] : kIntegrators)
+      if (wanted(label)) ladder(label, yaml, mults.at(label));
+    if (wanted("dopri5"))
       for (double tol : {1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9}) {
-        if (quick && tol < 1e-7) continue;
-        add(banded ? "cvode_bdf_band" : "cvode_bdf_dense", fmt::format("rtol={:g}", tol),
-            [&, banded, tol](IntegratorStats& s) { return run_cvode(base, tol, tol * 1e-5, tol * 1e-3, banded, s); });
+        // Deflections are ~1e-5 m and velocities ~1e-3 m/s: absolute tolerances scaled to match.
+        const std::string yaml = fmt::format("{{type: dopri5, rtol: {:g}, atol: {:g}, atol_velocity: {:g}}}", tol,
+                                             tol * 1e-5, tol * 1e-3);
+        add("dopri5", fmt::format("rtol={:g}", tol), [&](IntegratorStats& s) { return run_flexlink(base, yaml, kSamples, s); });
       }
+    // CVODE: each configuration over its own tolerance ladder, so that the table's "best CVODE"
+    // is the best of all three at every accuracy level.
+    const std::vector<std::tuple<std::string, Peer, std::vector<double>>> peers = {
+        {"cvode_bdf_dense", Peer::bdf_dense, {1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9}},
+        {"cvode_bdf_band", Peer::bdf_band, {1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10}},
+        {"cvode_adams_band", Peer::adams_band, {1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11}}};
+    for (const auto& [label, peer, tols] : peers) {
+      if (!wanted(label)) continue;
+      for (double tol : tols) {
+        if (quick && tol < 1e-7) continue;
+        add(label, fmt::format("rtol={:g}", tol),
+            [&, peer, tol](IntegratorStats& s) { return run_cvode(base, tol, tol * 1e-5, tol * 1e-3, peer, s); });
+      }
+    }
     // SciPy's pure-Python right-hand side costs ~0.4 ms per call: two settings only (~4 min).
-    if (scipy && scene_name == "undamped" && scipy_available())
+    if (scipy && wanted("scipy") && scene_name == "undamped" && scipy_available())
       for (auto [method, tol] : {std::pair{"RK45", 1e-4}, std::pair{"DOP853", 1e-7}}) {
         Result r{scene_name, std::string("scipy_") + method, fmt::format("rtol={:g}", tol)};
         try {
@@ -403,21 +478,23 @@ int main(int argc, char** argv) {
       md += r.failed ? fmt::format("| {} | {} | | | | failed |\n", r.method, r.setting)
                      : fmt::format("| {} | {} | {} | {} | {:.4f} | {:.2e} |\n", r.method, r.setting, r.steps, r.rejected,
                                    r.cpu, r.error);
-    md += "\nFastest run reaching each accuracy level (Pareto-best), and the best CVODE run there:\n\n"
-          "| error <= | best method | setting | CPU s | best CVODE | CPU s | CVODE / best |\n"
+    md += "\nFastest flexlink run and fastest CVODE run (any of its configurations) reaching each accuracy level:\n\n"
+          "| error <= | best flexlink | setting | CPU s | best CVODE | CPU s | CVODE / flexlink |\n"
           "|---:|---|---|---:|---|---:|---:|\n";
     for (double level : {1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8}) {
       if (level < 10 * ref_err) break;
       const Result *best = nullptr, *cv = nullptr;
       for (const auto& r : rs) {
         if (r.failed || r.error > level) continue;
-        if (!best || r.cpu < best->cpu) best = &r;
-        if (r.method.rfind("cvode", 0) == 0 && (!cv || r.cpu < cv->cpu)) cv = &r;
+        const bool cvode = r.method.rfind("cvode", 0) == 0, peer = cvode || r.method.rfind("scipy", 0) == 0;
+        if (!peer && (!best || r.cpu < best->cpu)) best = &r;
+        if (cvode && (!cv || r.cpu < cv->cpu)) cv = &r;
       }
-      if (!best) continue;
-      md += fmt::format("| {:.0e} | {} | {} | {:.4f} | {} | {} | {} |\n", level, best->method, best->setting, best->cpu,
+      if (!best && !cv) continue;
+      md += fmt::format("| {:.0e} | {} | {} | {} | {} | {} | {} |\n", level, best ? best->method : "none",
+                        best ? best->setting : "", best ? fmt::format("{:.4f}", best->cpu) : "",
                         cv ? cv->method + " " + cv->setting : "none", cv ? fmt::format("{:.4f}", cv->cpu) : "",
-                        cv ? fmt::format("{:.1f}", cv->cpu / best->cpu) : "");
+                        best && cv ? fmt::format("{:.1f}", cv->cpu / best->cpu) : "");
     }
     md += fmt::format("\n![work-precision, {0}](bench/work_precision_{0}.svg)\n", scene_name);
     std::ofstream(out / ("work_precision_" + scene_name + ".svg"))
