@@ -1,11 +1,16 @@
 // Cost per Newmark step against the number of mass points n, for each linear solver, with the
 // seed's dense moment form (one dense LU of the whole system per step) as the baseline, in the
-// same run. The seed scene's divisions (5, 13, 10) are scaled by s, so n = 28 s.
+// same run. The seed scene's divisions (5, 13, 10) are scaled by s, so n = 28 s. Every benchmark
+// runs for at least 1 s (MinTime), so that at n = 1e6 the first-touch page faults of the first
+// step are amortised over 10 or more steps; the setup (scene, model, start()) is outside the timing.
+// seed_step: the cost of one step of each scheme on the seed scene itself (dt = 0.01 s), damped
+// (C = b K_e, b = 2.58e-4 s) and undamped, for the per-step comparison with Newmark.
 //   build/bench/bench_scaling --benchmark_counters_tabular=true
-// Counter ns_per_dof_step = wall time of one step / n.
+// Counter ns_per_dof_step = CPU time of one step / n.
 #include <benchmark/benchmark.h>
 
 #include <string>
+#include <vector>
 
 #include "core/Scene.hpp"
 #include "analyses/Simulation.hpp"
@@ -48,7 +53,33 @@ void newmark_step(benchmark::State& state, const std::string& form, const std::s
 void sizes(benchmark::internal::Benchmark* b, long largest) {
   for (long s : {1L, 4L, 36L, 72L, 357L, 3572L, 35715L})
     if (s <= largest) b->Arg(s);
-  b->Unit(benchmark::kMicrosecond);
+  b->Unit(benchmark::kMicrosecond)->MinTime(1.0);
+}
+
+void seed_step(benchmark::State& state, const std::string& integrator, bool damped) {
+  std::vector<std::string> o = {"integrator=" + integrator, "time.steps=300", "output.fields=[deflection]",
+                                "output.every=300"};
+  if (damped) o.push_back("damping.rayleigh_stiffness=2.58e-4");
+  const Scene scene = load_scene(kSeed, o);
+  Model m = build_model(scene);
+  State st;
+  st.u = Vector::Zero(m.system->size());
+  st.v = st.u;
+  m.integrator->start(*m.system, *m.solver, st, true);
+  const double dt = scene.t_end / static_cast<double>(scene.steps);
+  for (auto _ : state) {
+    m.integrator->step(*m.system, *m.solver, dt, st);
+    benchmark::DoNotOptimize(st.u.data());
+    if (st.t > scene.t_end - dt) {  // stay inside the motion: restart (outside the timing)
+      state.PauseTiming();
+      st.t = 0;
+      st.u.setZero();
+      st.v.setZero();
+      m.integrator->start(*m.system, *m.solver, st, true);
+      state.ResumeTiming();
+    }
+  }
+  state.SetLabel(m.integrator->name());
 }
 
 }  // namespace
@@ -61,5 +92,14 @@ BENCHMARK_CAPTURE(newmark_step, load_dense, "load", "dense")->Apply([](auto* b) 
 // The moment form is capped at 2000 points per link (dense blocks: docs/cli.md).
 BENCHMARK_CAPTURE(newmark_step, moment_banded, "moment", "banded")->Apply([](auto* b) { sizes(b, 72); });
 BENCHMARK_CAPTURE(newmark_step, seed_dense_moment_form, "moment", "dense")->Apply([](auto* b) { sizes(b, 72); });
+
+BENCHMARK_CAPTURE(seed_step, newmark_undamped, "{type: newmark}", false)->MinTime(1.0);
+BENCHMARK_CAPTURE(seed_step, modal_exponential_2_undamped, "{type: modal_exponential}", false)->MinTime(1.0);
+BENCHMARK_CAPTURE(seed_step, modal_exponential_4_undamped, "{type: modal_exponential, order: 4}", false)->MinTime(1.0);
+BENCHMARK_CAPTURE(seed_step, exponential_midpoint_undamped, "{type: exponential_midpoint}", false)->MinTime(1.0);
+BENCHMARK_CAPTURE(seed_step, newmark_damped, "{type: newmark}", true)->MinTime(1.0);
+BENCHMARK_CAPTURE(seed_step, modal_exponential_2_damped, "{type: modal_exponential}", true)->MinTime(1.0);
+BENCHMARK_CAPTURE(seed_step, modal_exponential_4_damped, "{type: modal_exponential, order: 4}", true)->MinTime(1.0);
+BENCHMARK_CAPTURE(seed_step, exponential_midpoint_damped, "{type: exponential_midpoint}", true)->MinTime(1.0);
 
 BENCHMARK_MAIN();

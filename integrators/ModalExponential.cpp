@@ -33,6 +33,7 @@ void ModalExponential::start(SecondOrderSystem& sys, LinearSolver& /*solver*/, S
     throw Error("modal_exponential needs the system's constant part (M, C, K_e); use exponential_midpoint");
   const Eigen::Index n = sys.size();
   blocks_.clear();
+  const Vector old_lambda = lambda_, old_damping = damping_;
   lambda_.resize(n);
   damping_.resize(n);
   // The modal basis of (K_e, M), once per run.
@@ -70,10 +71,21 @@ void ModalExponential::start(SecondOrderSystem& sys, LinearSolver& /*solver*/, S
     if ((D - Eigen::MatrixXd(D.diagonal().asDiagonal())).cwiseAbs().maxCoeff() > 1e-9 * scale)
       throw Error("modal_exponential needs damping diagonal in the modal basis (Rayleigh C = a M + b K_e)");
     damping_.segment(b.offset, b.size) = D.diagonal();
+    const SparseMatrix& P = sys.pattern();
+    blk.first = P.outerIndexPtr()[b.offset];
+    blk.count = P.outerIndexPtr()[b.offset + b.size] - blk.first;
+    blk.shift_map.resize(b.size, blk.count);
+    for (int j = 0; j < b.size; ++j)
+      for (Eigen::Index e = P.outerIndexPtr()[b.offset + j]; e < P.outerIndexPtr()[b.offset + j + 1]; ++e) {
+        const Eigen::Index r = P.innerIndexPtr()[e] - b.offset;
+        for (int i = 0; i < b.size; ++i)
+          blk.shift_map(i, e - blk.first) = blk.force_map(i, r) * blk.phi(j, i);
+      }
     blocks_.push_back(std::move(blk));
   }
   ++basis_count_;
-  h_ = 0;  // propagators follow on the first step
+  // The propagators depend only on (lambda, d, h): a restart of the same system keeps them.
+  if (old_lambda.size() != n || lambda_ != old_lambda || damping_ != old_damping) h_ = 0;
   for (SparseMatrix& k : dK_) k = sys.pattern();
   sys.set_time(s.t);
   read_coefficients(sys, 0);
@@ -163,11 +175,9 @@ void ModalExponential::shift_propagators() {
 
 void ModalExponential::modal_diagonal(int at, Vector& diag) const {
   diag.resize(lambda_.size());
-  for (const Block& b : blocks_) {
-    const Eigen::MatrixXd dphi = dK_[at].block(b.range.offset, b.range.offset, b.range.size, b.range.size) * b.phi;
-    diag.segment(b.range.offset, b.range.size) =
-        (b.force_map.transpose().cwiseProduct(dphi)).colwise().sum().transpose();
-  }
+  const Eigen::Map<const Vector> values(dK_[at].valuePtr(), dK_[at].nonZeros());
+  for (const Block& b : blocks_)
+    diag.segment(b.range.offset, b.range.size).noalias() = b.shift_map * values.segment(b.first, b.count);
 }
 
 void ModalExponential::read_coefficients(SecondOrderSystem& sys, int at) {
@@ -218,7 +228,8 @@ void ModalExponential::commit(State& s) {
 void ModalExponential::step(SecondOrderSystem& sys, LinearSolver& /*solver*/, double h, State& s) {
   const double t0 = s.t;
   if (!valid_) throw Error("modal_exponential: step() before start()");
-  if (std::abs(t0 - last_t_) > 1e-12 * std::max(1.0, std::abs(t0)) || s.u != last_u_ || s.v != last_v_) {
+  if (std::abs(t0 - last_t_) > 1e-12 * std::max(1.0, std::abs(t0)) ||
+      s.u.size() != last_u_.size() || s.v.size() != last_v_.size() || s.u != last_u_ || s.v != last_v_) {
     sys.set_time(t0);  // the state was changed from outside: restart from it
     read_coefficients(sys, 0);
     to_modal(s.u, true, q_);

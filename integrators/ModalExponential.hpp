@@ -58,6 +58,10 @@ class ModalExponential final : public Integrator {
     Eigen::MatrixXd phi;         // u = Phi q
     Eigen::MatrixXd state_map;   // q = state_map u: Phi^T M (symmetric), Phi^-1 (otherwise)
     Eigen::MatrixXd force_map;   // modal force = force_map r: Phi^T (symmetric), Phi^-1 M^-1
+    // The block's entries are the values [first, first + count) of the pattern (it is block-
+    // diagonal, column-major); diag(force_map dK Phi) = shift_map * those values of dK.
+    Eigen::Index first = 0, count = 0;
+    Eigen::MatrixXd shift_map;
   };
   // Per mode, for one fraction c of the step: exp(c h A) and the vectors phi_k(c h A) e2.
   struct Propagator {
