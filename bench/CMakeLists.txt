@@ -18,3 +18,8 @@ endif()
 add_executable(stress_study stress_study.cpp)
 target_link_libraries(stress_study PRIVATE flexlink)
 target_compile_definitions(stress_study PRIVATE FLEXLINK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Is every integrator's error monotone in the number of steps on the seed (300 ... 30 000 steps)?
+add_executable(monotone_error monotone_error.cpp)
+target_link_libraries(monotone_error PRIVATE flexlink)
+target_compile_definitions(monotone_error PRIVATE FLEXLINK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
