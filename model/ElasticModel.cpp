@@ -20,7 +20,7 @@ ElasticModel::ElasticModel(std::shared_ptr<const Mechanism> mechanism, std::vect
 
 ElasticModel::ElasticModel(std::shared_ptr<const Mechanism> mechanism, std::vector<std::unique_ptr<LinkElement>> elements,
                            DofMap dofs, double a, double b, bool geometric_stiffness)
-    : mechanism_(std::move(mechanism)), elements_(std::move(elements)), dofs_(std::move(dofs)), damped_(a != 0 || b != 0) {
+    : mechanism_(std::move(mechanism)), elements_(std::move(elements)), dofs_(std::move(dofs)), damped_(a != 0 || b != 0), damp_a_(a), damp_b_(b) {
   if (dofs_.elements() == 0 && !elements_.empty()) dofs_ = block_numbering(elements_);
   const int count = static_cast<int>(elements_.size());
   if (!mechanism_ || mechanism_->link_count() != count || dofs_.elements() != count)
@@ -68,6 +68,17 @@ ElasticModel::ElasticModel(std::shared_ptr<const Mechanism> mechanism, std::vect
     all_simple_ = all_simple_ && simple_.back();
   }
   scratch_.resize(largest);
+  mass0_ = stiffness0_ = pattern_;
+  assemble(1.0, 0.0, 0.0, mass0_);
+  assemble(0.0, 0.0, 1.0, stiffness0_);
+}
+
+bool ElasticModel::constant_part(double cM, double cC, double cK, SparseMatrix& H) const {
+  const double cm = cM + cC * damp_a_, ce = cK + cC * damp_b_;
+  const double *m = mass0_.valuePtr(), *k = stiffness0_.valuePtr();
+  double* h = H.valuePtr();
+  for (Eigen::Index q = 0; q < mass0_.nonZeros(); ++q) h[q] = cm * m[q] + ce * k[q];
+  return true;
 }
 
 void ElasticModel::set_time(double t) {

@@ -44,6 +44,9 @@ class ElasticModel final : public SecondOrderSystem {
   std::uint64_t matrix_revision() const override { return revision_; }
   bool has_damping() const override { return damped_; }
   bool mass_is_diagonal() const override { return mass_diagonal_; }
+  // M, C = a M + b K_e and K_e as assembled at construction, before any element's first update()
+  // (every element's time-varying part is zero until then).
+  bool constant_part(double cM, double cC, double cK, SparseMatrix& H) const override;
 
   // Evaluates the rigid state for a drive value (any crank angle, no drive law involved) and
   // updates the elements; time() is then drive.t. set_time(t) is set_drive(drive law at t).
@@ -79,6 +82,8 @@ class ElasticModel final : public SecondOrderSystem {
   bool all_simple_ = true;
   mutable std::vector<double> scratch_;
   mutable Eigen::VectorXd xs_, ys_;
+  double damp_a_ = 0, damp_b_ = 0;
+  SparseMatrix mass0_, stiffness0_;  // M and K_e, values in pattern_'s structure
 };
 
 }  // namespace flexlink
