@@ -1,8 +1,9 @@
 #pragma once
 // The independent diagonal blocks of a sparsity pattern: index intervals [offset, offset + size)
-// such that no entry of the pattern couples two different intervals. ElasticSystem is
-// block-diagonal over the links, so a scheme or an eigenvalue estimate may work per block without
-// knowing what a block is.
+// such that no entry of the pattern couples two different intervals. The blocks come from the
+// pattern alone: ElasticModel's links give one block each while no two of them share a DOF (every
+// mechanism today), and links that share DOFs merge into one block. So a scheme or an eigenvalue
+// estimate may work per block without knowing what a block is.
 #include <Eigen/Dense>
 
 #include <vector>
