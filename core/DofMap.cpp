@@ -11,6 +11,7 @@ int DofMap::add_element(int local_count) {
   std::vector<int> idx(local_count);
   for (int i = 0; i < local_count; ++i) idx[i] = size_ + i;
   size_ += local_count;
+  owners_.resize(size_, 1);
   indices_.push_back(std::move(idx));
   return elements() - 1;
 }
@@ -42,6 +43,12 @@ void DofMap::compact() {
   for (auto& idx : indices_)
     for (int& g : idx) g = renumber[g];
   size_ = next;
+  // Owners per global DOF, each element counted once even where it owns a DOF twice.
+  owners_.assign(size_, 0);
+  std::vector<int> last(size_, -1);
+  for (int e = 0; e < elements(); ++e)
+    for (int g : indices_[e])
+      if (last[g] != e) last[g] = e, ++owners_[g];
 }
 
 int DofMap::consecutive_from(int element) const {
@@ -52,17 +59,9 @@ int DofMap::consecutive_from(int element) const {
   return idx[0];
 }
 
-int DofMap::owners(int g) const {
-  int n = 0;
-  for (const auto& idx : indices_)
-    if (std::find(idx.begin(), idx.end(), g) != idx.end()) ++n;
-  return n;
-}
-
 bool DofMap::exclusive(int element) const {
   for (int g : indices_[element])
-    for (int e = 0; e < elements(); ++e)
-      if (e != element && std::find(indices_[e].begin(), indices_[e].end(), g) != indices_[e].end()) return false;
+    if (owners_[g] > 1) return false;
   return true;
 }
 

@@ -28,11 +28,12 @@ class DofMap {
   // True when no other element owns any of this element's global DOFs.
   bool exclusive(int element) const;
   // Number of elements that own global DOF g.
-  int owners(int g) const;
+  int owners(int g) const { return owners_[g]; }
 
  private:
   void compact();
   std::vector<std::vector<int>> indices_;
+  std::vector<int> owners_;  // per global DOF: number of elements that own it (kept by compact())
   int size_ = 0;
 };
 
