@@ -118,12 +118,10 @@ void ElasticModel::apply(double cM, double cC, double cK, const Vector& x, Vecto
       e.apply(cM, cC, cK, x.segment(off, n), y.segment(off, n));
       continue;
     }
-    const std::vector<int>& idx = dofs_.indices(k);
-    xs_.resize(n);
+    local_values(k, x, xs_);
     ys_.resize(n);
-    for (int i = 0; i < n; ++i) xs_[i] = x[idx[i]];
     e.apply(cM, cC, cK, xs_, ys_);
-    for (int i = 0; i < n; ++i) y[idx[i]] += ys_[i];
+    add_local(k, ys_, y);
   }
 }
 
@@ -137,10 +135,9 @@ void ElasticModel::load(Vector& F) const {
       e.load(F.segment(dofs_.consecutive_from(k), n));
       continue;
     }
-    const std::vector<int>& idx = dofs_.indices(k);
     ys_.resize(n);
     e.load(ys_);
-    for (int i = 0; i < n; ++i) F[idx[i]] += ys_[i];
+    add_local(k, ys_, F);
   }
 }
 
@@ -153,6 +150,11 @@ void ElasticModel::local_values(int k, const Vector& u, Eigen::VectorXd& out) co
   const std::vector<int>& idx = dofs_.indices(k);
   out.resize(n);
   for (int i = 0; i < n; ++i) out[i] = u[idx[i]];
+}
+
+void ElasticModel::add_local(int k, const Eigen::VectorXd& local, Vector& global) const {
+  const std::vector<int>& idx = dofs_.indices(k);
+  for (Eigen::Index i = 0; i < local.size(); ++i) global[idx[i]] += local[i];
 }
 
 }  // namespace flexlink

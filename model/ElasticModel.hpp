@@ -62,6 +62,8 @@ class ElasticModel final : public SecondOrderSystem {
 
  private:
   void update_elements();
+  // global[indices of element k] += local: the scatter-add of a local vector (size e.dofs()).
+  void add_local(int k, const Eigen::VectorXd& local, Vector& global) const;
 
   std::shared_ptr<const Mechanism> mechanism_;
   std::vector<std::unique_ptr<LinkElement>> elements_;
