@@ -11,7 +11,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(FLEXLINK_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(FLEXLINK_BUILD_BENCH "Build the benchmarks in bench/" ON)
-option(FLEXLINK_BUILD_FUZZER "Build the libFuzzer target for the scene loader (clang only)" OFF)
+option(FLEXLINK_BUILD_FUZZER "Build the libFuzzer targets for the scene loader and the run path (clang only)" OFF)
 option(FLEXLINK_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 include(GNUInstallDirs)
 
@@ -72,6 +72,10 @@ if(FLEXLINK_BUILD_FUZZER)
   add_executable(fuzz_scene_loader tests/fuzz/fuzz_scene_loader.cpp)
   target_link_libraries(fuzz_scene_loader PRIVATE flexlink)
   target_link_options(fuzz_scene_loader PRIVATE -fsanitize=fuzzer)
+  # The whole `run` path: scene, step check, integration, CSV, report, summary.
+  add_executable(fuzz_run tests/fuzz/fuzz_run.cpp)
+  target_link_libraries(fuzz_run PRIVATE flexlink)
+  target_link_options(fuzz_run PRIVATE -fsanitize=fuzzer)
 endif()
 
 if(FLEXLINK_BUILD_TESTS)

@@ -8,6 +8,7 @@
 
 #include "analyses/Integrate.hpp"
 #include "core/Error.hpp"
+#include "output/OutputDirectory.hpp"
 #include "output/Report.hpp"
 #include "integrators/IntegratorRegistry.hpp"
 #include "integrators/Newmark.hpp"
@@ -87,6 +88,18 @@ void check_state(const State& s, long step, const Mechanism& mech) {
   }
 }
 
+// The rigid-body loads of a step: a link mass of 1.7e308 gives an infinite drive torque and hinge
+// forces, which must stop the run rather than reach reactions.csv or the report.
+void check_rigid(const RigidState& r, long step) {
+  bool finite = std::isfinite(r.drive_torque) && std::isfinite(r.drive_angle);
+  for (const auto& f : r.hinge_force) finite = finite && f.allFinite();
+  for (const auto& m : r.motion) finite = finite && std::isfinite(m.theta) && m.origin.allFinite();
+  if (!finite)
+    throw NumericalError(fmt::format("step {} (t = {}): the rigid-body loads (drive torque {}, hinge forces) are not "
+                                     "finite; check the link masses and the drive speed for values out of range",
+                                     step, r.t, r.drive_torque));
+}
+
 // A JSON string literal's contents: quotes, backslashes and control characters escaped.
 std::string json(const std::string& text) {
   std::string out;
@@ -98,13 +111,23 @@ std::string json(const std::string& text) {
   return out;
 }
 
-void write_summary(const RunSummary& r, const fs::path& dir) {
+// The shortest text that reads back as exactly x; -0 as 0 (JSON has no inf or nan: the run stops
+// before one could reach the summary).
+std::string num(double x) { return fmt::format("{}", x == 0 ? 0.0 : x); }
+
+struct FileEntry {
+  std::string name;
+  std::size_t bytes = 0;
+  long rows = -1;  // data rows of a CSV file (lines after the header); -1: not a table
+};
+
+void write_summary(const RunSummary& r, const std::vector<FileEntry>& files, const fs::path& dir) {
   AtomicFile f(dir, "summary.json");
   auto out = std::back_inserter(f.buffer());
   fmt::format_to(out, "{{\n  \"scene\": \"{}\",\n  \"mechanism\": \"{}\",\n", json(r.scene), json(r.mechanism));
   fmt::format_to(out, "  \"integrator\": \"{}\",\n  \"solver\": \"{}\",\n", json(r.integrator), json(r.solver));
-  fmt::format_to(out, "  \"dofs\": {},\n  \"steps\": {},\n  \"dt\": {:.17g},\n  \"t_end\": {:.17g},\n", r.dofs,
-                 r.steps, r.dt, r.t_end);
+  fmt::format_to(out, "  \"dofs\": {},\n  \"steps\": {},\n  \"dt\": {},\n  \"t_end\": {},\n", r.dofs, r.steps,
+                 num(r.dt), num(r.t_end));
   fmt::format_to(out, "  \"integrator_steps\": {},\n  \"rejected_steps\": {},\n", r.integrator_steps, r.rejected_steps);
   fmt::format_to(out, "  \"recorded_steps\": {},\n  \"factorizations\": {},\n  \"wall_seconds\": {:.6g},\n",
                  r.recorded, r.factorizations, r.wall_seconds);
@@ -112,18 +135,26 @@ void write_summary(const RunSummary& r, const fs::path& dir) {
   for (std::size_t k = 0; k < r.links.size(); ++k) {
     const LinkExtremes& x = r.links[k];
     if (x.rigid) {
-      fmt::format_to(out, "{}\n    \"{}\": {{\"rigid\": true}}", k ? "," : "", x.name);
+      fmt::format_to(out, "{}\n    \"{}\": {{\"rigid\": true}}", k ? "," : "", json(x.name));
       continue;
     }
-    fmt::format_to(out, "{}\n    \"{}\": {{\"max_abs_deflection\": {:.17g}, \"point\": {}, \"t\": {:.17g}",
-                   k ? "," : "", x.name, x.max_deflection, x.max_deflection_point, x.max_deflection_t);
-    if (x.has_moment) fmt::format_to(out, ", \"max_abs_moment\": {:.17g}", x.max_moment);
+    fmt::format_to(out, "{}\n    \"{}\": {{\"max_abs_deflection\": {}, \"point\": {}, \"t\": {}", k ? "," : "",
+                   json(x.name), num(x.max_deflection), x.max_deflection_point, num(x.max_deflection_t));
+    if (x.has_moment) fmt::format_to(out, ", \"max_abs_moment\": {}", num(x.max_moment));
     if (x.has_stress)
-      fmt::format_to(out, ", \"max_abs_stress\": {:.17g}, \"stress_point\": {}, \"stress_t\": {:.17g}",
-                     x.max_stress, x.max_stress_point, x.max_stress_t);
+      fmt::format_to(out, ", \"max_abs_stress\": {}, \"stress_point\": {}, \"stress_t\": {}", num(x.max_stress),
+                     x.max_stress_point, num(x.max_stress_t));
     fmt::format_to(out, "}}");
   }
-  fmt::format_to(out, "\n  }}\n}}\n");
+  // Every other file of this run: a directory with this summary.json holds exactly these.
+  fmt::format_to(out, "\n  }},\n  \"files\": [");
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    fmt::format_to(out, "{}\n    {{\"name\": \"{}\", \"bytes\": {}", i ? "," : "", json(files[i].name),
+                   files[i].bytes);
+    if (files[i].rows >= 0) fmt::format_to(out, ", \"rows\": {}", files[i].rows);
+    fmt::format_to(out, "}}");
+  }
+  fmt::format_to(out, "\n  ]\n}}\n");
   f.commit();
 }
 
@@ -138,10 +169,12 @@ void simulate(const Scene& scene, Model& model,
   s.v = Vector::Zero(n);
   model.integrator->start(*model.system, *model.solver, s, scene.model.initial_acceleration == "consistent");
   check_state(s, 0, *model.mechanism);
+  check_rigid(model.system->rigid(), 0);
   visit(s, model.system->rigid());
   integrate(*model.system, *model.integrator, *model.solver, s, 0.0, scene.t_end, scene.steps,
             [&](long step, const State& state) {
               check_state(state, step, *model.mechanism);
+              check_rigid(model.system->rigid(), step);
               visit(state, model.system->rigid());
             });
 }
@@ -150,9 +183,12 @@ RunSummary run_scene(const Scene& scene, const fs::path& out_dir, const std::fun
                      bool report) {
   const auto start = std::chrono::steady_clock::now();
   Model model = build_model(scene);
-  Recorder recorder(scene, *model.mechanism, out_dir);
+  // Everything is written into a staging directory and published as one set at the end
+  // (output/OutputDirectory): a failure anywhere leaves the previous run's files as they were.
+  OutputDirectory dir(out_dir);
+  Recorder recorder(scene, *model.mechanism, dir.staging());
   std::unique_ptr<Report> html;
-  if (report) html = std::make_unique<Report>(scene, *model.mechanism, out_dir);
+  if (report) html = std::make_unique<Report>(scene, *model.mechanism, dir.staging());
   RunSummary r;
   r.scene = scene.file;
   r.mechanism = model.mechanism->describe();
@@ -177,26 +213,35 @@ RunSummary run_scene(const Scene& scene, const fs::path& out_dir, const std::fun
   r.integrator_steps = model.integrator->statistics().steps;
   r.rejected_steps = model.integrator->statistics().rejected;
   r.links = recorder.extremes();
-  r.files = recorder.files();
+  std::vector<FileEntry> files;
+  for (const std::string& path : recorder.files()) {
+    const std::string name = fs::path(path).filename().string();
+    files.push_back({name, static_cast<std::size_t>(fs::file_size(path)), r.recorded});
+  }
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (html) {
     std::vector<std::pair<std::string, std::string>> lines{
         {"scene", r.scene},
         {"mechanism", r.mechanism},
         {"DOFs", std::to_string(r.dofs)},
-        {"time", fmt::format("{:.6g} s in {} steps (dt = {:.6g} s)", r.t_end, r.steps, r.dt)},
+        {"time", fmt::format("{} s in {} steps (dt = {:.6g} s)", num(r.t_end), r.steps, r.dt)},
         {"integrator", r.integrator},
         {"solver", r.solver}};
     for (const auto& l : r.links)
-      lines.emplace_back(l.name, fmt::format("max |v| = {:.4e} m at point {} (t = {:.4g} s){}", l.max_deflection,
-                                             l.max_deflection_point, l.max_deflection_t,
-                                             l.has_stress ? fmt::format(", max |stress| = {:.4g} MPa (t = {:.4g} s)",
-                                                                        l.max_stress * 1e-6, l.max_stress_t)
-                                                          : ""));
+      lines.emplace_back(l.name, l.rigid ? std::string("rigid")
+                                         : fmt::format("max |v| = {:.4e} m at point {} (t = {:.4g} s){}", l.max_deflection,
+                                                       l.max_deflection_point, l.max_deflection_t,
+                                                       l.has_stress ? fmt::format(", max |stress| = {:.4g} MPa (t = {:.4g} s)",
+                                                                                  l.max_stress * 1e-6, l.max_stress_t)
+                                                                    : ""));
     html->commit(lines);
-    r.files.push_back((out_dir / "report.html").string());
+    files.push_back({"report.html", static_cast<std::size_t>(fs::file_size(dir.staging() / "report.html")), -1});
   }
-  write_summary(r, out_dir);
+  write_summary(r, files, dir.staging());
+  std::vector<std::string> names;
+  for (const FileEntry& f : files) names.push_back(f.name);
+  dir.publish(names, "summary.json");
+  for (const FileEntry& f : files) r.files.push_back((out_dir / f.name).string());
   r.files.push_back((out_dir / "summary.json").string());
   return r;
 }

@@ -55,6 +55,18 @@ StabilityReport stability_report(const Scene& scene) {
     const double bound = integrators().make(SceneNode(node, source, "integrator"))->stability_limit();
     if (std::isfinite(bound)) r.explicit_bounds.push_back({key, bound, bound / r.omega_max});
   }
+  // Newmark is conditionally stable below beta = gamma/2: its presets with beta < 1/4, and the
+  // scene's own scheme when its parameters make it so (run refuses those too).
+  for (const char* preset : {"linear_acceleration", "fox_goodwin"}) {
+    YAML::Node node;
+    node["type"] = "newmark";
+    node["preset"] = preset;
+    const double bound = integrators().make(SceneNode(node, source, "integrator"))->stability_limit();
+    if (std::isfinite(bound))
+      r.explicit_bounds.push_back({std::string("newmark preset=") + preset, bound, bound / r.omega_max});
+  }
+  if (std::isfinite(r.integrator_omega_dt))
+    r.explicit_bounds.push_back({r.integrator + " (this scene)", r.integrator_omega_dt, r.integrator_omega_dt / r.omega_max});
   return r;
 }
 
@@ -62,14 +74,27 @@ void require_stable_step(const Scene& scene) {
   if (!scene.integrator) return;  // the default, Newmark's average acceleration, is unconditionally stable
   if (std::isinf(integrators().make(*scene.integrator)->stability_limit())) return;
   const StabilityReport r = stability_report(scene);
+  if (!std::isfinite(r.omega_max))
+    throw InputError(scene.file, fmt::format(
+        "{} is only conditionally stable, and the highest natural frequency of this scene is not finite "
+        "(stiffness or mass out of the range of doubles: check E, I and the masses and their units); use an "
+        "unconditionally stable integrator",
+        r.integrator));
   const double stable_dt = r.integrator_omega_dt / r.omega_max;
   if (r.dt > stable_dt) {
-    const long steps = static_cast<long>(std::ceil(scene.t_end / stable_dt));
+    // The step count that would be stable, as a double first: for an extreme stiffness (E = 1e300)
+    // it is beyond any long, and converting such a double to long is undefined.
+    const double needed = std::ceil(scene.t_end / stable_dt);
+    constexpr double kMaxSteps = 2e9;  // time.steps' upper limit (core/Scene.cpp)
+    const std::string advice = needed <= kMaxSteps
+                                   ? fmt::format("use time.steps >= {}", static_cast<long>(needed))
+                                   : fmt::format("it would need {:.3g} steps, more than time.steps allows (2000000000): use",
+                                                 needed);
     throw InputError(scene.file, fmt::format(
         "{} is stable only for omega dt <= {:.4g}: dt = {:.6g} s exceeds its stable step {:.6g} s "
-        "(omega_max = {:.6g} rad/s at t = {:.6g} s); use time.steps >= {}, an unconditionally stable "
-        "integrator, or --force",
-        r.integrator, r.integrator_omega_dt, r.dt, stable_dt, r.omega_max, r.omega_max_time, steps));
+        "(omega_max = {:.6g} rad/s at t = {:.6g} s); {}{} an unconditionally stable integrator, or --force",
+        r.integrator, r.integrator_omega_dt, r.dt, stable_dt, r.omega_max, r.omega_max_time, advice,
+        needed <= kMaxSteps ? "," : ""));
   }
 }
 

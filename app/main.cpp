@@ -46,9 +46,27 @@ void check_interrupt(long step, double t) {
                                   g_stop_signal == SIGINT ? "SIGINT" : "SIGTERM", step, t));
 }
 
+// One line on stderr: whatever a message echoes (a file name, a value) has its control characters
+// escaped by printable(), so a newline in an input never splits the line.
 int report(const char* kind, const std::exception& e, int code) {
-  std::fprintf(stderr, "flexlink: %s%s\n", kind, e.what());
+  const std::string what = e.what();
+  std::fprintf(stderr, "flexlink: %s%s\n", kind, printable(what, what.size()).c_str());
   return code;
+}
+
+// `flexlink bogus scene.yaml`: CLI11 would only say that two arguments were not expected; name the
+// word and the commands there are instead.
+bool unknown_command(const CLI::App& app, int argc, char** argv) {
+  if (argc < 2 || argv[1][0] == '-') return false;
+  const std::string word = argv[1];
+  std::string names;
+  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+    if (sub->check_name(word)) return false;
+    names += (names.empty() ? "" : ", ") + sub->get_name();
+  }
+  std::fprintf(stderr, "flexlink: unknown command '%s'; commands: %s (see flexlink --help)\n",
+               printable(word).c_str(), names.c_str());
+  return true;
 }
 
 // Progress on stderr, only when stderr is a terminal and the run has taken more than a second:
@@ -151,14 +169,20 @@ int main(int argc, char** argv) {
   run->add_flag("--force", force, "run an explicit integrator even when dt exceeds its stable step");
   CLI::App* validate = app.add_subcommand("validate", "read and check a scene (and its whole rigid motion) without running it");
   add_scene_args(validate);
+  validate->add_flag("--force", force, "accept an explicit integrator's dt above its stable step, as run --force does");
   CLI::App* info = app.add_subcommand("info", "describe a scene: mechanism, Grashof class, DOFs, time step, solver");
   add_scene_args(info);
 
+  if (unknown_command(app, argc, argv)) return 2;
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
-    std::fprintf(stderr, "flexlink: %s (see flexlink --help)\n", e.what());
+    std::fprintf(stderr, "flexlink: %s (see flexlink --help)\n", printable(e.what(), 400).c_str());
+    return 2;
+  }
+  if (*run && run->count("--out") && out_dir.empty()) {
+    std::fprintf(stderr, "flexlink: --out: the output directory name is empty\n");
     return 2;
   }
 
@@ -171,6 +195,7 @@ int main(int argc, char** argv) {
       Report::check_options(scene, *model.mechanism);
       walk_motion(scene, model);
       if (*validate) {
+        if (!force) require_stable_step(scene);  // as run: an explicit step above the stable one is refused
         if (!quiet) fmt::print("{}: ok ({})\n", scene_file, model.mechanism->describe());
         return 0;
       }
@@ -212,6 +237,8 @@ int main(int argc, char** argv) {
   } catch (const NumericalError& e) {
     return report("", e, 1);
   } catch (const Error& e) {
+    return report("", e, 3);
+  } catch (const std::filesystem::filesystem_error& e) {  // an output path that vanished or cannot be read
     return report("", e, 3);
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "flexlink: out of memory (reduce mass_points or time.steps)\n");

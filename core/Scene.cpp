@@ -45,6 +45,21 @@ SectionProps parse_section(const SceneNode& s) {
   return p;
 }
 
+// |omega| (rad/s) of a constant-speed drive (mechanism.drive, law constant_speed, omega or
+// omega_rpm), for time given in revolutions; `asker` names the key that needs it.
+double constant_drive_speed(const SceneNode& mechanism, const SceneNode& asker) {
+  const auto drive = mechanism.is_map() ? mechanism.find("drive") : std::nullopt;
+  const bool constant = drive && drive->is_map() && drive->has("law") && drive->at("law").text() == "constant_speed";
+  if (!constant)
+    asker.fail("time in revolutions needs a constant-speed drive (mechanism.drive.law: constant_speed); give "
+               "time.end and time.steps otherwise");
+  double omega = 0;
+  if (drive->has("omega_rpm")) omega = drive->at("omega_rpm").number() * 2 * std::numbers::pi / 60.0;
+  else omega = drive->at("omega").number();
+  if (omega == 0) asker.fail("the drive does not turn (omega = 0): a revolution never ends");
+  return std::abs(omega);
+}
+
 }  // namespace
 
 LinkSpec parse_link(const SceneNode& mechanism, const std::string& name, const std::string& form) {
@@ -144,9 +159,24 @@ Scene load_scene(const std::string& file, const std::vector<std::string>& overri
     s.damping.stiffness = d->non_negative("rayleigh_stiffness", 0);
   }
   const SceneNode time = root.at("time");
-  time.allow({"end", "steps"});
-  s.t_end = time.at("end").positive();
-  s.steps = time.at("steps").integer(1, 2000000000L);
+  time.allow({"end", "steps", "revolutions", "steps_per_revolution"});
+  if (time.has("revolutions") || time.has("steps_per_revolution")) {
+    if (time.has("end") || time.has("steps"))
+      time.fail("give either end and steps, or revolutions and steps_per_revolution");
+    const SceneNode revolutions = time.at("revolutions");
+    const double revs = revolutions.positive();
+    const long per = time.at("steps_per_revolution").integer(1, 2000000000L);
+    const double omega = constant_drive_speed(s.mechanism, revolutions);
+    s.t_end = revs * 2 * std::numbers::pi / omega;
+    const double steps = revs * static_cast<double>(per);
+    if (std::abs(steps - std::round(steps)) > 1e-9 * steps)
+      revolutions.fail(fmt::format("revolutions x steps_per_revolution = {} is not a whole number of steps", steps));
+    if (std::round(steps) > 2e9) revolutions.fail("more than 2000000000 steps in all");
+    s.steps = static_cast<long>(std::round(steps));
+  } else {
+    s.t_end = time.at("end").positive();
+    s.steps = time.at("steps").integer(1, 2000000000L);
+  }
 
   if (auto sol = root.find("solver")) {
     sol->allow({"type"});

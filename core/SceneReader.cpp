@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
+
+#include <fmt/format.h>
 
 #include "core/Error.hpp"
 
@@ -25,25 +28,54 @@ std::string child_path(const std::string& parent, const std::string& key) {
 }
 
 std::string mark_text(const std::string& file, const YAML::Mark& mark) {
-  if (mark.is_null()) return file;
-  return file + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
+  const std::string name = printable(file, 4096);
+  if (mark.is_null()) return name;
+  return name + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
 }
 
 std::string show(const YAML::Node& node) {
-  if (node.IsScalar()) return "'" + node.Scalar() + "'";
+  if (node.IsScalar()) return "'" + printable(node.Scalar()) + "'";
   if (node.IsMap()) return "a map";
   if (node.IsSequence()) return "a list";
   return "nothing";
 }
 
-void set_path(YAML::Node node, const std::vector<std::string>& keys, std::size_t i,
-              const YAML::Node& value) {
-  if (i + 1 == keys.size()) {
-    node[keys[i]] = value;
-    return;
+// Deepest key path a scene has (mechanism.links.<link>.section.circle.diameter is 6): a longer
+// --set path names no key, and is refused before it is walked.
+constexpr std::size_t kMaxKeyDepth = 16;
+
+// Maps whose selector key picks the set of other keys they accept: a --set that changes the
+// selector starts the map afresh (the keys of the old choice would be unknown to the new one).
+bool is_selector(const std::vector<std::string>& keys) {
+  const std::size_t n = keys.size();
+  return (n == 2 && keys[0] == "integrator" && keys[1] == "type") ||
+         (n == 3 && keys[0] == "mechanism" && keys[1] == "drive" && keys[2] == "law");
+}
+
+// Walks (and where needed creates) the maps along keys[0..n-2] and sets the last key. Iterative:
+// the depth is capped above, but no path length may grow the stack.
+void set_path(YAML::Node root, const std::vector<std::string>& keys, const YAML::Node& value) {
+  YAML::Node node = root;
+  for (std::size_t i = 0; i + 1 < keys.size(); ++i) {
+    YAML::Node child = node[keys[i]];
+    if (!child || !child.IsMap()) {
+      node[keys[i]] = YAML::Node(YAML::NodeType::Map);
+      child.reset(node[keys[i]]);
+    }
+    node.reset(child);
   }
-  if (!node[keys[i]] || !node[keys[i]].IsMap()) node[keys[i]] = YAML::Node(YAML::NodeType::Map);
-  set_path(node[keys[i]], keys, i + 1, value);
+  node[keys.back()] = value;
+}
+
+// The map that holds keys.back().
+YAML::Node parent_map(YAML::Node root, const std::vector<std::string>& keys) {
+  YAML::Node node = root;
+  for (std::size_t i = 0; i + 1 < keys.size(); ++i) {
+    YAML::Node child = node[keys[i]];
+    if (!child || !child.IsMap()) return YAML::Node();
+    node.reset(child);
+  }
+  return node;
 }
 
 }  // namespace
@@ -76,13 +108,17 @@ SceneNode::SceneNode(YAML::Node node, std::shared_ptr<const SceneSource> source,
 
 std::string SceneNode::where() const {
   for (const auto& p : source_->overridden) {
-    if (path_ == p || path_.rfind(p + ".", 0) == 0 || path_.rfind(p + "[", 0) == 0) return "--set " + p;
+    if (path_ == p || path_.rfind(p + ".", 0) == 0 || path_.rfind(p + "[", 0) == 0) return "--set " + printable(p);
   }
+  // A map (or key) that an override created on its way has no place in the file: name the override.
+  if (node_.Mark().is_null())
+    for (const auto& p : source_->overridden)
+      if (!path_.empty() && p.rfind(path_ + ".", 0) == 0) return "--set " + printable(p);
   return mark_text(source_->file, node_.Mark());
 }
 
 void SceneNode::fail(const std::string& message) const {
-  const std::string what = path_.empty() ? message : "'" + path_ + "': " + message;
+  const std::string what = path_.empty() ? message : "'" + printable(path_) + "': " + message;
   throw InputError(where(), what);
 }
 
@@ -95,13 +131,13 @@ void SceneNode::allow(std::initializer_list<const char*> keys) const {
   std::vector<std::string> known(keys.begin(), keys.end());
   std::set<std::string> seen;
   for (auto it = node_.begin(); it != node_.end(); ++it) {
-    const std::string key = it->first.Scalar();
+    const std::string key = it->first.IsScalar() ? it->first.Scalar() : std::string("<") + show(it->first) + ">";
     const std::string where_key =
         SceneNode(it->first, source_, child_path(path_, key)).where();
     if (!seen.insert(key).second)
-      throw InputError(where_key, "duplicate key '" + child_path(path_, key) + "'");
+      throw InputError(where_key, "duplicate key '" + printable(child_path(path_, key)) + "'");
     if (std::find(known.begin(), known.end(), key) == known.end()) {
-      std::string msg = "unknown key '" + child_path(path_, key) + "'";
+      std::string msg = "unknown key '" + printable(child_path(path_, key)) + "'";
       const std::string near = closest_match(key, known);
       if (!near.empty()) msg += " (did you mean '" + near + "'?)";
       msg += "; valid keys here: " + join(keys);
@@ -190,7 +226,7 @@ std::string SceneNode::choice(std::initializer_list<const char*> options) const 
   const std::string value = text();
   for (const char* o : options)
     if (value == o) return value;
-  std::string msg = "unknown value '" + value + "'";
+  std::string msg = "unknown value '" + printable(value) + "'";
   const std::string near = closest_match(value, std::vector<std::string>(options.begin(), options.end()));
   if (!near.empty()) msg += " (did you mean '" + near + "'?)";
   fail(msg + "; valid: " + join(options));
@@ -219,35 +255,66 @@ std::string SceneNode::choice(const std::string& key, const char* fallback,
 SceneNode load_scene_tree(const std::string& file, const std::vector<std::string>& overrides) {
   auto source = std::make_shared<SceneSource>();
   source->file = file;
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec)) throw InputError(printable(file, 4096), "is a directory, not a scene file");
   std::ifstream in(file);
-  if (!in) throw InputError(file, "cannot open the scene file");
+  if (!in) throw InputError(printable(file, 4096), "cannot open the scene file");
   YAML::Node root;
   try {
     root = YAML::Load(in);
   } catch (const YAML::Exception& e) {
     throw InputError(mark_text(file, e.mark), "malformed YAML: " + e.msg);
   }
-  if (!root.IsMap()) throw InputError(file, "a scene must be a map of keys");
+  if (!root.IsMap()) throw InputError(printable(file, 4096), "a scene must be a map of keys");
+  struct Applied {
+    std::vector<std::string> keys;
+    YAML::Node value;
+    std::string path;
+  };
+  std::vector<Applied> applied;
   for (const auto& o : overrides) {
     const auto eq = o.find('=');
     if (eq == std::string::npos || eq == 0)
-      throw InputError("--set " + o, "expected key.path=value");
+      throw InputError("--set " + printable(o), "expected key.path=value");
     const std::string path = o.substr(0, eq);
+    const std::string shown = "--set " + printable(path);
     std::vector<std::string> keys;
-    std::stringstream ss(path);
-    for (std::string k; std::getline(ss, k, '.');) {
-      if (k.empty()) throw InputError("--set " + o, "empty key in '" + path + "'");
+    for (std::size_t start = 0;;) {
+      const std::size_t dot = path.find('.', start);
+      const std::string k = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+      if (k.empty()) throw InputError(shown, "empty key in '" + printable(path) + "'");
       keys.push_back(k);
+      if (keys.size() > kMaxKeyDepth)
+        throw InputError(shown, fmt::format("the key path has more than {} components; no scene key is that deep",
+                                            kMaxKeyDepth));
+      if (dot == std::string::npos) break;
+      start = dot + 1;
     }
     YAML::Node value;
     try {
       value = YAML::Load(o.substr(eq + 1));
     } catch (const YAML::Exception& e) {
-      throw InputError("--set " + path, "malformed value: " + e.msg);
+      throw InputError(shown, "malformed value: " + e.msg);
     }
-    if (value.IsNull()) throw InputError("--set " + path, "has no value");
-    set_path(root, keys, 0, value);
+    if (value.IsNull()) throw InputError(shown, "has no value");
+    if (is_selector(keys)) {
+      // A new scheme (or drive law) replaces the map: the file's keys for the old choice go, the
+      // keys given with earlier --set for this map are applied again on top (and checked by the
+      // new choice's reader, which names that --set if it does not know them).
+      YAML::Node map = parent_map(root, keys);
+      const YAML::Node old = map ? map[keys.back()] : YAML::Node();
+      const bool same = old && old.IsScalar() && value.IsScalar() && old.Scalar() == value.Scalar();
+      if (map && !same) {
+        std::vector<std::string> prefix(keys.begin(), keys.end() - 1);
+        set_path(root, prefix, YAML::Node(YAML::NodeType::Map));
+        for (const Applied& a : applied)
+          if (a.keys.size() > prefix.size() && std::equal(prefix.begin(), prefix.end(), a.keys.begin()))
+            set_path(root, a.keys, a.value);
+      }
+    }
+    set_path(root, keys, value);
     source->overridden.insert(path);
+    applied.push_back({std::move(keys), value, path});
   }
   return SceneNode(root, source, "");
 }

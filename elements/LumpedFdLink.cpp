@@ -42,6 +42,7 @@ void LumpedFdGeometry::rigid_loads(const LinkMotion& motion, const LinkCoupling&
 
 LumpedFdGeometry::PointShare LumpedFdGeometry::point_share() const {
   PointShare s;
+  s.right = n_;  // the far hinge: a -1 here would pass load()'s `right < n_` and write f[-1]
   if (point_force_ == 0) return s;
   // k: number of stations at or left of the point; the point lies in [grid k, grid k+1] of the grid
   // 0, x_1..x_N, L (grid index 0 = start hinge, N+1 = far hinge).
@@ -169,8 +170,8 @@ void LumpedFdLink::load(Eigen::Ref<Eigen::VectorXd> f) const {
   for (int p = 0; p < n_; ++p) f[p] = -point_mass_ * ay_[p];
   f[0] -= start_moment_ / h(1);  // moment M(0) at the start hinge enters the first row only
   const PointShare ps = point_share();  // shares on the hinges go straight into the supports
-  if (ps.left >= 0) f[ps.left] += ps.left_force;
-  if (ps.right < n_) f[ps.right] += ps.right_force;
+  if (ps.left >= 0 && ps.left < n_) f[ps.left] += ps.left_force;
+  if (ps.right >= 0 && ps.right < n_) f[ps.right] += ps.right_force;
 }
 
 void LumpedFdLink::moment(Eigen::Ref<const Eigen::VectorXd> v, Eigen::Ref<Eigen::VectorXd> out) const {

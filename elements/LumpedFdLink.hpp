@@ -38,9 +38,10 @@ class LumpedFdGeometry {
   // Shares of the point force on the two grid points around its station: the station moments of a
   // pinned beam are linear in the load position between two grid points, so W at a in
   // [x_k, x_{k+1}] gives the same moments at every station as (x_{k+1}-a)/h W at x_k and
-  // (a-x_k)/h W at x_{k+1} (docs/mechanisms.md). Indices -1 and N stand for the hinges.
+  // (a-x_k)/h W at x_{k+1} (docs/mechanisms.md). Indices -1 and N stand for the hinges; with no
+  // point force both shares sit on the hinges (nothing enters the mass points).
   struct PointShare {
-    int left = -1, right = -1;
+    int left = -1, right = -1;  // point_share() sets right = N when there is no force
     double left_force = 0, right_force = 0;
   };
   PointShare point_share() const;

@@ -16,6 +16,13 @@ WilsonTheta::WilsonTheta(const SceneNode& node) {
         "theta {:g} < (1 + sqrt 3)/2 = 1.366 makes Wilson's method only conditionally stable; use "
         "theta >= 1.37 (1.4 is the usual value)",
         theta_));
+  // Above a few the scheme is all numerical damping (and tau = theta dt leaves the motion); a huge
+  // theta (1e300) would overflow a0 = 6 / tau^2 to 0 and tau to infinity.
+  constexpr double kMaxTheta = 10;
+  if (theta_ > kMaxTheta)
+    node.at("theta").fail(fmt::format("theta {:g} is out of range: Wilson's theta lies between 1.37 and {:g} "
+                                      "(1.4 is the usual value)",
+                                      theta_, kMaxTheta));
 }
 
 std::string WilsonTheta::name() const { return fmt::format("wilson_theta(theta={:g})", theta_); }

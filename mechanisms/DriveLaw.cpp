@@ -151,20 +151,33 @@ std::string check_continuity(const DriveLaw& law) {
   return "";
 }
 
+// A speed given in rad/s as `key` or in revolutions per minute as `key_rpm` (not both):
+// 1 rpm = 2 pi / 60 rad/s. Absent: `fallback`, or an error naming both keys when required.
+static double speed(const SceneNode& d, const std::string& key, bool required, double fallback = 0) {
+  const std::string rpm = key + "_rpm";
+  if (d.has(key) && d.has(rpm)) d.at(rpm).fail("give " + key + " (rad/s) or " + rpm + " (rev/min), not both");
+  if (d.has(rpm)) return d.at(rpm).number() * 2 * kPi / 60.0;
+  if (d.has(key) || required) {
+    if (!d.has(key)) d.fail("missing required key '" + d.path() + "." + key + "' (rad/s; or " + rpm + " in rev/min)");
+    return d.at(key).number();
+  }
+  return fallback;
+}
+
 std::unique_ptr<DriveLaw> make_drive_law(const SceneNode& d) {
   const std::string law =
       d.choice("law", "constant_acceleration", {"constant_acceleration", "constant_speed", "spin_up", "table"});
   std::unique_ptr<DriveLaw> out;
   if (law == "constant_acceleration") {
-    d.allow({"law", "theta0_deg", "omega0", "alpha"});
+    d.allow({"law", "theta0_deg", "omega0", "omega0_rpm", "alpha"});
     out = std::make_unique<ConstantAccelerationLaw>(d.number("theta0_deg", 0) * kPi / 180.0,
-                                                    d.number("omega0", 0), d.number("alpha", 0));
+                                                    speed(d, "omega0", false), d.number("alpha", 0));
   } else if (law == "constant_speed") {
-    d.allow({"law", "theta0_deg", "omega"});
-    out = std::make_unique<ConstantSpeedLaw>(radians(d.number("theta0_deg", 0)), d.at("omega").number());
+    d.allow({"law", "theta0_deg", "omega", "omega_rpm"});
+    out = std::make_unique<ConstantSpeedLaw>(radians(d.number("theta0_deg", 0)), speed(d, "omega", true));
   } else if (law == "spin_up") {
-    d.allow({"law", "theta0_deg", "speed", "ramp_time"});
-    out = std::make_unique<SpinUpLaw>(radians(d.number("theta0_deg", 0)), d.at("speed").number(),
+    d.allow({"law", "theta0_deg", "speed", "speed_rpm", "ramp_time"});
+    out = std::make_unique<SpinUpLaw>(radians(d.number("theta0_deg", 0)), speed(d, "speed", true),
                                       d.at("ramp_time").positive());
   } else {
     d.allow({"law", "times", "theta_deg", "interpolation"});

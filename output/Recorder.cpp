@@ -1,5 +1,7 @@
 #include "output/Recorder.hpp"
 
+#include <unistd.h>
+
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -14,22 +16,31 @@ namespace flexlink {
 namespace fs = std::filesystem;
 
 AtomicFile::AtomicFile(const fs::path& dir, const std::string& name)
-    : final_(dir / name), partial_(dir / ("." + name + ".partial")) {
-  file_ = std::fopen(partial_.c_str(), "wb");
-  if (!file_) throw Error(fmt::format("{}: cannot write: {}", partial_.string(), std::strerror(errno)));
+    : final_(dir / name), partial_(dir / fmt::format(".{}.{}.partial", name, static_cast<long>(::getpid()))) {
+  file_ = std::fopen(partial_.c_str(), "wbx");  // x: never truncate a file another process writes
+  if (!file_) throw Error(fmt::format("{}: cannot write: {}", final_.string(), std::strerror(errno)));
 }
 
 AtomicFile::~AtomicFile() {
-  if (file_) {
-    std::fclose(file_);
-    std::error_code ec;
-    fs::remove(partial_, ec);
-  }
+  if (file_) std::fclose(file_);
+  std::error_code ec;
+  if (!partial_.empty()) fs::remove(partial_, ec);
+}
+
+void AtomicFile::fail(const char* what, int err) {
+  if (file_) std::fclose(file_);
+  file_ = nullptr;
+  std::error_code ec;
+  fs::remove(partial_, ec);
+  partial_.clear();
+  throw Error(fmt::format("{}: {}: {}", final_.string(), what, std::strerror(err)));
 }
 
 void AtomicFile::write_out() {
   if (buffer_.size() && std::fwrite(buffer_.data(), 1, buffer_.size(), file_) != buffer_.size())
-    throw Error(fmt::format("{}: write failed: {}", partial_.string(), std::strerror(errno)));
+    fail("write failed", errno);
+  bytes_ += buffer_.size();
+  lines_ += static_cast<std::size_t>(std::count(buffer_.begin(), buffer_.end(), '\n'));
   buffer_.clear();
 }
 
@@ -39,10 +50,22 @@ void AtomicFile::flush_if_large() {
 
 void AtomicFile::commit() {
   write_out();
-  const bool ok = std::fclose(file_) == 0;
+  // fflush and fsync surface a full disk here (a delayed allocation fails only then), fclose last.
+  if (std::fflush(file_) != 0) fail("write failed", errno);
+  if (::fsync(::fileno(file_)) != 0 && errno != EINVAL) fail("write failed", errno);
+  const int closed = std::fclose(file_);
+  const int err = errno;
   file_ = nullptr;
-  if (!ok) throw Error(fmt::format("{}: write failed", partial_.string()));
-  fs::rename(partial_, final_);
+  if (closed != 0) fail("write failed", err);
+  std::error_code ec;
+  fs::rename(partial_, final_, ec);
+  if (ec) {
+    const std::string reason = ec.message();
+    fs::remove(partial_, ec);
+    partial_.clear();
+    throw Error(fmt::format("{}: cannot move the finished file into place: {}", final_.string(), reason));
+  }
+  partial_.clear();
 }
 
 namespace {
@@ -54,7 +77,16 @@ void header(fmt::memory_buffer& b, const Mechanism& m, const std::vector<int>& c
         fmt::format_to(std::back_inserter(b), ",{}.{}", m.element(k).name(), dof - m.offset(k) + 1);
   b.push_back('\n');
 }
-inline void number(fmt::memory_buffer& b, double x) { fmt::format_to(std::back_inserter(b), ",{:.17g}", x); }
+// The shortest text that reads back as exactly x (0.1, not 0.10000000000000001); -0 as 0. A
+// non-finite value never reaches a file: the run's checks stop it first, this is the last guard.
+inline void number_text(fmt::memory_buffer& b, double x) {
+  if (!std::isfinite(x)) throw NumericalError(fmt::format("a non-finite value ({}) was about to be written", x));
+  fmt::format_to(std::back_inserter(b), "{}", x == 0 ? 0.0 : x);
+}
+inline void number(fmt::memory_buffer& b, double x) {
+  b.push_back(',');
+  number_text(b, x);
+}
 }  // namespace
 
 Recorder::Recorder(const Scene& scene, const Mechanism& mechanism, const fs::path& dir)
@@ -124,7 +156,7 @@ void Recorder::record(const RigidState& rigid, const Vector& u) {
   auto row = [&](AtomicFile* f, const std::vector<int>& columns, auto value) {
     if (!f) return;
     auto& b = f->buffer();
-    fmt::format_to(std::back_inserter(b), "{:.17g}", t);
+    number_text(b, t);
     for (int i : columns) number(b, value(i));
     b.push_back('\n');
     f->flush_if_large();
@@ -134,7 +166,7 @@ void Recorder::record(const RigidState& rigid, const Vector& u) {
   row(stress_, stress_columns_, [&](int i) { return moment_values_[i] * fibre_[column_link_[i]]; });
   if (reactions_) {
     auto& b = reactions_->buffer();
-    fmt::format_to(std::back_inserter(b), "{:.17g}", t);
+    number_text(b, t);
     number(b, rigid.drive_torque);
     for (const auto& f : rigid.hinge_force) number(b, f.x()), number(b, f.y());
     b.push_back('\n');

@@ -14,8 +14,10 @@
 
 namespace flexlink {
 
-// A file written as "<dir>/.<name>.partial" and renamed to "<dir>/<name>" by commit(). Destroyed
-// without commit(), it removes the partial file.
+// A file written as "<dir>/.<name>.<pid>.partial" and renamed to "<dir>/<name>" by commit() once
+// it is flushed and synced. Destroyed without commit(), it removes the partial file. Every failure
+// (open, write, flush, close, rename) is an Error naming the file and the reason ("No space left on
+// device"). A run writes its AtomicFiles into OutputDirectory's staging directory.
 class AtomicFile {
  public:
   AtomicFile(const std::filesystem::path& dir, const std::string& name);
@@ -27,12 +29,17 @@ class AtomicFile {
   void flush_if_large();  // writes the buffer out once it holds more than ~1 MiB
   void commit();
   const std::filesystem::path& path() const { return final_; }
+  // Bytes and lines ('\n') written so far (after commit(): the whole file).
+  std::size_t bytes() const { return bytes_; }
+  std::size_t lines() const { return lines_; }
 
  private:
   void write_out();
+  [[noreturn]] void fail(const char* what, int err);
   std::filesystem::path final_, partial_;
   std::FILE* file_ = nullptr;
   fmt::memory_buffer buffer_;
+  std::size_t bytes_ = 0, lines_ = 0;
 };
 
 // Per-link extreme values seen at the recorded steps.

@@ -60,6 +60,7 @@ std::string svg_plot(const std::string& cls, const std::string& title, const std
   double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
   for (const auto& s : series)
     for (std::size_t i = 0; i < s.x.size(); ++i) {
+      if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;  // never drawn (see below)
       x0 = std::min(x0, s.x[i]), x1 = std::max(x1, s.x[i]);
       y0 = std::min(y0, s.y[i]), y1 = std::max(y1, s.y[i]);
     }
@@ -110,12 +111,17 @@ std::string svg_plot(const std::string& cls, const std::string& title, const std
     const char* color = kPalette[k % std::size(kPalette)];
     fmt::format_to(out, "<polyline class=\"series\" fill=\"none\" stroke=\"{}\" stroke-width=\"1.5\" points=\"",
                    color);
-    for (std::size_t i = 0; i < s.x.size(); ++i)
-      fmt::format_to(out, "{}{:.2f},{:.2f}", i ? " " : "", X(s.x[i]), Y(s.y[i]));
+    // A non-finite sample (the run stops before one reaches the report; this is the last guard)
+    // is left out rather than written as "nan" into the SVG.
+    for (std::size_t i = 0, drawn = 0; i < s.x.size(); ++i) {
+      if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
+      fmt::format_to(out, "{}{:.2f},{:.2f}", drawn++ ? " " : "", X(s.x[i]), Y(s.y[i]));
+    }
     fmt::format_to(out, "\"/>\n");
     if (s.x.size() <= 40)
       for (std::size_t i = 0; i < s.x.size(); ++i)
-        fmt::format_to(out, "<circle cx=\"{:.2f}\" cy=\"{:.2f}\" r=\"2.2\" fill=\"{}\"/>", X(s.x[i]), Y(s.y[i]),
+        if (std::isfinite(s.x[i]) && std::isfinite(s.y[i]))
+          fmt::format_to(out, "<circle cx=\"{:.2f}\" cy=\"{:.2f}\" r=\"2.2\" fill=\"{}\"/>", X(s.x[i]), Y(s.y[i]),
                        color);
     const double ly = top + 10 + 18.0 * static_cast<double>(k);
     fmt::format_to(out,
@@ -166,9 +172,10 @@ ReportOptions parse_options(const Scene& scene, const Mechanism& m) {
     const int n = m.element(k).dofs();
     std::vector<int> chosen;
     if (auto c = points ? points->find(m.element(k).name()) : std::nullopt) {
+      if (n == 0) c->fail("the " + m.element(k).name() + " is rigid: it has no points to plot");
       for (const SceneNode& item : c->items()) chosen.push_back(static_cast<int>(item.integer(1, n)) - 1);
       if (chosen.empty() || chosen.size() > 8) c->fail("give 1 to 8 points per link");
-    } else {
+    } else if (n > 0) {  // a rigid link (no DOFs) has no points: nothing is plotted for it
       // Default: first, middle and last mass point (the seed's figures compare such points).
       for (int p : {0, (n - 1) / 2, n - 1})
         if (std::find(chosen.begin(), chosen.end(), p) == chosen.end()) chosen.push_back(p);
@@ -286,6 +293,7 @@ struct Report::Impl {
     for (int k = 0; k < mech.link_count(); ++k) {
       const LinkElement& e = mech.element(k);
       const int off = mech.offset(k), n = e.dofs();
+      if (n == 0) continue;  // rigid: no moment profile (maxCoeff of an empty segment is undefined)
       e.moment(u.segment(off, n), moment.segment(off, n));
       const double scale = links[k].stress_per_moment > 0 ? links[k].stress_per_moment : 1.0;
       const double peak = moment.segment(off, n).cwiseAbs().maxCoeff() * scale;
@@ -355,6 +363,7 @@ svg .tick, svg .legend {{ font-size: 11px; }} svg .label {{ font-size: 12px; }} 
     fmt::format_to(out, "<section id=\"deflection-time\"><h2>Deflection of chosen points against time</h2>"
                         "<div class=\"plots\">\n");
     for (std::size_t k = 0; k < links.size(); ++k) {
+      if (links[k].n == 0) continue;  // rigid: nothing bends
       std::vector<Series> s;
       for (std::size_t p = 0; p < links[k].points.size(); ++p) {
         Series se{.name = fmt::format("point {}", links[k].points[p] + 1), .x = {}, .y = {}};
@@ -369,6 +378,7 @@ svg .tick, svg .legend {{ font-size: 11px; }} svg .label {{ font-size: 12px; }} 
     // Deflected shapes at chosen instants.
     fmt::format_to(out, "<section id=\"shapes\"><h2>Deflected shape along each link</h2><div class=\"plots\">\n");
     for (std::size_t k = 0; k < links.size(); ++k) {
+      if (links[k].n == 0) continue;  // rigid: nothing bends
       std::vector<Series> s;
       const std::vector<double> x = stations(static_cast<int>(k), false);
       for (const auto& sh : shapes) {
@@ -387,6 +397,7 @@ svg .tick, svg .legend {{ font-size: 11px; }} svg .label {{ font-size: 12px; }} 
     fmt::format_to(out, "<section id=\"stress\"><h2>Bending stress along each link at its worst instant</h2>"
                         "<div class=\"plots\">\n");
     for (std::size_t k = 0; k < links.size(); ++k) {
+      if (links[k].n == 0) continue;  // rigid: nothing bends
       const Worst& w = worst[k];
       const bool stress = links[k].stress_per_moment > 0;
       const std::vector<double> x = stations(static_cast<int>(k), w.full);

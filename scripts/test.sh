@@ -5,9 +5,12 @@
 #      configures and builds build/
 #   2. ctest in build/: unit tests, bad inputs, SIGINT, report.html in headless Chromium,
 #      cmake --install + a consumer project
-#   3. the suite built with AddressSanitizer + UndefinedBehaviorSanitizer in build-asan/, and its ctest
-#   4. the scene-loader fuzzer (clang, libFuzzer) in build-fuzz/ for FLEXLINK_FUZZ_SECONDS (>= 60)
-#      with a seed corpus from input/ and tests/bad_inputs/
+#   3. the suite built by clang with AddressSanitizer + UndefinedBehaviorSanitizer in build-asan/:
+#      its ctest, then every scene of input/ through run --report, validate and info
+#      (scripts/sanitize_scenes.sh)
+#   4. two fuzzers (clang, libFuzzer) in build-fuzz/, FLEXLINK_FUZZ_SECONDS (>= 60) each, with a
+#      seed corpus from input/ and tests/bad_inputs/: the scene loader, and the whole run path with
+#      the report on (small step counts and mass points)
 #   scripts/test.sh           # everything
 #   scripts/test.sh --quick   # parts 1 and 2 only
 set -euo pipefail
@@ -31,29 +34,40 @@ part "ctest (build/)" ctest --test-dir build --output-on-failure --parallel "$jo
 
 if ! $quick; then
   asan() {
-    CC=gcc CXX=g++ cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFLEXLINK_SANITIZE=ON \
+    # clang's AddressSanitizer: gcc's misses a write one element before an Eigen vector (Eigen's
+    # aligned allocator leaves that byte addressable), clang's reports it. clang's UBSan also
+    # checks float-to-integer conversions that overflow.
+    CC=clang CXX=clang++ cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFLEXLINK_SANITIZE=ON \
       -DFLEXLINK_BUILD_BENCH=OFF >/dev/null
     cmake --build build-asan --parallel "$jobs"
+    export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
     # The browser and packaging tests exercise Chromium and CMake, not flexlink's code paths.
-    ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-      ctest --test-dir build-asan --output-on-failure --parallel "$jobs" -LE 'browser|package'
+    ctest --test-dir build-asan --output-on-failure --parallel "$jobs" -LE 'browser|package'
+    # Every shipped scene through run (with the report), validate and info at a small step count.
+    scripts/sanitize_scenes.sh build-asan/flexlink
+    unset ASAN_OPTIONS UBSAN_OPTIONS
   }
-  part "asan+ubsan build and ctest" asan
+  part "asan+ubsan (clang) build, ctest, scenes" asan
 
-  fuzz() {
+  fuzz_build() {
     CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
       -DFLEXLINK_BUILD_FUZZER=ON -DFLEXLINK_BUILD_TESTS=OFF -DFLEXLINK_BUILD_BENCH=OFF >/dev/null
-    cmake --build build-fuzz --parallel "$jobs" --target fuzz_scene_loader
-    rm -rf build-fuzz/corpus build-fuzz/crashes; mkdir -p build-fuzz/corpus build-fuzz/crashes
-    # New inputs go to build-fuzz/corpus; input/ and tests/bad_inputs/ are only read.
-    build-fuzz/fuzz_scene_loader -max_total_time="$fuzz_seconds" -max_len=4096 -rss_limit_mb=2048 -timeout=10 \
-      -artifact_prefix=build-fuzz/crashes/ -print_final_stats=1 build-fuzz/corpus input tests/bad_inputs \
-      2>build-fuzz/fuzz.log || { tail -40 build-fuzz/fuzz.log; echo "fuzz: a crash, see build-fuzz/crashes/"; return 1; }
-    grep -E "^(Done|stat::number_of_executed_units)" build-fuzz/fuzz.log || true
-    if compgen -G "build-fuzz/crashes/*" >/dev/null; then echo "fuzz: crash files in build-fuzz/crashes/"; return 1; fi
-    echo "fuzz: 1 passed, 0 failed"
+    cmake --build build-fuzz --parallel "$jobs" --target fuzz_scene_loader fuzz_run
   }
-  part "fuzz scene loader" fuzz
+  part "fuzz build" fuzz_build
+  fuzz() {  # target, max_len
+    local target=$1 max_len=$2 dir=build-fuzz/work-$1
+    rm -rf "$dir"; mkdir -p "$dir/corpus" "$dir/crashes"
+    # New inputs go to $dir/corpus; input/ and tests/bad_inputs/ are only read.
+    build-fuzz/"$target" -max_total_time="$fuzz_seconds" -max_len="$max_len" -rss_limit_mb=2048 -timeout=20 \
+      -artifact_prefix="$dir/crashes/" -print_final_stats=1 "$dir/corpus" input tests/bad_inputs \
+      2>"$dir/fuzz.log" || { tail -40 "$dir/fuzz.log"; echo "fuzz: a crash, see $dir/crashes/"; return 1; }
+    grep -E "^(Done|stat::number_of_executed_units)" "$dir/fuzz.log" || true
+    if compgen -G "$dir/crashes/*" >/dev/null; then echo "fuzz: crash files in $dir/crashes/"; return 1; fi
+    echo "fuzz $target: passed"
+  }
+  part "fuzz scene loader" fuzz fuzz_scene_loader 4096
+  part "fuzz run (with report)" fuzz fuzz_run 4096
 fi
 
 echo "=== timing"

@@ -34,3 +34,8 @@ set_tests_properties(package.consumer PROPERTIES TIMEOUT 300 LABELS package)
 # Progress line on a terminal only (script(1) provides the pseudo-terminal).
 add_test(NAME cli.progress COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_progress.sh
          $<TARGET_FILE:flexlink_cli> ${PROJECT_SOURCE_DIR}/input/vesal_fourbar.yaml)
+# The output directory: one run's complete set (summary.json listing it) or the previous one; a busy
+# directory refused; failed writes and a vanished directory exit 3 naming the file and the reason.
+add_test(NAME cli.output_integrity COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_output_integrity.sh
+         $<TARGET_FILE:flexlink_cli> ${PROJECT_SOURCE_DIR}/input/vesal_fourbar.yaml)
+set_tests_properties(cli.output_integrity PROPERTIES TIMEOUT 300)

@@ -154,5 +154,25 @@ TEST(LumpedFdLink, MomentIsElasticCurvatureTimesEI) {
   EXPECT_LE((m - mr).norm(), 1e-13 * m.norm());
 }
 
+// load() writes only its own block, with and without a point force (a share on a hinge goes to the
+// support). The guards around the block hold -0.0: even an `f[-1] += 0` turns it into +0.0.
+TEST(LumpedFdLink, LoadWritesOnlyItsOwnBlock) {
+  for (const double force : {0.0, 3.0}) {
+    for (const double station : {0.0, 0.05, 0.3, 0.6}) {
+      LumpedFdLink e(steel_rod(4, 0.6, 0.2));
+      LinkMotion motion;
+      motion.alpha = 2.0;
+      LinkCoupling coupling;
+      coupling.point_force = force;
+      coupling.point_station = station;
+      e.update(motion, coupling);
+      Eigen::VectorXd guarded = Eigen::VectorXd::Constant(6, -0.0);
+      e.load(guarded.segment(1, 4));
+      EXPECT_TRUE(std::signbit(guarded[0]) && guarded[0] == 0.0) << "force " << force << " at " << station;
+      EXPECT_TRUE(std::signbit(guarded[5]) && guarded[5] == 0.0) << "force " << force << " at " << station;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace flexlink

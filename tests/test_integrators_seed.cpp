@@ -94,9 +94,20 @@ TEST(Stability, OmegaMaxIsTheSameForBothModelForms) {
   EXPECT_NEAR(load.omega_max, moment.omega_max, 1e-9 * load.omega_max);
   EXPECT_GT(load.omega_max_start, 1e4);
   EXPECT_GE(load.omega_max, load.omega_max_start);
-  ASSERT_EQ(load.explicit_bounds.size(), 2u);  // central_difference, rk4
+  // central_difference, rk4, and Newmark's presets with beta < 1/4 (omega dt <= 1/sqrt(gamma/2 - beta)):
+  // linear acceleration sqrt(12), Fox-Goodwin sqrt(6).
+  ASSERT_EQ(load.explicit_bounds.size(), 4u);
   for (const ExplicitBound& b : load.explicit_bounds)
     EXPECT_NEAR(b.stable_dt * load.omega_max, b.omega_dt, 1e-12 * b.omega_dt);
+  EXPECT_EQ(load.explicit_bounds[2].integrator, "newmark preset=linear_acceleration");
+  EXPECT_NEAR(load.explicit_bounds[2].omega_dt, std::sqrt(12.0), 1e-12);
+  EXPECT_EQ(load.explicit_bounds[3].integrator, "newmark preset=fox_goodwin");
+  EXPECT_NEAR(load.explicit_bounds[3].omega_dt, std::sqrt(6.0), 1e-12);
+  // The scene's own scheme is listed when its parameters make it conditionally stable.
+  const StabilityReport own = stability_report(load_scene(seed, {"integrator.beta=0.2"}));
+  ASSERT_EQ(own.explicit_bounds.size(), 5u);
+  EXPECT_EQ(own.explicit_bounds[4].integrator, "newmark(beta=0.2, gamma=0.5) (this scene)");
+  EXPECT_NEAR(own.explicit_bounds[4].omega_dt, 1 / std::sqrt(0.05), 1e-12);
 }
 
 TEST(Stability, RunRefusesAnExplicitStepBeyondTheBoundAndAcceptsOneInside) {

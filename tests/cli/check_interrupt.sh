@@ -10,9 +10,9 @@ trap 'rm -rf "$work"' EXIT
 "$bin" run "$scene" --out "$work/out" --report --set time.steps=1000000 --set output.every=1000 \
   >"$work/stdout" 2>"$work/stderr" &
 pid=$!
-# Wait until the run has opened its partial files, then interrupt.
+# Wait until the run has opened its partial files (in its staging directory), then interrupt.
 for _ in $(seq 100); do
-  compgen -G "$work/out/.*.partial" >/dev/null && break
+  compgen -G "$work/out/.flexlink-run-*/.*.partial" >/dev/null && break
   sleep 0.05
 done
 sleep 0.3
