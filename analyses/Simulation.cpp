@@ -7,6 +7,8 @@
 #include <iterator>
 
 #include "analyses/Integrate.hpp"
+#include "analyses/Stability.hpp"
+#include "analyses/Warnings.hpp"
 #include "core/Error.hpp"
 #include "output/OutputDirectory.hpp"
 #include "output/Report.hpp"
@@ -154,7 +156,10 @@ void write_summary(const RunSummary& r, const std::vector<FileEntry>& files, con
     if (files[i].rows >= 0) fmt::format_to(out, ", \"rows\": {}", files[i].rows);
     fmt::format_to(out, "}}");
   }
-  fmt::format_to(out, "\n  ]\n}}\n");
+  fmt::format_to(out, "\n  ],\n  \"warnings\": [");
+  for (std::size_t i = 0; i < r.warnings.size(); ++i)
+    fmt::format_to(out, "{}\n    \"{}\"", i ? "," : "", json(r.warnings[i]));
+  fmt::format_to(out, "{}]\n}}\n", r.warnings.empty() ? "" : "\n  ");
   f.commit();
 }
 
@@ -197,6 +202,14 @@ RunSummary run_scene(const Scene& scene, const fs::path& out_dir, const std::fun
   r.steps = scene.steps;
   r.t_end = scene.t_end;
   r.dt = scene.t_end / static_cast<double>(scene.steps);
+  r.warnings = input_warnings(scene);
+  // A conditionally stable scheme past its stable step gets here only when the caller chose to
+  // (run --force, or the API without require_stable_step): say so in the results.
+  if (std::isfinite(model.integrator->stability_limit())) {
+    const StabilityReport st = stability_report(scene);
+    const double stable_dt = st.integrator_omega_dt / st.omega_max;
+    if (r.dt > stable_dt) r.warnings.push_back(forced_step_warning(scene, stable_dt));
+  }
   long step = 0;
   simulate(scene, model, [&](const State& s, const RigidState& rigid) {
     if (step % scene.output.every == 0 || step == scene.steps) {
@@ -213,6 +226,11 @@ RunSummary run_scene(const Scene& scene, const fs::path& out_dir, const std::fun
   r.integrator_steps = model.integrator->statistics().steps;
   r.rejected_steps = model.integrator->statistics().rejected;
   r.links = recorder.extremes();
+  std::vector<LinkDeflection> deflections;
+  for (int k = 0; k < model.mechanism->link_count(); ++k)
+    deflections.push_back({r.links[k].name, model.mechanism->element(k).length(), r.links[k].max_deflection,
+                           r.links[k].max_deflection_t});
+  for (std::string& w : result_warnings(deflections)) r.warnings.push_back(std::move(w));
   std::vector<FileEntry> files;
   for (const std::string& path : recorder.files()) {
     const std::string name = fs::path(path).filename().string();

@@ -23,6 +23,7 @@ struct RunSummary {
   double dt = 0, t_end = 0, wall_seconds = 0;
   std::vector<LinkExtremes> links;
   std::vector<std::string> files;
+  std::vector<std::string> warnings;  // analyses/Warnings.hpp: one line each, also in summary.json
 };
 
 // Everything built from a scene, ready to step. Exposed for tests and benchmarks.

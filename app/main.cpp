@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -20,6 +21,7 @@
 #include "analyses/Simulation.hpp"
 #include "mechanisms/FourBar.hpp"
 #include "analyses/Stability.hpp"
+#include "analyses/Warnings.hpp"
 
 namespace {
 
@@ -194,8 +196,16 @@ int main(int argc, char** argv) {
       Model model = build_model(scene);
       Report::check_options(scene, *model.mechanism);
       walk_motion(scene, model);
+      if (!quiet)
+        for (const std::string& w : input_warnings(scene))
+          std::fprintf(stderr, "flexlink: warning: %s\n", printable(w, w.size()).c_str());
       if (*validate) {
-        if (!force) require_stable_step(scene);  // as run: an explicit step above the stable one is refused
+        if (!force) require_stable_step(scene);
+    // Warnings about the input come before the run: a scene in millimetres that then explodes
+    // shows why next to the error.
+    const std::vector<std::string> before = input_warnings(scene);
+    if (!quiet)
+      for (const std::string& w : before) std::fprintf(stderr, "flexlink: warning: %s\n", printable(w, w.size()).c_str());  // as run: an explicit step above the stable one is refused
         if (!quiet) fmt::print("{}: ok ({})\n", scene_file, model.mechanism->describe());
         return 0;
       }
@@ -205,6 +215,11 @@ int main(int argc, char** argv) {
     const std::filesystem::path dir =
         out_dir.empty() ? std::filesystem::path("out") / scene.name : std::filesystem::path(out_dir);
     if (!force) require_stable_step(scene);
+    // Warnings about the input come before the run: a scene in millimetres that then explodes
+    // shows why next to the error.
+    const std::vector<std::string> before = input_warnings(scene);
+    if (!quiet)
+      for (const std::string& w : before) std::fprintf(stderr, "flexlink: warning: %s\n", printable(w, w.size()).c_str());
     Progress progress(scene.steps, scene.t_end, !quiet);
     const double dt = scene.t_end / static_cast<double>(scene.steps);
     const RunSummary r = run_scene(
@@ -226,6 +241,9 @@ int main(int argc, char** argv) {
                      l.max_deflection_point, l.max_deflection_t,
                      l.has_stress ? fmt::format(", max |stress| = {:.6e} Pa", l.max_stress) : "");
       fmt::print("  wrote {}\n", dir.string());
+      for (const std::string& w : r.warnings)  // those about the input were printed before the run
+        if (std::find(before.begin(), before.end(), w) == before.end())
+          std::fprintf(stderr, "flexlink: warning: %s\n", printable(w, w.size()).c_str());
     }
     return 0;
   } catch (const Interrupted& e) {
