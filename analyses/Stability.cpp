@@ -35,8 +35,12 @@ double highest_frequency(const SecondOrderSystem& sys) {
 
 StabilityReport stability_report(const Scene& scene) {
   Model model = build_model(scene);
+  return stability_report(scene, model);
+}
+
+StabilityReport stability_report(const Scene& scene, Model& model) {
   StabilityReport r;
-  r.dt = scene.t_end / static_cast<double>(scene.steps);
+  r.dt = scene.dt();
   r.integrator = model.integrator->name();
   r.integrator_omega_dt = model.integrator->stability_limit();
   const long samples = std::min<long>(scene.steps, 2000);
@@ -65,15 +69,23 @@ StabilityReport stability_report(const Scene& scene) {
     if (std::isfinite(bound))
       r.explicit_bounds.push_back({std::string("newmark preset=") + preset, bound, bound / r.omega_max});
   }
-  if (std::isfinite(r.integrator_omega_dt))
+  bool listed = false;  // the scene's scheme with the parameters of a line above (rk4, a preset)
+  for (const ExplicitBound& b : r.explicit_bounds) listed |= b.integrator == r.integrator || b.omega_dt == r.integrator_omega_dt;
+  if (std::isfinite(r.integrator_omega_dt) && !listed)
     r.explicit_bounds.push_back({r.integrator + " (this scene)", r.integrator_omega_dt, r.integrator_omega_dt / r.omega_max});
   return r;
 }
 
 void require_stable_step(const Scene& scene) {
+  if (!scene.integrator) return;
+  Model model = build_model(scene);
+  require_stable_step(scene, model);
+}
+
+void require_stable_step(const Scene& scene, Model& model) {
   if (!scene.integrator) return;  // the default, Newmark's average acceleration, is unconditionally stable
-  if (std::isinf(integrators().make(*scene.integrator)->stability_limit())) return;
-  const StabilityReport r = stability_report(scene);
+  if (std::isinf(model.integrator->stability_limit())) return;
+  const StabilityReport r = stability_report(scene, model);
   if (!std::isfinite(r.omega_max))
     throw InputError(scene.file, fmt::format(
         "{} is only conditionally stable, and the highest natural frequency of this scene is not finite "

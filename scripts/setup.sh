@@ -19,8 +19,8 @@ PACKAGES=(g++ cmake ninja-build pkg-config libeigen3-dev libsuitesparse-dev liby
           libgtest-dev libcli11-dev libfmt-dev libbenchmark-dev libsundials-dev
           python3-numpy python3-scipy)
 # Test-only: clang with libFuzzer and the sanitizer runtimes (fuzzer, ASan/UBSan), Chromium for
-# rendering report.html headless.
-TEST_PACKAGES=(clang libclang-rt-14-dev chromium)
+# rendering report.html headless, valgrind (memcheck over the shipped scenes).
+TEST_PACKAGES=(clang libclang-rt-14-dev chromium valgrind)
 $test_tools && PACKAGES+=("${TEST_PACKAGES[@]}")
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -7,7 +7,7 @@
 #      cmake --install + a consumer project
 #   3. the suite built by clang with AddressSanitizer + UndefinedBehaviorSanitizer in build-asan/:
 #      its ctest, then every scene of input/ through run --report, validate and info
-#      (scripts/sanitize_scenes.sh)
+#      (scripts/sanitize_scenes.sh); then the same scenes with build/flexlink under valgrind memcheck
 #   4. two fuzzers (clang, libFuzzer) in build-fuzz/, FLEXLINK_FUZZ_SECONDS (>= 60) each, with a
 #      seed corpus from input/ and tests/bad_inputs/: the scene loader, and the whole run path with
 #      the report on (small step counts and mass points)
@@ -48,6 +48,8 @@ if ! $quick; then
     unset ASAN_OPTIONS UBSAN_OPTIONS
   }
   part "asan+ubsan (clang) build, ctest, scenes" asan
+  # The Release build under valgrind memcheck: the same scenes, with the optimised code.
+  part "valgrind memcheck, scenes" scripts/sanitize_scenes.sh --valgrind build/flexlink
 
   fuzz_build() {
     CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \

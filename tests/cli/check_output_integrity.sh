@@ -9,6 +9,8 @@
 #   - a write that fails (file size limit: "File too large") exits 3 naming the file and the
 #     reason, and leaves the previous set as it was, with no hidden file;
 #   - an output directory removed during the run: exit 3, one line;
+#   - warnings (Wilson-theta, a deflection beyond 1 % of a link, a forced step, lengths in mm) on
+#     stderr and in summary.json, none for the seed scene;
 #   - a directory given as the scene and an empty --out: exit 2, one line.
 set -uo pipefail
 bin=$(realpath "$1") scene=$(realpath "$2")
@@ -91,6 +93,24 @@ wait "$pid"
 code=$?
 check "vanished directory: exit 3 (got $code)" test "$code" -eq 3
 check "vanished directory: one line" one_line "$work/err_gone"
+
+# Warnings: one line each on stderr and in summary.json "warnings"; the run still succeeds.
+"$bin" run "$scene" --out "$work/wilson" --set integrator.type=wilson_theta >/dev/null 2>"$work/err_wilson"
+check "wilson: succeeds" test $? -eq 0
+check "wilson: overshoot warned on stderr" grep -q "^flexlink: warning: wilson_theta overshoots" "$work/err_wilson"
+check "wilson: deflection beyond 1 % warned" grep -q "^flexlink: warning: the crank's deflection .* beyond the 1 %" "$work/err_wilson"
+check "wilson: warnings in summary.json" test "$(grep -c -e 'wilson_theta overshoots' -e 'beyond the 1 %' "$work/wilson/summary.json")" -eq 2
+"$bin" run "$scene" --out "$work/forced" --force --set integrator.type=rk4 --set time.end=0.01 --set time.steps=42 \
+  >/dev/null 2>"$work/err_forced"
+check "forced: succeeds" test $? -eq 0
+check "forced: warned" grep -q "^flexlink: warning: forced past the stable step" "$work/err_forced"
+check "forced: in summary.json" grep -q "forced past the stable step" "$work/forced/summary.json"
+"$bin" run "$scene" --out "$work/mm" --set mechanism.links.crank.length=300 --set mechanism.links.coupler.length=800 \
+  --set mechanism.links.rocker.length=600 --set mechanism.ground_length=700 >/dev/null 2>"$work/err_mm"
+check "millimetres: warned before the error" grep -q "^flexlink: warning: the coupler is 800 m long" "$work/err_mm"
+"$bin" run "$scene" --out "$work/plain" --set time.steps=30 >/dev/null 2>"$work/err_plain"
+check "no warning for the seed scene" test ! -s "$work/err_plain"
+check "summary.json: empty warnings" grep -q '"warnings": \[\]' "$work/plain/summary.json"
 
 # Bad command lines.
 "$bin" validate "$work" >/dev/null 2>"$work/err_dir"

@@ -83,6 +83,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     flexlink::Scene scene = flexlink::load_scene(scene_file.string());
     if (total_mass_points(scene) > kMaxPoints) return 0;
     scene.steps = std::min(scene.steps, kMaxSteps);
+    scene.dt_ = scene.t_end / static_cast<double>(scene.steps);
     flexlink::require_stable_step(scene);
     flexlink::run_scene(scene, out, {}, true);
     ran = true;
