@@ -7,6 +7,7 @@
 #include <iterator>
 
 #include "analyses/Integrate.hpp"
+#include "analyses/MotionWatch.hpp"
 #include "analyses/Stability.hpp"
 #include "analyses/Warnings.hpp"
 #include "core/Error.hpp"
@@ -191,13 +192,16 @@ void simulate(const Scene& scene, Model& model,
   s.v = Vector::Zero(n);
   model.integrator->start(*model.system, *model.solver, s, scene.model.initial_acceleration == "consistent");
   StateCheck check_state(*model.system);
+  MotionWatch toggles(*model.mechanism);  // toggle or lock-up between the steps, not only at them
   check_state(s, 0);
   check_rigid(model.system->rigid(), 0);
+  toggles.observe(model.system->rigid());
   visit(s, model.system->rigid());
   integrate(*model.system, *model.integrator, *model.solver, s, 0.0, scene.t_end, scene.steps,
             [&](long step, const State& state) {
               check_state(state, step);
               check_rigid(model.system->rigid(), step);
+              toggles.observe(model.system->rigid());
               visit(state, model.system->rigid());
             });
 }

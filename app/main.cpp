@@ -20,6 +20,7 @@
 #include "output/Report.hpp"
 #include "analyses/Simulation.hpp"
 #include "mechanisms/FourBar.hpp"
+#include "analyses/MotionWatch.hpp"
 #include "analyses/Stability.hpp"
 #include "analyses/Warnings.hpp"
 
@@ -113,9 +114,11 @@ class Progress {
 // Walks the rigid motion at every step: assembly and toggle problems surface before any output.
 void walk_motion(const Scene& scene, Model& model) {
   const double dt = scene.dt();
+  MotionWatch toggles(*model.mechanism);  // and between the steps, as run does
   for (long n = 0; n <= scene.steps; ++n) {
     if (n % 1024 == 0) check_interrupt(n, dt * static_cast<double>(n));
     model.system->set_time(dt * static_cast<double>(n));
+    toggles.observe(model.system->rigid());
   }
 }
 
