@@ -7,7 +7,11 @@
 #include <iterator>
 
 #include "analyses/Integrate.hpp"
+#include "analyses/MotionWatch.hpp"
+#include "analyses/Stability.hpp"
+#include "analyses/Warnings.hpp"
 #include "core/Error.hpp"
+#include "output/OutputDirectory.hpp"
 #include "output/Report.hpp"
 #include "integrators/IntegratorRegistry.hpp"
 #include "integrators/Newmark.hpp"
@@ -104,6 +108,18 @@ class StateCheck {
   StationOutput out_;
 };
 
+// The rigid-body loads of a step: a link mass of 1.7e308 gives an infinite drive torque and hinge
+// forces, which must stop the run rather than reach reactions.csv or the report.
+void check_rigid(const RigidState& r, long step) {
+  bool finite = std::isfinite(r.drive_torque) && std::isfinite(r.drive_angle);
+  for (const auto& f : r.hinge_force) finite = finite && f.allFinite();
+  for (const auto& m : r.motion) finite = finite && std::isfinite(m.theta) && m.origin.allFinite();
+  if (!finite)
+    throw NumericalError(fmt::format("step {} (t = {}): the rigid-body loads (drive torque {}, hinge forces) are not "
+                                     "finite; check the link masses and the drive speed for values out of range",
+                                     step, r.t, r.drive_torque));
+}
+
 // A JSON string literal's contents: quotes, backslashes and control characters escaped.
 std::string json(const std::string& text) {
   std::string out;
@@ -115,13 +131,23 @@ std::string json(const std::string& text) {
   return out;
 }
 
-void write_summary(const RunSummary& r, const fs::path& dir) {
+// The shortest text that reads back as exactly x; -0 as 0 (JSON has no inf or nan: the run stops
+// before one could reach the summary).
+std::string num(double x) { return fmt::format("{}", x == 0 ? 0.0 : x); }
+
+struct FileEntry {
+  std::string name;
+  std::size_t bytes = 0;
+  long rows = -1;  // data rows of a CSV file (lines after the header); -1: not a table
+};
+
+void write_summary(const RunSummary& r, const std::vector<FileEntry>& files, const fs::path& dir) {
   AtomicFile f(dir, "summary.json");
   auto out = std::back_inserter(f.buffer());
   fmt::format_to(out, "{{\n  \"scene\": \"{}\",\n  \"mechanism\": \"{}\",\n", json(r.scene), json(r.mechanism));
   fmt::format_to(out, "  \"integrator\": \"{}\",\n  \"solver\": \"{}\",\n", json(r.integrator), json(r.solver));
-  fmt::format_to(out, "  \"dofs\": {},\n  \"steps\": {},\n  \"dt\": {:.17g},\n  \"t_end\": {:.17g},\n", r.dofs,
-                 r.steps, r.dt, r.t_end);
+  fmt::format_to(out, "  \"dofs\": {},\n  \"steps\": {},\n  \"dt\": {},\n  \"t_end\": {},\n", r.dofs, r.steps,
+                 num(r.dt), num(r.t_end));
   fmt::format_to(out, "  \"integrator_steps\": {},\n  \"rejected_steps\": {},\n", r.integrator_steps, r.rejected_steps);
   fmt::format_to(out, "  \"recorded_steps\": {},\n  \"factorizations\": {},\n  \"wall_seconds\": {:.6g},\n",
                  r.recorded, r.factorizations, r.wall_seconds);
@@ -129,18 +155,29 @@ void write_summary(const RunSummary& r, const fs::path& dir) {
   for (std::size_t k = 0; k < r.links.size(); ++k) {
     const LinkExtremes& x = r.links[k];
     if (x.rigid) {
-      fmt::format_to(out, "{}\n    \"{}\": {{\"rigid\": true}}", k ? "," : "", x.name);
+      fmt::format_to(out, "{}\n    \"{}\": {{\"rigid\": true}}", k ? "," : "", json(x.name));
       continue;
     }
-    fmt::format_to(out, "{}\n    \"{}\": {{\"max_abs_deflection\": {:.17g}, \"point\": {}, \"t\": {:.17g}",
-                   k ? "," : "", x.name, x.max_deflection, x.max_deflection_point, x.max_deflection_t);
-    if (x.has_moment) fmt::format_to(out, ", \"max_abs_moment\": {:.17g}", x.max_moment);
+    fmt::format_to(out, "{}\n    \"{}\": {{\"max_abs_deflection\": {}, \"point\": {}, \"t\": {}", k ? "," : "",
+                   json(x.name), num(x.max_deflection), x.max_deflection_point, num(x.max_deflection_t));
+    if (x.has_moment) fmt::format_to(out, ", \"max_abs_moment\": {}", num(x.max_moment));
     if (x.has_stress)
-      fmt::format_to(out, ", \"max_abs_stress\": {:.17g}, \"stress_point\": {}, \"stress_t\": {:.17g}",
-                     x.max_stress, x.max_stress_point, x.max_stress_t);
+      fmt::format_to(out, ", \"max_abs_stress\": {}, \"stress_point\": {}, \"stress_t\": {}", num(x.max_stress),
+                     x.max_stress_point, num(x.max_stress_t));
     fmt::format_to(out, "}}");
   }
-  fmt::format_to(out, "\n  }}\n}}\n");
+  // Every other file of this run: a directory with this summary.json holds exactly these.
+  fmt::format_to(out, "\n  }},\n  \"files\": [");
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    fmt::format_to(out, "{}\n    {{\"name\": \"{}\", \"bytes\": {}", i ? "," : "", json(files[i].name),
+                   files[i].bytes);
+    if (files[i].rows >= 0) fmt::format_to(out, ", \"rows\": {}", files[i].rows);
+    fmt::format_to(out, "}}");
+  }
+  fmt::format_to(out, "\n  ],\n  \"warnings\": [");
+  for (std::size_t i = 0; i < r.warnings.size(); ++i)
+    fmt::format_to(out, "{}\n    \"{}\"", i ? "," : "", json(r.warnings[i]));
+  fmt::format_to(out, "{}]\n}}\n", r.warnings.empty() ? "" : "\n  ");
   f.commit();
 }
 
@@ -155,11 +192,16 @@ void simulate(const Scene& scene, Model& model,
   s.v = Vector::Zero(n);
   model.integrator->start(*model.system, *model.solver, s, scene.model.initial_acceleration == "consistent");
   StateCheck check_state(*model.system);
+  MotionWatch toggles(*model.mechanism);  // toggle or lock-up between the steps, not only at them
   check_state(s, 0);
+  check_rigid(model.system->rigid(), 0);
+  toggles.observe(model.system->rigid());
   visit(s, model.system->rigid());
   integrate(*model.system, *model.integrator, *model.solver, s, 0.0, scene.t_end, scene.steps,
             [&](long step, const State& state) {
               check_state(state, step);
+              check_rigid(model.system->rigid(), step);
+              toggles.observe(model.system->rigid());
               visit(state, model.system->rigid());
             });
 }
@@ -173,9 +215,12 @@ RunSummary run_scene(const Scene& scene, const fs::path& out_dir, const std::fun
 RunSummary run_scene(const Scene& scene, Model& model, const fs::path& out_dir,
                      const std::function<void(long)>& on_step, bool report) {
   const auto start = std::chrono::steady_clock::now();
-  Recorder recorder(scene, *model.system, out_dir);
+  // Everything is written into a staging directory and published as one set at the end
+  // (output/OutputDirectory): a failure anywhere leaves the previous run's files as they were.
+  OutputDirectory dir(out_dir);
+  Recorder recorder(scene, *model.system, dir.staging());
   std::unique_ptr<Report> html;
-  if (report) html = std::make_unique<Report>(scene, *model.system, out_dir);
+  if (report) html = std::make_unique<Report>(scene, *model.system, dir.staging());
   RunSummary r;
   r.scene = scene.file;
   r.mechanism = model.mechanism->describe();
@@ -184,6 +229,14 @@ RunSummary run_scene(const Scene& scene, Model& model, const fs::path& out_dir,
   r.steps = scene.steps;
   r.t_end = scene.t_end;
   r.dt = scene.dt();
+  r.warnings = input_warnings(scene);
+  // A conditionally stable scheme past its stable step gets here only when the caller chose to
+  // (run --force, or the API without require_stable_step): say so in the results.
+  if (std::isfinite(model.integrator->stability_limit())) {
+    const StabilityReport st = stability_report(scene, model);
+    const double stable_dt = st.integrator_omega_dt / st.omega_max;
+    if (r.dt > stable_dt) r.warnings.push_back(forced_step_warning(scene, stable_dt));
+  }
   long step = 0;
   simulate(scene, model, [&](const State& s, const RigidState& rigid) {
     if (step % scene.output.every == 0 || step == scene.steps) {
@@ -200,26 +253,40 @@ RunSummary run_scene(const Scene& scene, Model& model, const fs::path& out_dir,
   r.integrator_steps = model.integrator->statistics().steps;
   r.rejected_steps = model.integrator->statistics().rejected;
   r.links = recorder.extremes();
-  r.files = recorder.files();
+  std::vector<LinkDeflection> deflections;
+  for (int k = 0; k < model.system->element_count(); ++k)
+    deflections.push_back({r.links[k].name, model.system->element(k).length(), r.links[k].max_deflection,
+                           r.links[k].max_deflection_t});
+  for (std::string& w : result_warnings(deflections)) r.warnings.push_back(std::move(w));
+  std::vector<FileEntry> files;
+  for (const std::string& path : recorder.files()) {
+    const std::string name = fs::path(path).filename().string();
+    files.push_back({name, static_cast<std::size_t>(fs::file_size(path)), r.recorded});
+  }
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (html) {
     std::vector<std::pair<std::string, std::string>> lines{
         {"scene", r.scene},
         {"mechanism", r.mechanism},
         {"DOFs", std::to_string(r.dofs)},
-        {"time", fmt::format("{:.6g} s in {} steps (dt = {:.6g} s)", r.t_end, r.steps, r.dt)},
+        {"time", fmt::format("{} s in {} steps (dt = {:.6g} s)", num(r.t_end), r.steps, r.dt)},
         {"integrator", r.integrator},
         {"solver", r.solver}};
     for (const auto& l : r.links)
-      lines.emplace_back(l.name, fmt::format("max |v| = {:.4e} m at point {} (t = {:.4g} s){}", l.max_deflection,
-                                             l.max_deflection_point, l.max_deflection_t,
-                                             l.has_stress ? fmt::format(", max |stress| = {:.4g} MPa (t = {:.4g} s)",
-                                                                        l.max_stress * 1e-6, l.max_stress_t)
-                                                          : ""));
+      lines.emplace_back(l.name, l.rigid ? std::string("rigid")
+                                         : fmt::format("max |v| = {:.4e} m at point {} (t = {:.4g} s){}", l.max_deflection,
+                                                       l.max_deflection_point, l.max_deflection_t,
+                                                       l.has_stress ? fmt::format(", max |stress| = {:.4g} MPa (t = {:.4g} s)",
+                                                                                  l.max_stress * 1e-6, l.max_stress_t)
+                                                                    : ""));
     html->commit(lines);
-    r.files.push_back((out_dir / "report.html").string());
+    files.push_back({"report.html", static_cast<std::size_t>(fs::file_size(dir.staging() / "report.html")), -1});
   }
-  write_summary(r, out_dir);
+  write_summary(r, files, dir.staging());
+  std::vector<std::string> names;
+  for (const FileEntry& f : files) names.push_back(f.name);
+  dir.publish(names, "summary.json");
+  for (const FileEntry& f : files) r.files.push_back((out_dir / f.name).string());
   r.files.push_back((out_dir / "summary.json").string());
   return r;
 }

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -19,7 +20,9 @@
 #include "output/Report.hpp"
 #include "analyses/Simulation.hpp"
 #include "mechanisms/FourBar.hpp"
+#include "analyses/MotionWatch.hpp"
 #include "analyses/Stability.hpp"
+#include "analyses/Warnings.hpp"
 
 namespace {
 
@@ -46,9 +49,27 @@ void check_interrupt(long step, double t) {
                                   g_stop_signal == SIGINT ? "SIGINT" : "SIGTERM", step, t));
 }
 
+// One line on stderr: whatever a message echoes (a file name, a value) has its control characters
+// escaped by printable(), so a newline in an input never splits the line.
 int report(const char* kind, const std::exception& e, int code) {
-  std::fprintf(stderr, "flexlink: %s%s\n", kind, e.what());
+  const std::string what = e.what();
+  std::fprintf(stderr, "flexlink: %s%s\n", kind, printable(what, what.size()).c_str());
   return code;
+}
+
+// `flexlink bogus scene.yaml`: CLI11 would only say that two arguments were not expected; name the
+// word and the commands there are instead.
+bool unknown_command(const CLI::App& app, int argc, char** argv) {
+  if (argc < 2 || argv[1][0] == '-') return false;
+  const std::string word = argv[1];
+  std::string names;
+  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+    if (sub->check_name(word)) return false;
+    names += (names.empty() ? "" : ", ") + sub->get_name();
+  }
+  std::fprintf(stderr, "flexlink: unknown command '%s'; commands: %s (see flexlink --help)\n",
+               printable(word).c_str(), names.c_str());
+  return true;
 }
 
 // Progress on stderr, only when stderr is a terminal and the run has taken more than a second:
@@ -93,9 +114,11 @@ class Progress {
 // Walks the rigid motion at every step: assembly and toggle problems surface before any output.
 void walk_motion(const Scene& scene, Model& model) {
   const double dt = scene.dt();
+  MotionWatch toggles(*model.mechanism);  // and between the steps, as run does
   for (long n = 0; n <= scene.steps; ++n) {
     if (n % 1024 == 0) check_interrupt(n, dt * static_cast<double>(n));
     model.system->set_time(dt * static_cast<double>(n));
+    toggles.observe(model.system->rigid());
   }
 }
 
@@ -151,14 +174,20 @@ int main(int argc, char** argv) {
   run->add_flag("--force", force, "run an explicit integrator even when dt exceeds its stable step");
   CLI::App* validate = app.add_subcommand("validate", "read and check a scene (and its whole rigid motion) without running it");
   add_scene_args(validate);
+  validate->add_flag("--force", force, "accept an explicit integrator's dt above its stable step, as run --force does");
   CLI::App* info = app.add_subcommand("info", "describe a scene: mechanism, Grashof class, DOFs, time step, solver");
   add_scene_args(info);
 
+  if (unknown_command(app, argc, argv)) return 2;
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
-    std::fprintf(stderr, "flexlink: %s (see flexlink --help)\n", e.what());
+    std::fprintf(stderr, "flexlink: %s (see flexlink --help)\n", printable(e.what(), 400).c_str());
+    return 2;
+  }
+  if (*run && run->count("--out") && out_dir.empty()) {
+    std::fprintf(stderr, "flexlink: --out: the output directory name is empty\n");
     return 2;
   }
 
@@ -170,6 +199,11 @@ int main(int argc, char** argv) {
       Model model = build_model(scene);
       Report::check_options(scene, *model.system);
       walk_motion(scene, model);
+      // As run: an explicit step above the stable one is refused (unless --force).
+      if (*validate && !force) require_stable_step(scene, model);
+      if (!quiet)
+        for (const std::string& w : input_warnings(scene))
+          std::fprintf(stderr, "flexlink: warning: %s\n", printable(w, w.size()).c_str());
       if (*validate) {
         if (!quiet) fmt::print("{}: ok ({})\n", scene_file, model.mechanism->describe());
         return 0;
@@ -181,6 +215,11 @@ int main(int argc, char** argv) {
         out_dir.empty() ? std::filesystem::path("out") / scene.name : std::filesystem::path(out_dir);
     Model model = build_model(scene);  // once: the stability check and the run share it
     if (!force) require_stable_step(scene, model);
+    // Warnings about the input come before the run: a scene in millimetres that then explodes
+    // shows why next to the error.
+    const std::vector<std::string> before = input_warnings(scene);
+    if (!quiet)
+      for (const std::string& w : before) std::fprintf(stderr, "flexlink: warning: %s\n", printable(w, w.size()).c_str());
     Progress progress(scene.steps, scene.t_end, !quiet);
     const double dt = scene.dt();
     const RunSummary r = run_scene(
@@ -202,6 +241,9 @@ int main(int argc, char** argv) {
                      l.max_deflection_point, l.max_deflection_t,
                      l.has_stress ? fmt::format(", max |stress| = {:.6e} Pa", l.max_stress) : "");
       fmt::print("  wrote {}\n", dir.string());
+      for (const std::string& w : r.warnings)  // those about the input were printed before the run
+        if (std::find(before.begin(), before.end(), w) == before.end())
+          std::fprintf(stderr, "flexlink: warning: %s\n", printable(w, w.size()).c_str());
     }
     return 0;
   } catch (const Interrupted& e) {
@@ -213,6 +255,8 @@ int main(int argc, char** argv) {
   } catch (const NumericalError& e) {
     return report("", e, 1);
   } catch (const Error& e) {
+    return report("", e, 3);
+  } catch (const std::filesystem::filesystem_error& e) {  // an output path that vanished or cannot be read
     return report("", e, 3);
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "flexlink: out of memory (reduce mass_points or time.steps)\n");

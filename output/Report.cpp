@@ -177,6 +177,7 @@ struct Report::Impl {
     fmt::format_to(out, "<section id=\"deflection-time\"><h2>Deflection of chosen points against time</h2>"
                         "<div class=\"plots\">\n");
     for (std::size_t k = 0; k < links.size(); ++k) {
+      if (links[k].n == 0) continue;  // rigid: nothing bends
       std::vector<Series> s;
       for (std::size_t p = 0; p < links[k].points.size(); ++p) {
         Series se{.name = fmt::format("point {}", links[k].points[p] + 1), .x = {}, .y = {}};
@@ -191,6 +192,7 @@ struct Report::Impl {
     // Deflected shapes at chosen instants.
     fmt::format_to(out, "<section id=\"shapes\"><h2>Deflected shape along each link</h2><div class=\"plots\">\n");
     for (std::size_t k = 0; k < links.size(); ++k) {
+      if (links[k].n == 0) continue;  // rigid: nothing bends
       std::vector<Series> s;
       const std::vector<double> x = stations(static_cast<int>(k), false);
       for (const auto& sh : shapes) {
@@ -209,6 +211,7 @@ struct Report::Impl {
     fmt::format_to(out, "<section id=\"stress\"><h2>Bending stress along each link at its worst instant</h2>"
                         "<div class=\"plots\">\n");
     for (std::size_t k = 0; k < links.size(); ++k) {
+      if (links[k].n == 0) continue;  // rigid: nothing bends
       const Worst& w = worst[k];
       const bool stress = links[k].stress_per_moment > 0;
       const std::vector<double> x = stations(static_cast<int>(k), w.full);

@@ -26,6 +26,7 @@ ReportOptions parse_options(const Scene& scene, const ElasticModel& m) {
     const int n = m.element(k).station_count();
     std::vector<int> chosen;
     if (auto c = points ? points->find(m.element(k).name()) : std::nullopt) {
+      if (n == 0) c->fail("the " + m.element(k).name() + " is rigid: it has no points to plot");
       for (const SceneNode& item : c->items()) chosen.push_back(static_cast<int>(item.integer(1, n)) - 1);
       if (chosen.empty() || chosen.size() > 8) c->fail("give 1 to 8 points per link");
     } else {

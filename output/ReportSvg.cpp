@@ -50,6 +50,7 @@ std::string svg_plot(const std::string& cls, const std::string& title, const std
   double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
   for (const auto& s : series)
     for (std::size_t i = 0; i < s.x.size(); ++i) {
+      if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;  // never drawn (see below)
       x0 = std::min(x0, s.x[i]), x1 = std::max(x1, s.x[i]);
       y0 = std::min(y0, s.y[i]), y1 = std::max(y1, s.y[i]);
     }
@@ -100,12 +101,17 @@ std::string svg_plot(const std::string& cls, const std::string& title, const std
     const char* color = kPalette[k % std::size(kPalette)];
     fmt::format_to(out, "<polyline class=\"series\" fill=\"none\" stroke=\"{}\" stroke-width=\"1.5\" points=\"",
                    color);
-    for (std::size_t i = 0; i < s.x.size(); ++i)
-      fmt::format_to(out, "{}{:.2f},{:.2f}", i ? " " : "", X(s.x[i]), Y(s.y[i]));
+    // A non-finite sample (the run stops before one reaches the report; this is the last guard)
+    // is left out rather than written as "nan" into the SVG.
+    for (std::size_t i = 0, drawn = 0; i < s.x.size(); ++i) {
+      if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
+      fmt::format_to(out, "{}{:.2f},{:.2f}", drawn++ ? " " : "", X(s.x[i]), Y(s.y[i]));
+    }
     fmt::format_to(out, "\"/>\n");
     if (s.x.size() <= 40)
       for (std::size_t i = 0; i < s.x.size(); ++i)
-        fmt::format_to(out, "<circle cx=\"{:.2f}\" cy=\"{:.2f}\" r=\"2.2\" fill=\"{}\"/>", X(s.x[i]), Y(s.y[i]),
+        if (std::isfinite(s.x[i]) && std::isfinite(s.y[i]))
+          fmt::format_to(out, "<circle cx=\"{:.2f}\" cy=\"{:.2f}\" r=\"2.2\" fill=\"{}\"/>", X(s.x[i]), Y(s.y[i]),
                        color);
     const double ly = top + 10 + 18.0 * static_cast<double>(k);
     fmt::format_to(out,
