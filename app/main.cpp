@@ -19,6 +19,7 @@
 #include "output/Report.hpp"
 #include "analyses/Simulation.hpp"
 #include "mechanisms/FourBar.hpp"
+#include "mechanisms/Linkage.hpp"
 #include "analyses/Stability.hpp"
 
 namespace {
@@ -108,6 +109,7 @@ void print_info(const std::string& scene_file, const Scene& scene, Model& model)
     const double crank = fb->element(0).length(), coupler = fb->element(1).length(), rocker = fb->element(2).length();
     fmt::print("grashof      {}\n", grashof_class(crank, coupler, rocker, fb->ground()));
   }
+  if (const auto* lk = dynamic_cast<const Linkage*>(&m)) fmt::print("{}", lk->topology_text());
   fmt::print("form         {}\n", scene.model.form);
   std::string per_link;
   for (int k = 0; k < m.link_count(); ++k)

@@ -18,3 +18,8 @@ endif()
 add_executable(stress_study stress_study.cpp)
 target_link_libraries(stress_study PRIVATE flexlink)
 target_compile_definitions(stress_study PRIVATE FLEXLINK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# type: linkage against type: four_bar on the seed scene, and the cost per step against the number of loops.
+add_executable(bench_linkage bench_linkage.cpp)
+target_link_libraries(bench_linkage PRIVATE flexlink)
+target_compile_definitions(bench_linkage PRIVATE FLEXLINK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -47,10 +47,13 @@ SectionProps parse_section(const SceneNode& s) {
 
 }  // namespace
 
-LinkSpec parse_link(const SceneNode& mechanism, const std::string& name, const std::string& form) {
+LinkSpec parse_link(const SceneNode& mechanism, const std::string& name, const std::string& form,
+                    const std::vector<std::string>& extra_keys) {
   const SceneNode links = mechanism.at("links");
   const SceneNode l = links.at(name);
-  l.allow({"length", "mass", "mass_points", "rigid", "material", "section"});
+  std::vector<std::string> keys{"length", "mass", "mass_points", "rigid", "material", "section"};
+  keys.insert(keys.end(), extra_keys.begin(), extra_keys.end());
+  l.allow(keys);
   LinkSpec spec;
   spec.name = name;
   spec.where = l.where();

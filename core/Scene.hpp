@@ -32,8 +32,10 @@ inline constexpr long kMaxMassPointsMomentForm = 2000;
 
 // Reads mechanism.links.<name> with the mechanism-wide material and section as defaults. A link
 // with `rigid: true` takes no mass_points and needs material and section only to compute its mass.
-// `form` (load | moment) selects the mass-point cap above.
-LinkSpec parse_link(const SceneNode& mechanism, const std::string& name, const std::string& form = "load");
+// `form` (load | moment) selects the mass-point cap above. `extra_keys` are further keys the
+// caller reads itself from the link's map (the general linkage's `points`).
+LinkSpec parse_link(const SceneNode& mechanism, const std::string& name, const std::string& form = "load",
+                    const std::vector<std::string>& extra_keys = {});
 
 struct ModelOptions {
   std::string form = "load";                       // load (production) | moment (seed reference)

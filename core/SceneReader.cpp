@@ -11,9 +11,10 @@ namespace flexlink {
 
 namespace {
 
-std::string join(std::initializer_list<const char*> items) {
+template <class List>
+std::string join(const List& items) {
   std::string out;
-  for (const char* s : items) {
+  for (const auto& s : items) {
     if (!out.empty()) out += ", ";
     out += s;
   }
@@ -91,8 +92,11 @@ void SceneNode::require_map() const {
 }
 
 void SceneNode::allow(std::initializer_list<const char*> keys) const {
+  allow(std::vector<std::string>(keys.begin(), keys.end()));
+}
+
+void SceneNode::allow(const std::vector<std::string>& known) const {
   require_map();
-  std::vector<std::string> known(keys.begin(), keys.end());
   std::set<std::string> seen;
   for (auto it = node_.begin(); it != node_.end(); ++it) {
     const std::string key = it->first.Scalar();
@@ -104,7 +108,7 @@ void SceneNode::allow(std::initializer_list<const char*> keys) const {
       std::string msg = "unknown key '" + child_path(path_, key) + "'";
       const std::string near = closest_match(key, known);
       if (!near.empty()) msg += " (did you mean '" + near + "'?)";
-      msg += "; valid keys here: " + join(keys);
+      msg += "; valid keys here: " + join(known);
       throw InputError(where_key, msg);
     }
   }

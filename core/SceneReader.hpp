@@ -29,6 +29,7 @@ class SceneNode {
 
   // Maps
   void allow(std::initializer_list<const char*> keys) const;  // unknown/duplicate keys -> error
+  void allow(const std::vector<std::string>& keys) const;
   bool has(const std::string& key) const;
   SceneNode at(const std::string& key) const;                 // required
   std::optional<SceneNode> find(const std::string& key) const;

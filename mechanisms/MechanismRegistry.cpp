@@ -1,6 +1,7 @@
 #include "mechanisms/MechanismRegistry.hpp"
 
 #include "mechanisms/FourBar.hpp"
+#include "mechanisms/Linkage.hpp"
 #include "mechanisms/QuickReturn.hpp"
 #include "mechanisms/SliderCrank.hpp"
 
@@ -15,6 +16,8 @@ const MechanismRegistry& mechanisms() {
           [](const SceneNode& n, const std::string& form) { return std::make_unique<SliderCrank>(n, form); });
     r.add("quick_return", "crank-shaper quick-return: crank, sliding block in a slotted rocker, link, ram",
           [](const SceneNode& n, const std::string& form) { return std::make_unique<QuickReturn>(n, form); });
+    r.add("linkage", "any planar linkage: points, links, rigid bodies, blocks, revolute and prismatic joints",
+          [](const SceneNode& n, const std::string& form) { return std::make_unique<Linkage>(n, form); });
     return r;
   }();
   return registry;

@@ -1,0 +1,122 @@
+// The general linkage against the closed-form four-bar, and its cost against the number of loops.
+//   build/bench/bench_linkage [repetitions]
+// 1. The seed scene's whole run (build, every step, CSV and summary written) with `type: four_bar`
+//    (input/vesal_fourbar.yaml) and `type: linkage` (input/linkage_vesal_fourbar.yaml), at 30 and
+//    3000 steps, alternated in one run: medians and the ratio.
+// 2. Per-step cost against the number of loops: L four-bar loops (1..20) hung on one crank (the
+//    seed's coupler and rocker, their ground pivots spread around the crank pivot), every link
+//    flexible with 5 mass points; the rigid evaluation (Newton continuation, velocities,
+//    accelerations, reactions) and a whole Newmark step, medians over repeated blocks of steps.
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "analyses/Simulation.hpp"
+#include "core/Scene.hpp"
+
+namespace {
+
+using namespace flexlink;
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+double whole_run(const std::string& file, const std::string& steps, const std::filesystem::path& out) {
+  const auto t0 = Clock::now();
+  const Scene scene = load_scene(file, {"time.steps=" + steps});
+  run_scene(scene, out);
+  return seconds_since(t0);
+}
+
+// L four-bar loops on one crank O -> A: loop k has a coupler A -> B_k and a rocker P_k -> B_k, P_k
+// the seed's O2 turned by 2 pi k / L about O.
+std::string fan_scene(int loops) {
+  const double pi = std::numbers::pi, th0 = 30 * pi / 180, r = 0.3, l2 = 0.8, l3 = 0.6, g = 0.7;
+  std::string points = "    O: [0, 0]\n", links = "    crank: {points: [O, A], length: 0.3, mass_points: 5}\n";
+  std::string joints = "    O: {type: revolute, links: [ground, crank]}\n";
+  const double ax = r * std::cos(th0), ay = r * std::sin(th0);
+  points += fmt::format("    A: [{}, {}]\n", ax, ay);
+  for (int k = 0; k < loops; ++k) {
+    const double beta = 2 * pi * k / loops;
+    const double px = g * std::cos(beta), py = g * std::sin(beta);
+    // B on the open branch of the loop turned by beta.
+    const double dx = px - ax, dy = py - ay, d = std::hypot(dx, dy);
+    const double phi = std::acos((l2 * l2 + d * d - l3 * l3) / (2 * l2 * d));
+    const double th2 = std::atan2(dy, dx) + phi;
+    points += fmt::format("    P{0}: [{1}, {2}]\n    B{0}: [{3}, {4}]\n", k, px, py, ax + l2 * std::cos(th2), ay + l2 * std::sin(th2));
+    links += fmt::format("    coupler{0}: {{points: [A, B{0}], length: 0.8, mass_points: 5}}\n"
+                         "    rocker{0}: {{points: [P{0}, B{0}], length: 0.6, mass_points: 5}}\n", k);
+    joints += fmt::format("    A{0}: {{type: revolute, links: [crank, coupler{0}], at: A}}\n"
+                          "    B{0}: {{type: revolute, links: [coupler{0}, rocker{0}]}}\n"
+                          "    P{0}: {{type: revolute, links: [ground, rocker{0}]}}\n", k);
+  }
+  return "schema: 1\nmechanism:\n  type: linkage\n  material: {E: 200.0e9, density: 7800}\n"
+         "  section: {I: 2.0e-10, area: 5.0e-5, fibre_distance: 0.004}\n  points:\n" + points + "  links:\n" + links +
+         "  joints:\n" + joints + "  driven_joint: O\n  drive: {theta0_deg: 30, omega0: 0.1, alpha: 0.85}\n"
+         "time: {end: 3.0, steps: 3000}\noutput: {fields: [deflection], every: 3000}\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int reps = argc > 1 ? std::max(1, std::atoi(argv[1])) : 7;
+  const auto tmp = std::filesystem::temp_directory_path() / fmt::format("bench_linkage_{}", ::getpid());
+  std::filesystem::create_directories(tmp);
+  const std::string four_bar = FLEXLINK_SOURCE_DIR "/input/vesal_fourbar.yaml";
+  const std::string linkage = FLEXLINK_SOURCE_DIR "/input/linkage_vesal_fourbar.yaml";
+
+  fmt::print("# seed scene, whole run (load, build, run, CSV + summary), {} alternated repetitions\n", reps);
+  fmt::print("{:>6} {:>14} {:>14} {:>8}\n", "steps", "four_bar_ms", "linkage_ms", "ratio");
+  for (const char* steps : {"30", "3000"}) {
+    std::vector<double> a, b;
+    whole_run(four_bar, steps, tmp / "warm_a"), whole_run(linkage, steps, tmp / "warm_b");  // page cache, allocator
+    for (int r = 0; r < reps; ++r) {
+      a.push_back(whole_run(four_bar, steps, tmp / "a"));
+      b.push_back(whole_run(linkage, steps, tmp / "b"));
+    }
+    fmt::print("{:>6} {:>14.3f} {:>14.3f} {:>8.3f}\n", steps, 1e3 * median(a), 1e3 * median(b), median(b) / median(a));
+  }
+
+  fmt::print("\n# L four-bar loops on one crank: per-step cost (median of {} blocks of 300 steps)\n", reps);
+  fmt::print("{:>5} {:>7} {:>6} {:>6} {:>16} {:>16}\n", "loops", "bodies", "rows", "dofs", "evaluate_us", "newmark_step_us");
+  for (int loops : {1, 2, 3, 5, 10, 15, 20}) {
+    const auto file = tmp / fmt::format("fan_{}.yaml", loops);
+    std::ofstream(file) << fan_scene(loops);
+    const Scene scene = load_scene(file.string());
+    Model m = build_model(scene);
+    const double dt = scene.t_end / static_cast<double>(scene.steps);
+    std::vector<double> eval, step;
+    RigidState rs;
+    long n = 0;
+    for (int r = 0; r < reps; ++r) {
+      auto t0 = Clock::now();
+      for (int i = 0; i < 300; ++i, ++n) m.mechanism->evaluate(dt * static_cast<double>(n % scene.steps), rs);
+      eval.push_back(seconds_since(t0) / 300);
+    }
+    State st;
+    st.u = Vector::Zero(m.system->size());
+    st.v = st.u;
+    m.integrator->start(*m.system, *m.solver, st, true);
+    for (int r = 0; r < reps; ++r) {
+      auto t0 = Clock::now();
+      for (int i = 0; i < 300; ++i) m.integrator->step(*m.system, *m.solver, dt, st);
+      step.push_back(seconds_since(t0) / 300);
+    }
+    fmt::print("{:>5} {:>7} {:>6} {:>6} {:>16.2f} {:>16.2f}\n", loops, 1 + 2 * loops, 3 * (1 + 2 * loops),
+               m.system->size(), 1e6 * median(eval), 1e6 * median(step));
+  }
+  std::filesystem::remove_all(tmp);
+}

@@ -1,0 +1,224 @@
+#include "mechanisms/Linkage.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <map>
+#include <numbers>
+
+#include "core/Error.hpp"
+
+namespace flexlink {
+
+namespace {
+
+Eigen::Vector2d read_xy(const SceneNode& n) {
+  const std::vector<SceneNode> xy = n.items();
+  if (xy.size() != 2) n.fail(fmt::format("expected [x, y] in metres, found a list of {}", xy.size()));
+  return {xy[0].number(), xy[1].number()};
+}
+
+std::vector<std::string> read_names(const SceneNode& n, std::size_t want_min, std::size_t want_max, const char* what) {
+  std::vector<std::string> out;
+  for (const SceneNode& x : n.items()) out.push_back(x.text());
+  if (out.size() < want_min || out.size() > want_max)
+    n.fail(want_min == want_max ? fmt::format("expected {} {}, found {}", want_min, what, out.size())
+                                : fmt::format("expected {} or more {}, found {}", want_min, what, out.size()));
+  return out;
+}
+
+// The scene node a LinkageSpecError's item names ("joints.B" -> mechanism.joints.B).
+SceneNode item_node(const SceneNode& mechanism, const std::string& item) {
+  if (item.empty()) return mechanism.has("joints") ? mechanism.at("joints") : mechanism;
+  const auto dot = item.find('.');
+  if (dot == std::string::npos) return mechanism.has(item) ? mechanism.at(item) : mechanism;
+  const std::string group = item.substr(0, dot), key = item.substr(dot + 1);
+  if (!mechanism.has(group)) return mechanism;
+  const SceneNode g = mechanism.at(group);
+  return g.has(key) ? g.at(key) : g;
+}
+
+}  // namespace
+
+LinkageScene read_linkage(const SceneNode& node, const std::string& form) {
+  node.allow({"type", "material", "section", "points", "links", "blocks", "joints", "driven_joint", "drive"});
+  LinkageScene out;
+  LinkageSpec& spec = out.spec;
+  std::map<std::string, Eigen::Vector2d> at;
+  const SceneNode points = node.at("points");
+  points.allow(points.keys());  // refuses a name given twice
+  for (const std::string& name : points.keys()) {
+    const Eigen::Vector2d p = read_xy(points.at(name));
+    spec.points.push_back({name, p});
+    at[name] = p;
+  }
+  const SceneNode links = node.at("links");
+  links.allow(links.keys());
+  for (const std::string& name : links.keys()) {
+    const SceneNode l = links.at(name);
+    if (!l.is_map()) l.fail("expected a map with the link's points");
+    const std::vector<std::string> pts = read_names(l.at("points"), 2, 1000, "point names");
+    LinkageBody b;
+    b.name = name;
+    b.points = pts;
+    if (pts.size() == 2) {
+      const LinkSpec ls = parse_link(node, name, form, {"points"});
+      b.kind = LinkageBodyKind::link;
+      b.length = ls.length;
+      b.flexible = !ls.rigid;
+      out.link_body.push_back(static_cast<int>(spec.bodies.size()));
+      out.links.push_back(ls);
+    } else {
+      // A rigid body: mass, centroid as drawn (default: the mean of its points), own inertia.
+      l.allow({"points", "mass", "centroid", "inertia"});
+      b.kind = LinkageBodyKind::body;
+      for (const auto& p : pts)
+        if (!at.count(p)) l.at("points").fail("unknown point '" + p + "'");
+      const Eigen::Vector2d o = at[pts[0]], x = at[pts[1]] - o;
+      if (!(x.norm() > 0)) l.at("points").fail("its first two points coincide: they define its frame");
+      Eigen::Vector2d c = Eigen::Vector2d::Zero();
+      for (const auto& p : pts) c += at[p] / static_cast<double>(pts.size());
+      if (auto cn = l.find("centroid")) c = read_xy(*cn);
+      const double phi = std::atan2(x.y(), x.x());
+      const Eigen::Vector2d d = c - o;
+      const Eigen::Vector2d local(std::cos(phi) * d.x() + std::sin(phi) * d.y(), -std::sin(phi) * d.x() + std::cos(phi) * d.y());
+      b.mass = l.at("mass").non_negative();
+      b.first_moment = b.mass * local;
+      b.second_moment = l.non_negative("inertia", 0.0) + b.mass * local.squaredNorm();
+    }
+    spec.bodies.push_back(b);
+  }
+  if (auto blocks = node.find("blocks")) {
+    blocks->allow(blocks->keys());
+    for (const std::string& name : blocks->keys()) {
+      const SceneNode k = blocks->at(name);
+      k.allow({"at", "mass"});
+      LinkageBody b;
+      b.name = name;
+      b.kind = LinkageBodyKind::block;
+      b.points = {k.at("at").text()};
+      b.mass = k.at("mass").non_negative();
+      spec.bodies.push_back(b);
+    }
+  }
+  const SceneNode joints = node.at("joints");
+  joints.allow(joints.keys());
+  for (const std::string& name : joints.keys()) {
+    const SceneNode j = joints.at(name);
+    LinkageJoint jt;
+    jt.name = name;
+    const std::string type = j.at("type").choice({"revolute", "prismatic"});
+    const std::vector<std::string> pair = read_names(j.at("links"), 2, 2, "link names ([first, second])");
+    jt.first = pair[0], jt.second = pair[1];
+    if (type == "revolute") {
+      j.allow({"type", "links", "at"});
+      jt.kind = LinkageJointKind::revolute;
+      jt.point = j.has("at") ? j.at("at").text() : name;
+      if (!at.count(jt.point)) (j.has("at") ? j.at("at") : j).fail("unknown point '" + jt.point + "': name a point with 'at'");
+    } else {
+      j.allow({"type", "links", "line"});
+      jt.kind = LinkageJointKind::prismatic;
+      if (jt.first == "ground") {
+        const SceneNode line = j.at("line");
+        const std::vector<std::string> ends = read_names(line, 2, 2, "point names ([from, to])");
+        for (const auto& p : ends)
+          if (!at.count(p)) line.fail("unknown point '" + p + "'");
+        jt.guide_from = ends[0], jt.guide_to = ends[1];
+      } else if (j.has("line")) {
+        j.at("line").fail("a block sliding on a link follows the link's chord: 'line' is for a guide on ground");
+      }
+    }
+    spec.joints.push_back(jt);
+  }
+  spec.driven_joint = node.at("driven_joint").text();
+  return out;
+}
+
+Linkage::Linkage(const SceneNode& node, const std::string& form) {
+  LinkageScene scene = read_linkage(node, form);
+  for (std::size_t k = 0; k < scene.links.size(); ++k) {
+    add_element(make_link_element(scene.links[k], form));
+    LinkageBody& b = scene.spec.bodies[scene.link_body[k]];
+    const LinkElement& e = element(static_cast<int>(k));
+    b.mass = e.mass();
+    b.first_moment = Eigen::Vector2d(e.first_moment(), 0.0);
+    b.second_moment = e.second_moment();
+  }
+  link_body_ = scene.link_body;
+  read_drive(node);
+  try {
+    kin_ = std::make_unique<LinkageKinematics>(std::move(scene.spec), drive_->at(0.0), 0.0);
+  } catch (const LinkageSpecError& e) {
+    item_node(node, e.item()).fail(e.what());
+  } catch (const KinematicsError& e) {
+    node.fail(e.what());
+  }
+  for (std::size_t j = 0; j < kin_->spec().joints.size(); ++j)
+    if (kin_->spec().joints[j].name == kin_->spec().driven_joint) drive_joint_ = static_cast<int>(j);
+  check_start(node);
+}
+
+std::string Linkage::describe() const {
+  const LinkageSpec& s = kin_->spec();
+  int links = 0, bodies = 0, blocks = 0;
+  for (const auto& b : s.bodies) (b.kind == LinkageBodyKind::link ? links : b.kind == LinkageBodyKind::body ? bodies : blocks)++;
+  return fmt::format("linkage, {} links, {} rigid bodies, {} blocks, {} joints, {} loop{}, mobility {}, driven joint {}, drive {}",
+                     links, bodies, blocks, s.joints.size(), kin_->loop_count(), kin_->loop_count() == 1 ? "" : "s",
+                     kin_->mobility(), s.driven_joint, drive_->describe());
+}
+
+std::vector<std::string> Linkage::hinge_names() const {
+  std::vector<std::string> out;
+  for (const auto& j : kin_->spec().joints) out.push_back(j.name);
+  return out;
+}
+
+void Linkage::evaluate(double t, RigidState& out) const {
+  const LinkageSpec& s = kin_->spec();
+  const DriveValue d = begin_state(t, out, static_cast<int>(s.joints.size()));
+  const LinkagePose pose = kin_->pose(d, t);
+  const LinkageReactions r = kin_->reactions(pose);
+  out.drive_torque = r.drive_torque;
+  out.hinge_force = r.joint;
+  const LinkageJoint& dj = s.joints[drive_joint_];
+  for (int k = 0; k < link_count(); ++k) {
+    const int bi = link_body_[k];
+    const LinkageBody& b = s.bodies[bi];
+    LinkMotion& m = out.motion[k];
+    m.theta = pose.q[3 * bi + 2], m.omega = pose.qd[3 * bi + 2], m.alpha = pose.qdd[3 * bi + 2];
+    m.origin = pose.q.segment<2>(3 * bi);
+    m.origin_acc = pose.qdd.segment<2>(3 * bi);
+    const Eigen::Vector2d ex(std::cos(m.theta), std::sin(m.theta)), ey(-ex.y(), ex.x());
+    LinkCoupling c;
+    // Joint forces on the link at its start point.
+    Eigen::Vector2d start = Eigen::Vector2d::Zero();
+    for (std::size_t j = 0; j < s.joints.size(); ++j) {
+      const LinkageJoint& jt = s.joints[j];
+      if (jt.kind == LinkageJointKind::revolute && jt.point == b.points[0]) {
+        if (jt.second == b.name) start += r.joint[j];
+        if (jt.first == b.name) start -= r.joint[j];
+      }
+      if (jt.kind == LinkageJointKind::prismatic && jt.first == b.name) {
+        // The block bears on the link: minus the force on the block by its guide, at its station.
+        const int blk = kin_->body_index(jt.second);
+        const double station = ex.dot(pose.q.segment<2>(3 * blk) - m.origin);
+        if (!(station >= 0 && station <= b.length))
+          throw KinematicsError(fmt::format(
+              "the block '{}' leaves the link '{}' at crank angle {:.6g} deg (t = {:.6g} s): station {:.6g} m, "
+              "the link is {:.6g} m long",
+              jt.second, b.name, d.theta * 180 / std::numbers::pi, t, station, b.length));
+        c.point_force = -r.joint[j].dot(ey);
+        c.point_station = station;
+      }
+    }
+    c.axial_start = start.dot(ex);
+    // The drive torque enters the start of the driven link: M(0) = -T (-(-T) on its frame member).
+    if (dj.point == b.points[0]) {
+      if (dj.second == b.name) c.start_moment = -r.drive_torque;
+      if (dj.first == b.name) c.start_moment = r.drive_torque;
+    }
+    out.coupling[k] = c;
+  }
+}
+
+}  // namespace flexlink

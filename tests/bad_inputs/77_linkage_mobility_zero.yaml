@@ -1,0 +1,32 @@
+# expect: mobility 0 (Gruebler: 3 x 4 moving bodies - 2 x 6 joints
+# where: file
+schema: 1
+mechanism:
+  type: linkage
+  material: {E: 200.0e9, density: 7800}
+  section: {I: 2.0e-10, fibre_distance: 0.004}
+  points:
+    O1: [0.0, 0.0]
+    O2: [0.7, 0.0]
+    A:  [0.26, 0.15]
+    B:  [0.96, 0.54]
+  links:
+    crank:   {points: [O1, A], length: 0.3, mass: 0.118, mass_points: 5}
+    coupler: {points: [A, B], length: 0.8, mass: 0.314, mass_points: 13}
+    rocker:  {points: [O2, B], length: 0.6, mass: 0.235, mass_points: 10}
+    brace:   {points: [A, O2], length: 0.65, mass: 0.2, mass_points: 5}
+  joints:
+    O1: {type: revolute, links: [ground, crank]}
+    A:  {type: revolute, links: [crank, coupler]}
+    B:  {type: revolute, links: [coupler, rocker]}
+    O2: {type: revolute, links: [ground, rocker]}
+    A2: {type: revolute, links: [coupler, brace], at: A}
+    O2b: {type: revolute, links: [ground, brace], at: O2}
+  driven_joint: O1
+  drive: {theta0_deg: 30, omega0: 0.1, alpha: 0.85}
+model: {form: load, coriolis: false, initial_acceleration: consistent}
+damping: {rayleigh_mass: 0.0, rayleigh_stiffness: 0.0}
+time: {end: 3.0, steps: 30}
+integrator: {type: newmark, beta: 0.25, gamma: 0.5}
+solver: {type: auto}
+output: {fields: [deflection, moment, stress, reactions], every: 1}
