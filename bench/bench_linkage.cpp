@@ -1,8 +1,8 @@
 // The general linkage against the closed-form four-bar, and its cost against the number of loops.
 //   build/bench/bench_linkage [repetitions]
-// 1. The seed scene's whole run (build, every step, CSV and summary written) with `type: four_bar`
-//    (input/vesal_fourbar.yaml) and `type: linkage` (input/linkage_vesal_fourbar.yaml), at 30 and
-//    3000 steps, alternated in one run: medians and the ratio.
+// 1. Whole runs (build, every step, CSV and summary written) of the dedicated scenes and their
+//    `type: linkage` rewrites (input/linkage_*.yaml): the seed four-bar at 30 and 3000 steps, the
+//    Ellenbroek slider-crank, the quick-return; alternated in one run: medians and the ratio.
 // 2. Per-step cost against the number of loops: L four-bar loops (1..20) hung on one crank (the
 //    seed's coupler and rocker, their ground pivots spread around the crank pivot), every link
 //    flexible with 5 mass points; the rigid evaluation (Newton continuation, velocities,
@@ -78,16 +78,27 @@ int main(int argc, char** argv) {
   const std::string four_bar = FLEXLINK_SOURCE_DIR "/input/vesal_fourbar.yaml";
   const std::string linkage = FLEXLINK_SOURCE_DIR "/input/linkage_vesal_fourbar.yaml";
 
-  fmt::print("# seed scene, whole run (load, build, run, CSV + summary), {} alternated repetitions\n", reps);
-  fmt::print("{:>6} {:>14} {:>14} {:>8}\n", "steps", "four_bar_ms", "linkage_ms", "ratio");
-  for (const char* steps : {"30", "3000"}) {
+  fmt::print("# whole run (load, build, run, CSV + summary), dedicated class vs type: linkage, {} alternated "
+             "repetitions, medians\n", reps);
+  fmt::print("{:<34} {:>12} {:>12} {:>8}\n", "scene", "dedicated_ms", "linkage_ms", "ratio");
+  struct Pair {
+    std::string label, dedicated, general, steps;
+  };
+  const std::string in = FLEXLINK_SOURCE_DIR "/input/";
+  const Pair pairs[] = {{"seed four-bar, 30 steps", four_bar, linkage, "30"},
+                        {"seed four-bar, 3000 steps", four_bar, linkage, "3000"},
+                        {"Ellenbroek slider-crank, 2160 steps", in + "slider_crank_ellenbroek.yaml",
+                         in + "linkage_slider_crank_ellenbroek.yaml", "2160"},
+                        {"quick-return, 15000 steps", in + "quick_return_shaper.yaml",
+                         in + "linkage_quick_return_shaper.yaml", "15000"}};
+  for (const Pair& p : pairs) {
     std::vector<double> a, b;
-    whole_run(four_bar, steps, tmp / "warm_a"), whole_run(linkage, steps, tmp / "warm_b");  // page cache, allocator
+    whole_run(p.dedicated, p.steps, tmp / "warm_a"), whole_run(p.general, p.steps, tmp / "warm_b");
     for (int r = 0; r < reps; ++r) {
-      a.push_back(whole_run(four_bar, steps, tmp / "a"));
-      b.push_back(whole_run(linkage, steps, tmp / "b"));
+      a.push_back(whole_run(p.dedicated, p.steps, tmp / "a"));
+      b.push_back(whole_run(p.general, p.steps, tmp / "b"));
     }
-    fmt::print("{:>6} {:>14.3f} {:>14.3f} {:>8.3f}\n", steps, 1e3 * median(a), 1e3 * median(b), median(b) / median(a));
+    fmt::print("{:<34} {:>12.3f} {:>12.3f} {:>8.3f}\n", p.label, 1e3 * median(a), 1e3 * median(b), median(b) / median(a));
   }
 
   fmt::print("\n# L four-bar loops on one crank: per-step cost (median of {} blocks of 300 steps)\n", reps);

@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "core/Error.hpp"
+#include "elements/ElementRegistry.hpp"
 
 namespace flexlink {
 
@@ -38,9 +39,14 @@ SceneNode item_node(const SceneNode& mechanism, const std::string& item) {
   return g.has(key) ? g.at(key) : g;
 }
 
-}  // namespace
+// The linkage of a `type: linkage` map: the solver's spec, and per link (binary body, in the
+// spec's body order) the element data of parse_link.
+struct LinkageScene {
+  LinkageSpec spec;
+  std::vector<LinkSpec> links;  // the binary links, in body order
+};
 
-LinkageScene read_linkage(const SceneNode& node, const std::string& form) {
+LinkageScene read_scene(const SceneNode& node, const std::string& form) {
   node.allow({"type", "material", "section", "points", "links", "blocks", "joints", "driven_joint", "drive"});
   LinkageScene out;
   LinkageSpec& spec = out.spec;
@@ -66,7 +72,6 @@ LinkageScene read_linkage(const SceneNode& node, const std::string& form) {
       b.kind = LinkageBodyKind::link;
       b.length = ls.length;
       b.flexible = !ls.rigid;
-      out.link_body.push_back(static_cast<int>(spec.bodies.size()));
       out.links.push_back(ls);
     } else {
       // A rigid body: mass, centroid as drawn (default: the mean of its points), own inertia.
@@ -134,28 +139,46 @@ LinkageScene read_linkage(const SceneNode& node, const std::string& form) {
   return out;
 }
 
-Linkage::Linkage(const SceneNode& node, const std::string& form) {
-  LinkageScene scene = read_linkage(node, form);
-  for (std::size_t k = 0; k < scene.links.size(); ++k) {
-    add_element(make_link_element(scene.links[k], form));
-    LinkageBody& b = scene.spec.bodies[scene.link_body[k]];
-    const LinkElement& e = element(static_cast<int>(k));
-    b.mass = e.mass();
-    b.first_moment = Eigen::Vector2d(e.first_moment(), 0.0);
-    b.second_moment = e.second_moment();
-  }
-  link_body_ = scene.link_body;
-  read_drive(node);
+}  // namespace
+
+MechanismParts read_linkage(const SceneNode& node, const std::string& form) {
+  LinkageScene scene = read_scene(node, form);
+  MechanismParts parts;
+  for (const LinkSpec& l : scene.links) parts.elements.push_back(make_link_element(l, form));
+  auto drive = make_drive_law(node.at("drive"));
   try {
-    kin_ = std::make_unique<LinkageKinematics>(std::move(scene.spec), drive_->at(0.0), 0.0);
+    parts.mechanism = std::make_unique<Linkage>(std::move(scene.spec), link_inertias(parts.elements), std::move(drive));
   } catch (const LinkageSpecError& e) {
     item_node(node, e.item()).fail(e.what());
   } catch (const KinematicsError& e) {
     node.fail(e.what());
   }
+  check_start(*parts.mechanism, node);
+  return parts;
+}
+
+namespace {
+std::vector<int> link_bodies(const LinkageSpec& spec) {
+  std::vector<int> out;
+  for (std::size_t i = 0; i < spec.bodies.size(); ++i)
+    if (spec.bodies[i].kind == LinkageBodyKind::link) out.push_back(static_cast<int>(i));
+  return out;
+}
+}  // namespace
+
+Linkage::Linkage(LinkageSpec spec, std::vector<LinkInertia> links, std::unique_ptr<DriveLaw> drive)
+    : Mechanism(std::move(links), std::move(drive)), link_body_(link_bodies(spec)) {
+  if (static_cast<int>(link_body_.size()) != link_count())
+    throw LinkageSpecError("", fmt::format("{} link inertias for {} links", link_count(), link_body_.size()));
+  for (int k = 0; k < link_count(); ++k) {
+    LinkageBody& b = spec.bodies[link_body_[k]];
+    b.mass = link(k).mass;
+    b.first_moment = Eigen::Vector2d(link(k).first_moment, 0.0);
+    b.second_moment = link(k).second_moment;
+  }
+  kin_ = std::make_unique<LinkageKinematics>(std::move(spec), drive_->at(0.0), 0.0);
   for (std::size_t j = 0; j < kin_->spec().joints.size(); ++j)
     if (kin_->spec().joints[j].name == kin_->spec().driven_joint) drive_joint_ = static_cast<int>(j);
-  check_start(node);
 }
 
 std::string Linkage::describe() const {
@@ -173,9 +196,10 @@ std::vector<std::string> Linkage::hinge_names() const {
   return out;
 }
 
-void Linkage::evaluate(double t, RigidState& out) const {
+void Linkage::evaluate(const DriveValue& d, RigidState& out) const {
   const LinkageSpec& s = kin_->spec();
-  const DriveValue d = begin_state(t, out, static_cast<int>(s.joints.size()));
+  const double t = d.t;
+  begin_state(d, out, static_cast<int>(s.joints.size()));
   const LinkagePose pose = kin_->pose(d, t);
   const LinkageReactions r = kin_->reactions(pose);
   out.drive_torque = r.drive_torque;

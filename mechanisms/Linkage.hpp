@@ -22,24 +22,18 @@
 
 namespace flexlink {
 
-// The linkage of a `type: linkage` map: the solver's spec, and per link (binary body, in the
-// spec's body order) the element data of parse_link. Every key is checked; every mistake in the
-// topology is reported at its entry (file:line:col).
-struct LinkageScene {
-  LinkageSpec spec;
-  std::vector<LinkSpec> links;   // the binary links, in body order
-  std::vector<int> link_body;    // per entry of `links`: its body index in spec.bodies
-};
-LinkageScene read_linkage(const SceneNode& mechanism, const std::string& form);
-
 class Linkage final : public Mechanism {
  public:
-  Linkage(const SceneNode& node, const std::string& form);
+  // links: the inertia of every link (binary body of the spec), in the spec's body order; the
+  // spec's inertia of those bodies is replaced by it. Throws LinkageSpecError for a wrong spec and
+  // KinematicsError when the linkage cannot assemble at the drive's start.
+  Linkage(LinkageSpec spec, std::vector<LinkInertia> links, std::unique_ptr<DriveLaw> drive);
 
   std::string type() const override { return "linkage"; }
   std::string describe() const override;
   std::vector<std::string> hinge_names() const override;
-  void evaluate(double t, RigidState& out) const override;
+  using Mechanism::evaluate;
+  void evaluate(const DriveValue& drive, RigidState& out) const override;
 
   const LinkageKinematics& kinematics() const { return *kin_; }
   int link_body(int element) const { return link_body_[element]; }
@@ -51,5 +45,10 @@ class Linkage final : public Mechanism {
   std::vector<int> link_body_;  // element -> body
   int drive_joint_ = 0;         // index of the driven joint in the spec's joints
 };
+
+// The YAML adapter: reads a `mechanism:` map of type linkage (every key checked, every topology
+// mistake reported at its entry, file:line:col), builds the link elements in the model form and the
+// mechanism, and checks that it can start.
+MechanismParts read_linkage(const SceneNode& node, const std::string& form);
 
 }  // namespace flexlink

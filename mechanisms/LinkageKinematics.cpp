@@ -10,15 +10,13 @@
 #include <numbers>
 #include <set>
 
+#include "core/Geometry.hpp"
 #include "mechanisms/FourBar.hpp"  // grashof_class
 
 namespace flexlink {
 
 namespace {
 constexpr double kPi = std::numbers::pi;
-double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
-Eigen::Vector2d unit(double angle) { return {std::cos(angle), std::sin(angle)}; }
-Eigen::Vector2d perp(const Eigen::Vector2d& v) { return {-v.y(), v.x()}; }  // k x v
 Eigen::Vector2d rotate(double angle, const Eigen::Vector2d& p) {
   const double c = std::cos(angle), s = std::sin(angle);
   return {c * p.x() - s * p.y(), s * p.x() + c * p.y()};
@@ -199,7 +197,7 @@ void LinkageKinematics::check_topology() {
       const bool same_pair = (first_body_[k] == a && second_body_[k] == b) || (first_body_[k] == b && second_body_[k] == a);
       if (same_pair && o.kind == jt.kind && (jt.kind == LinkageJointKind::prismatic || o.point == jt.point))
         throw LinkageSpecError(item, fmt::format("duplicate joint: '{}' already joins '{}' and '{}'{}", o.name,
-                                                 jt.first, jt.second,
+                                                 o.first, o.second,
                                                  jt.kind == LinkageJointKind::revolute ? " at '" + jt.point + "'" : ""));
     }
     if (jt.kind == LinkageJointKind::revolute) {
@@ -468,6 +466,24 @@ LinkageKinematics::Solved LinkageKinematics::continue_to(const Solved& from, dou
       s = std::max({s, std::abs(v[3 * i]), std::abs(v[3 * i + 1]), scale_ * std::abs(v[3 * i + 2])});
     return s;
   };
+  // Chord (simplified Newton) iterations with a given scaled factor; true when q converged.
+  auto chord = [&](Eigen::VectorXd& q, double th, const Eigen::PartialPivLU<Eigen::MatrixXd>& lu) {
+    const double tol = 1e-14 * scale_;
+    Eigen::VectorXd trial = q;
+    double previous = HUGE_VAL;
+    for (int it = 0; it < 4; ++it) {
+      const Eigen::VectorXd phi = residual(trial, th);
+      const double r = row_scale_.cwiseProduct(phi).cwiseAbs().maxCoeff();
+      if (r <= tol) {
+        q = trial;
+        return true;
+      }
+      if (!(r < 0.5 * previous)) return false;  // not contracting (or NaN)
+      previous = r;
+      trial += col_scale_.cwiseProduct(lu.solve(-row_scale_.cwiseProduct(phi)));  // Js dy = -Dr phi
+    }
+    return false;
+  };
   int its = 0;
   while (cur.theta != theta) {
     const double remaining = theta - cur.theta;
@@ -480,7 +496,9 @@ LinkageKinematics::Solved LinkageKinematics::continue_to(const Solved& from, dou
     Solved next;
     next.theta = std::abs(remaining) <= step ? theta : cur.theta + h;
     next.q = predicted;
-    its = newton(next.q, next.theta, kNewtonIterations);
+    // Corrector: chord iterations with the factor at the current solution (the predictor is within
+    // O(h^3), so a few converge without a new LU), then full Newton if they do not.
+    its = chord(next.q, next.theta, *cur.lu) ? 0 : newton(next.q, next.theta, kNewtonIterations);
     // The corrector must stay small against the step (else it may have found another branch),
     // and det Phi_q must keep its sign (else the step crossed a singular position).
     bool ok = its >= 0 && next.q.allFinite() && scaled(next.q - predicted) <= 0.1 * scaled(predicted - cur.q) + 1e-9 * scale_;

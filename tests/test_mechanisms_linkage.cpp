@@ -134,13 +134,14 @@ TEST(Linkage, QuickReturnEqualsTheDedicatedClass) {
 TEST(Linkage, KeepsItsBranchThroughANearToggle) {
   const double g = 0.5002;
   for (const char* branch : {"open", "crossed"}) {
-    const FourBar closed(testkit::yaml_node(fmt::format(
+    const MechanismParts parts = read_four_bar(testkit::yaml_node(fmt::format(
                              "type: four_bar\nground_length: {}\nbranch: {}\nmaterial: {{E: 2.0e11, density: 7800}}\n"
                              "section: {{I: 2.0e-10, area: 5.0e-5}}\nlinks:\n  crank: {{length: 0.3, mass_points: 3}}\n"
                              "  coupler: {{length: 0.8, mass_points: 3}}\n  rocker: {{length: 0.6, mass_points: 3}}\n"
                              "drive: {{theta0_deg: 0}}\n",
                              g, branch)),
-                         "load");
+                                               "load");
+    const auto& closed = dynamic_cast<const FourBar&>(*parts.mechanism);
     const FourBarKinematics k0 = closed.kinematics(0, 0, 0, 0);
     LinkageSpec spec;
     spec.points = {{"O1", {0, 0}}, {"O2", {g, 0}}, {"A", k0.A}, {"B", k0.B + Eigen::Vector2d(0.01, -0.01)}};

@@ -156,17 +156,20 @@ TEST(LinkageSixBar, DrivePowerEqualsRateOfKineticEnergy) {
 TEST(LinkageSixBar, WholeRunStaysFiniteAndBendsEveryFlexibleLink) {
   for (const char* file : kScenes) {
     Built b = build(file);
-    std::vector<double> peak(b.model.mechanism->link_count(), 0.0);
+    const ElasticModel& sys = *b.model.system;
+    std::vector<double> peak(sys.element_count(), 0.0);
+    Eigen::VectorXd local;
     simulate(b.scene, b.model, [&](const State& s, const RigidState&) {
       ASSERT_TRUE(s.u.allFinite());
-      for (int l = 0; l < b.model.mechanism->link_count(); ++l) {
-        const int off = b.model.mechanism->offset(l), n = b.model.mechanism->element(l).dofs();
-        if (n) peak[l] = std::max(peak[l], s.u.segment(off, n).cwiseAbs().maxCoeff());
+      for (int l = 0; l < sys.element_count(); ++l) {
+        sys.local_values(l, s.u, local);
+        if (local.size()) peak[l] = std::max(peak[l], local.cwiseAbs().maxCoeff());
       }
     });
-    for (int l = 0; l < b.model.mechanism->link_count(); ++l) {
-      EXPECT_GT(peak[l], 1e-7) << file << " " << b.model.mechanism->element(l).name();
-      EXPECT_LT(peak[l], 1e-2) << file << " " << b.model.mechanism->element(l).name();
+    for (int l = 0; l < sys.element_count(); ++l) {
+      if (sys.element(l).dofs() == 0) continue;
+      EXPECT_GT(peak[l], 1e-7) << file << " " << sys.element(l).name();
+      EXPECT_LT(peak[l], 1e-2) << file << " " << sys.element(l).name();
     }
   }
 }
