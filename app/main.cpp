@@ -21,6 +21,7 @@
 #include "analyses/Simulation.hpp"
 #include "mechanisms/FourBar.hpp"
 #include "analyses/MotionWatch.hpp"
+#include "mechanisms/Linkage.hpp"
 #include "analyses/Stability.hpp"
 #include "analyses/Warnings.hpp"
 
@@ -131,6 +132,7 @@ void print_info(const std::string& scene_file, const Scene& scene, Model& model)
     const double crank = fb->link(0).length, coupler = fb->link(1).length, rocker = fb->link(2).length;
     fmt::print("grashof      {}\n", grashof_class(crank, coupler, rocker, fb->ground()));
   }
+  if (const auto* lk = dynamic_cast<const Linkage*>(&m)) fmt::print("{}", lk->topology_text());
   fmt::print("form         {}\n", scene.model.form);
   std::string per_link;
   for (int k = 0; k < model.system->element_count(); ++k)

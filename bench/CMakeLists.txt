@@ -23,3 +23,8 @@ target_compile_definitions(stress_study PRIVATE FLEXLINK_SOURCE_DIR="${PROJECT_S
 add_executable(monotone_error monotone_error.cpp)
 target_link_libraries(monotone_error PRIVATE flexlink)
 target_compile_definitions(monotone_error PRIVATE FLEXLINK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# type: linkage against type: four_bar on the seed scene, and the cost per step against the number of loops.
+add_executable(bench_linkage bench_linkage.cpp)
+target_link_libraries(bench_linkage PRIVATE flexlink)
+target_compile_definitions(bench_linkage PRIVATE FLEXLINK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
