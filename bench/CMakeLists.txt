@@ -18,3 +18,7 @@ endif()
 add_executable(stress_study stress_study.cpp)
 target_link_libraries(stress_study PRIVATE flexlink)
 target_compile_definitions(stress_study PRIVATE FLEXLINK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Steady state (shooting) against the transient, the 100-speed sweep, and a long link (docs/analyses.md).
+add_executable(bench_steady bench_steady.cpp)
+target_link_libraries(bench_steady PRIVATE flexlink)

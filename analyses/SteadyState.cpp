@@ -1,0 +1,332 @@
+#include "analyses/SteadyState.hpp"
+
+#include <fmt/format.h>
+
+#include <Eigen/Dense>
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+
+#include "analyses/Integrate.hpp"
+#include "analyses/ReplicatedSystem.hpp"
+#include "core/Error.hpp"
+
+namespace flexlink {
+
+std::string to_string(Verdict v) {
+  switch (v) {
+    case Verdict::stable: return "stable";
+    case Verdict::neutral: return "undamped-neutral";
+    case Verdict::unstable: return "parametrically unstable";
+    case Verdict::resonant: return "resonant";
+  }
+  return "?";
+}
+
+namespace {
+
+void check_options(const ShootingOptions& o) {
+  if (!(o.period > 0) || !std::isfinite(o.period)) throw std::invalid_argument("shoot: the period must be positive");
+  if (o.steps < 1) throw std::invalid_argument("shoot: steps must be at least 1");
+}
+
+// One revolution of 3 n_max (+ 1 forced) copies, n_max over the dense blocks. Returns Phi_b per
+// dense block (empty for the others) and, when forced, x_p per block (3 n_b: u, v, a).
+struct Pass {
+  std::vector<DiagonalBlock> blocks;
+  std::vector<bool> dense;
+  std::vector<Eigen::MatrixXd> phi;
+  std::vector<Vector> particular;
+  long copies = 0;
+};
+
+Pass replicated_pass(SecondOrderSystem& sys, const Propagator& propagator, const ShootingOptions& o, bool forced) {
+  check_options(o);
+  Pass pass;
+  pass.blocks = diagonal_blocks(sys.pattern());
+  int nmax = 0;
+  for (const DiagonalBlock& b : pass.blocks) {
+    pass.dense.push_back(3 * b.size <= o.dense_state_limit);
+    if (pass.dense.back()) nmax = std::max(nmax, b.size);
+  }
+  const int first = forced ? 1 : 0;  // copy 0 is the particular solution when forced
+  const int copies = std::max(1, first + 3 * nmax);
+  pass.copies = copies;
+  const Eigen::Index n = sys.size();
+
+  ReplicatedSystem rep(sys, copies, forced);
+  ReplicatedSolver solver(propagator.solver(), copies);
+  std::unique_ptr<Integrator> integrator = propagator.integrator();
+  State s;
+  s.t = o.t0;
+  s.u = Vector::Zero(rep.size());
+  s.v = Vector::Zero(rep.size());
+  integrator->start(rep, solver, s, false);
+  s.a = Vector::Zero(rep.size());
+  // Copy first + kind * nmax + j starts from the unit vector of local index j of every dense block
+  // in part `kind` (0: u, 1: v, 2: a); blocks do not interact, so the columns do not mix.
+  for (int kind = 0; kind < 3; ++kind)
+    for (int j = 0; j < nmax; ++j) {
+      const Eigen::Index c = first + kind * nmax + j;
+      Vector& part = kind == 0 ? s.u : kind == 1 ? s.v : s.a;
+      for (std::size_t k = 0; k < pass.blocks.size(); ++k)
+        if (pass.dense[k] && j < pass.blocks[k].size) part[c * n + pass.blocks[k].offset + j] = 1.0;
+    }
+  integrate(rep, *integrator, solver, s, o.t0, o.t0 + o.period, o.steps);
+  if (integrator->statistics().steps != o.steps)
+    throw NumericalError(fmt::format(
+        "{} took {} internal steps for {} requested: a scheme that chooses its own steps has no fixed "
+        "one-revolution map; use a fixed-step integrator for the steady state",
+        integrator->name(), integrator->statistics().steps, o.steps));
+
+  for (std::size_t k = 0; k < pass.blocks.size(); ++k) {
+    const DiagonalBlock& b = pass.blocks[k];
+    const int m = b.size;
+    Eigen::MatrixXd phi;
+    if (pass.dense[k]) {
+      phi.resize(3 * m, 3 * m);
+      for (int kind = 0; kind < 3; ++kind)
+        for (int j = 0; j < m; ++j) {
+          const Eigen::Index at = (first + kind * nmax + j) * n + b.offset;
+          phi.col(kind * m + j) << s.u.segment(at, m), s.v.segment(at, m), s.a.segment(at, m);
+        }
+    }
+    pass.phi.push_back(std::move(phi));
+    if (forced) {
+      Vector xp(3 * m);
+      xp << s.u.segment(b.offset, m), s.v.segment(b.offset, m), s.a.segment(b.offset, m);
+      pass.particular.push_back(std::move(xp));
+    }
+  }
+  return pass;
+}
+
+// Phi z by one homogeneous revolution of the base system; z holds (u, v, a) of the chosen blocks
+// back to back, every other block at rest (which the homogeneous system keeps at rest).
+class HomogeneousRevolution {
+ public:
+  HomogeneousRevolution(SecondOrderSystem& sys, const Propagator& p, const ShootingOptions& o,
+                        std::vector<DiagonalBlock> blocks)
+      : hom_(sys, 1, false), solver_(p.solver(), 1), integrator_(p.integrator()), o_(o), blocks_(std::move(blocks)) {
+    for (const DiagonalBlock& b : blocks_) size_ += 3 * b.size;
+  }
+  Eigen::Index size() const { return size_; }
+  Vector apply(const Vector& z) {
+    State s;
+    s.t = o_.t0;
+    s.u = Vector::Zero(hom_.size());
+    s.v = s.u;
+    integrator_->start(hom_, solver_, s, false);
+    s.a = Vector::Zero(hom_.size());
+    Eigen::Index at = 0;
+    for (const DiagonalBlock& b : blocks_) {
+      s.u.segment(b.offset, b.size) = z.segment(at, b.size);
+      s.v.segment(b.offset, b.size) = z.segment(at + b.size, b.size);
+      s.a.segment(b.offset, b.size) = z.segment(at + 2 * b.size, b.size);
+      at += 3 * b.size;
+    }
+    integrate(hom_, *integrator_, solver_, s, o_.t0, o_.t0 + o_.period, o_.steps);
+    Vector out(size_);
+    at = 0;
+    for (const DiagonalBlock& b : blocks_) {
+      out.segment(at, b.size) = s.u.segment(b.offset, b.size);
+      out.segment(at + b.size, b.size) = s.v.segment(b.offset, b.size);
+      out.segment(at + 2 * b.size, b.size) = s.a.segment(b.offset, b.size);
+      at += 3 * b.size;
+    }
+    ++revolutions_;
+    return out;
+  }
+  int revolutions() const { return revolutions_; }
+
+ private:
+  ReplicatedSystem hom_;
+  ReplicatedSolver solver_;
+  std::unique_ptr<Integrator> integrator_;
+  ShootingOptions o_;
+  std::vector<DiagonalBlock> blocks_;
+  Eigen::Index size_ = 0;
+  int revolutions_ = 0;
+};
+
+// GMRES (Y. Saad, M. H. Schultz, SIAM J. Sci. Stat. Comput. 7, 1986) on (I - Phi) z = b from z = 0,
+// Arnoldi with modified Gram-Schmidt, no restart; written out rather than taken from Eigen's
+// unsupported module because the Ritz values of Phi come from its Hessenberg matrix H:
+// (I - Phi) V_k = V_{k+1} Hbar_k, so the eigenvalues theta of H_k give Ritz values 1 - theta of Phi.
+struct KrylovResult {
+  Vector z;
+  double residual = 0;  // ||b - (I - Phi) z|| / ||b||
+  double rcond = 0;     // sigma_min / sigma_max of Hbar (conditioning of I - Phi on the space)
+  std::vector<std::complex<double>> ritz;
+  int iterations = 0;
+};
+
+KrylovResult gmres(HomogeneousRevolution& op, const Vector& b, double tol, int max_iterations) {
+  KrylovResult r;
+  r.z = Vector::Zero(b.size());
+  const double beta = b.norm();
+  if (beta == 0) {
+    r.rcond = 1;
+    return r;
+  }
+  std::vector<Vector> V{b / beta};
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(max_iterations + 1, max_iterations);
+  Vector y;
+  int k = 0;
+  for (; k < max_iterations; ++k) {
+    Vector w = V[k] - op.apply(V[k]);
+    for (int i = 0; i <= k; ++i) {
+      H(i, k) = V[i].dot(w);
+      w -= H(i, k) * V[i];
+    }
+    H(k + 1, k) = w.norm();
+    const Eigen::MatrixXd Hbar = H.topLeftCorner(k + 2, k + 1);
+    Vector rhs = Vector::Zero(k + 2);
+    rhs[0] = beta;
+    y = Hbar.colPivHouseholderQr().solve(rhs);
+    r.residual = (rhs - Hbar * y).norm() / beta;
+    if (r.residual <= tol || H(k + 1, k) <= 1e-14 * beta) {
+      ++k;
+      break;
+    }
+    V.push_back(w / H(k + 1, k));
+  }
+  r.iterations = k;
+  for (int i = 0; i < k; ++i) r.z += y[i] * V[i];
+  const Eigen::MatrixXd Hbar = H.topLeftCorner(k + 1, k);
+  const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXd>(Hbar).singularValues();
+  r.rcond = sv.size() && sv[0] > 0 ? sv[sv.size() - 1] / sv[0] : 0.0;
+  const Eigen::VectorXcd theta = Eigen::EigenSolver<Eigen::MatrixXd>(H.topLeftCorner(k, k), false).eigenvalues();
+  for (const auto& t : theta) r.ritz.push_back(1.0 - t);
+  return r;
+}
+
+int severity(Verdict v) {
+  switch (v) {
+    case Verdict::stable: return 0;
+    case Verdict::neutral: return 1;
+    case Verdict::unstable: return 2;
+    case Verdict::resonant: return 3;
+  }
+  return 3;
+}
+
+double relative_change(const Vector& now, const Vector& before) {
+  const double scale = before.norm();
+  const double d = (now - before).norm();
+  return scale > 0 ? d / scale : d;
+}
+
+}  // namespace
+
+std::vector<Eigen::MatrixXd> monodromy(SecondOrderSystem& sys, const Propagator& propagator,
+                                       const ShootingOptions& options) {
+  return replicated_pass(sys, propagator, options, false).phi;
+}
+
+SteadyState shoot(SecondOrderSystem& sys, const Propagator& propagator, const ShootingOptions& o,
+                  const CycleVisitor& visit) {
+  Pass pass = replicated_pass(sys, propagator, o, true);
+  SteadyState out;
+  out.copies = pass.copies;
+  const Eigen::Index n = sys.size();
+  out.start.t = o.t0;
+  out.start.u = Vector::Zero(n);
+  out.start.v = Vector::Zero(n);
+  out.start.a = Vector::Zero(n);
+  auto decide = [&](BlockFloquet& f) {
+    std::sort(f.multipliers.begin(), f.multipliers.end(),
+              [](const auto& x, const auto& y) { return std::abs(x) > std::abs(y); });
+    f.rho = f.multipliers.empty() ? 0.0 : std::abs(f.multipliers.front());
+    f.distance_to_one = std::numeric_limits<double>::infinity();
+    for (const auto& l : f.multipliers) f.distance_to_one = std::min(f.distance_to_one, std::abs(1.0 - l));
+    if (!(f.rcond >= o.resonance_rcond))
+      f.verdict = Verdict::resonant;
+    else if (f.rho > 1 + o.neutral_tolerance)
+      f.verdict = Verdict::unstable;
+    else if (f.rho >= 1 - o.neutral_tolerance)
+      f.verdict = Verdict::neutral;
+    else
+      f.verdict = Verdict::stable;
+  };
+  auto place = [&](const DiagonalBlock& b, const Vector& x0, Eigen::Index at) {
+    const int m = b.size;
+    out.start.u.segment(b.offset, m) = x0.segment(at, m);
+    out.start.v.segment(b.offset, m) = x0.segment(at + m, m);
+    out.start.a.segment(b.offset, m) = x0.segment(at + 2 * m, m);
+  };
+  out.blocks.resize(pass.blocks.size());
+  std::vector<DiagonalBlock> large;
+  for (std::size_t k = 0; k < pass.blocks.size(); ++k) {
+    BlockFloquet& f = out.blocks[k];
+    f.block = pass.blocks[k];
+    if (!pass.dense[k]) {
+      large.push_back(f.block);
+      continue;
+    }
+    const Eigen::MatrixXd& phi = pass.phi[k];
+    const Eigen::VectorXcd ev = Eigen::EigenSolver<Eigen::MatrixXd>(phi, false).eigenvalues();
+    f.multipliers.assign(ev.data(), ev.data() + ev.size());
+    // u, v and a differ in scale by powers of the block's frequencies: equilibrate I - Phi by rows
+    // and columns (as LAPACK's dgeequ) before the LU, so that rcond measures singularity, not units.
+    Eigen::MatrixXd A = Eigen::MatrixXd::Identity(phi.rows(), phi.cols()) - phi;
+    const Vector r = A.cwiseAbs().rowwise().maxCoeff().cwiseMax(std::numeric_limits<double>::min()).cwiseInverse();
+    A = r.asDiagonal() * A;
+    const Vector c = A.cwiseAbs().colwise().maxCoeff().transpose().cwiseMax(std::numeric_limits<double>::min()).cwiseInverse();
+    A = A * c.asDiagonal();
+    const Eigen::PartialPivLU<Eigen::MatrixXd> lu(A);
+    f.rcond = lu.rcond();
+    decide(f);
+    if (f.verdict != Verdict::resonant) {
+      const Vector y = lu.solve(r.cwiseProduct(pass.particular[k]));
+      place(f.block, c.cwiseProduct(y), 0);
+    }
+  }
+  if (!large.empty()) {
+    // All large blocks in one matrix-free solve: one revolution propagates them together.
+    HomogeneousRevolution op(sys, propagator, o, large);
+    Vector b(op.size());
+    Eigen::Index at = 0;
+    for (std::size_t k = 0; k < pass.blocks.size(); ++k)
+      if (!pass.dense[k]) {
+        b.segment(at, pass.particular[k].size()) = pass.particular[k];
+        at += pass.particular[k].size();
+      }
+    const KrylovResult kr = gmres(op, b, o.krylov_tolerance, o.krylov_max_iterations);
+    out.krylov_iterations = kr.iterations;
+    const bool converged = kr.residual <= o.krylov_tolerance || kr.iterations < o.krylov_max_iterations;
+    at = 0;
+    for (std::size_t k = 0; k < pass.blocks.size(); ++k) {
+      if (pass.dense[k]) continue;
+      BlockFloquet& f = out.blocks[k];
+      f.krylov = true;
+      f.multipliers = kr.ritz;  // of the joint space: every large block gets the same estimate
+      f.rcond = converged ? kr.rcond : 0.0;
+      decide(f);
+      if (f.verdict != Verdict::resonant) place(f.block, kr.z, at);
+      at += 3 * f.block.size;
+    }
+  }
+  for (const BlockFloquet& f : out.blocks) {
+    out.rho = std::max(out.rho, f.rho);
+    if (severity(f.verdict) > severity(out.verdict)) out.verdict = f.verdict;
+  }
+  if (out.verdict == Verdict::resonant) {
+    out.start = State{};
+    return out;
+  }
+
+  // The closing revolution over the base system from x0.
+  std::unique_ptr<Integrator> integrator = propagator.integrator();
+  std::unique_ptr<LinearSolver> solver = propagator.solver();
+  State s = out.start;
+  integrator->start(sys, *solver, s, false);
+  s.u = out.start.u, s.v = out.start.v, s.a = out.start.a;
+  if (visit) visit(0, s);
+  integrate(sys, *integrator, *solver, s, o.t0, o.t0 + o.period, o.steps, visit);
+  out.residual = std::max({relative_change(s.u, out.start.u), relative_change(s.v, out.start.v),
+                           relative_change(s.a, out.start.a)});
+  return out;
+}
+
+}  // namespace flexlink
