@@ -169,36 +169,79 @@ KrylovResult gmres(HomogeneousRevolution& op, const Vector& b, double tol, int m
     r.rcond = 1;
     return r;
   }
+  // Hbar is kept as built (for the Ritz values and the conditioning) and, beside it, its QR by
+  // Givens rotations (R in `R`, rotations in cs/sn, the rotated right-hand side in g), so the
+  // residual |g[k+1]| is known after every iteration at O(k) cost.
   std::vector<Vector> V{b / beta};
   Eigen::MatrixXd H = Eigen::MatrixXd::Zero(max_iterations + 1, max_iterations);
-  Vector y;
+  Eigen::MatrixXd R = H;
+  Vector cs = Vector::Zero(max_iterations), sn = cs, g = Vector::Zero(max_iterations + 1);
+  g[0] = beta;
   int k = 0;
-  for (; k < max_iterations; ++k) {
+  while (k < max_iterations) {
     Vector w = V[k] - op.apply(V[k]);
     for (int i = 0; i <= k; ++i) {
       H(i, k) = V[i].dot(w);
       w -= H(i, k) * V[i];
     }
     H(k + 1, k) = w.norm();
-    const Eigen::MatrixXd Hbar = H.topLeftCorner(k + 2, k + 1);
-    Vector rhs = Vector::Zero(k + 2);
-    rhs[0] = beta;
-    y = Hbar.colPivHouseholderQr().solve(rhs);
-    r.residual = (rhs - Hbar * y).norm() / beta;
-    if (r.residual <= tol || H(k + 1, k) <= 1e-14 * beta) {
-      ++k;
-      break;
+    for (int i = 0; i <= k + 1; ++i) R(i, k) = H(i, k);
+    for (int i = 0; i < k; ++i) {
+      const double t = cs[i] * R(i, k) + sn[i] * R(i + 1, k);
+      R(i + 1, k) = -sn[i] * R(i, k) + cs[i] * R(i + 1, k);
+      R(i, k) = t;
     }
-    V.push_back(w / H(k + 1, k));
+    const double rho = std::hypot(R(k, k), R(k + 1, k));
+    cs[k] = rho > 0 ? R(k, k) / rho : 1.0;
+    sn[k] = rho > 0 ? R(k + 1, k) / rho : 0.0;
+    R(k, k) = rho;
+    R(k + 1, k) = 0;
+    g[k + 1] = -sn[k] * g[k];
+    g[k] = cs[k] * g[k];
+    r.residual = std::abs(g[k + 1]) / beta;
+    const bool breakdown = H(k + 1, k) <= 1e-14 * beta;
+    ++k;
+    if (r.residual <= tol || breakdown) break;
+    V.push_back(w / H(k, k - 1));
   }
   r.iterations = k;
+  const Vector y = R.topLeftCorner(k, k).triangularView<Eigen::Upper>().solve(g.head(k));
   for (int i = 0; i < k; ++i) r.z += y[i] * V[i];
+  // sigma of Hbar from the eigenvalues of Hbar^T Hbar (k x k, symmetric).
   const Eigen::MatrixXd Hbar = H.topLeftCorner(k + 1, k);
-  const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXd>(Hbar).singularValues();
-  r.rcond = sv.size() && sv[0] > 0 ? sv[sv.size() - 1] / sv[0] : 0.0;
+  const Vector s2 = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Hbar.transpose() * Hbar, Eigen::EigenvaluesOnly).eigenvalues();
+  r.rcond = s2.size() && s2[s2.size() - 1] > 0 ? std::sqrt(std::max(s2[0], 0.0) / s2[s2.size() - 1]) : 0.0;
   const Eigen::VectorXcd theta = Eigen::EigenSolver<Eigen::MatrixXd>(H.topLeftCorner(k, k), false).eigenvalues();
   for (const auto& t : theta) r.ritz.push_back(1.0 - t);
   return r;
+}
+
+// Diagonal similarity D^-1 A D with powers of 2 that makes rows and columns of comparable norm
+// (B. N. Parlett, C. Reinsch, Numer. Math. 13, 1969; LAPACK dgebal without the permutation):
+// Phi mixes u, v and a, whose scales differ by powers of the block's highest frequency, and Eigen's
+// EigenSolver does not balance. Eigenvalues are unchanged; their computed accuracy is restored.
+Eigen::MatrixXd balanced(Eigen::MatrixXd A) {
+  const Eigen::Index n = A.rows();
+  bool changed = true;
+  for (int sweep = 0; changed && sweep < 100; ++sweep) {
+    changed = false;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const double c = A.col(i).norm(), r = A.row(i).norm();
+      const double cd = std::sqrt(std::max(c * c - A(i, i) * A(i, i), 0.0));
+      const double rd = std::sqrt(std::max(r * r - A(i, i) * A(i, i), 0.0));
+      if (!(cd > 0) || !(rd > 0)) continue;
+      double f = 1;
+      double cc = cd, rr = rd;
+      while (cc < rr / 2) cc *= 2, rr /= 2, f *= 2;
+      while (cc >= rr * 2) cc /= 2, rr *= 2, f /= 2;
+      if ((cc + rr) < 0.95 * (cd + rd)) {
+        A.col(i) *= f;
+        A.row(i) /= f;
+        changed = true;
+      }
+    }
+  }
+  return A;
 }
 
 int severity(Verdict v) {
@@ -265,7 +308,7 @@ SteadyState shoot(SecondOrderSystem& sys, const Propagator& propagator, const Sh
       continue;
     }
     const Eigen::MatrixXd& phi = pass.phi[k];
-    const Eigen::VectorXcd ev = Eigen::EigenSolver<Eigen::MatrixXd>(phi, false).eigenvalues();
+    const Eigen::VectorXcd ev = Eigen::EigenSolver<Eigen::MatrixXd>(balanced(phi), false).eigenvalues();
     f.multipliers.assign(ev.data(), ev.data() + ev.size());
     // u, v and a differ in scale by powers of the block's frequencies: equilibrate I - Phi by rows
     // and columns (as LAPACK's dgeequ) before the LU, so that rcond measures singularity, not units.

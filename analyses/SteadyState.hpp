@@ -48,7 +48,7 @@ struct ShootingOptions {
   // (I - Phi) x0 = x_p would have no correct digit left to report.
   double resonance_rcond = 1e-10;
   // Blocks with a larger state 3 n_b are solved matrix-free (GMRES) instead of building Phi_b.
-  int dense_state_limit = 1500;
+  int dense_state_limit = 300;
   double krylov_tolerance = 1e-12;  // GMRES: relative residual of the shooting equations
   int krylov_max_iterations = 400;
 };

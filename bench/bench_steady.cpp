@@ -3,9 +3,10 @@
 //      5-revolution transient at the same step (medians of interleaved repetitions, ratio);
 //   2. a 100-speed sweep of it (steady state and 36 frozen-frequency instants per speed), serially and
 //      on every core;
-//   3. one lightly damped link of N mass points (N = 500 .. 4000): shoot() (matrix-free) against the
-//      transient from rest until the change per revolution is below 1e-6 relative.
-//   build/bench/bench_steady [--quick]
+//   3. one lightly damped link of N mass points (N = 500 .. 4000), generalized-alpha (rho_inf 0.8):
+//      shoot() (matrix-free) against the transient from rest until the change per revolution is
+//      below 1e-6 relative ("states agree" -1: the shooting found no steady state).
+//   build/bench/bench_steady [--quick | --seed]
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -28,9 +29,9 @@ using namespace flexlink;
 using Clock = std::chrono::steady_clock;
 
 std::string seed_scene(double omega, int coupler_points = 13, double rayleigh_mass = 30.0, double rayleigh_stiffness = 1e-5,
-                       bool rigid_ends = false) {
-  const std::string ends = rigid_ends ? "{length: 0.3, rigid: true}" : "{length: 0.3, mass: 0.118, mass_points: 5}";
-  const std::string rocker = rigid_ends ? "{length: 0.6, rigid: true}" : "{length: 0.6, mass: 0.235, mass_points: 10}";
+                       bool rigid_ends = false, const std::string& integrator = "{type: newmark, beta: 0.25, gamma: 0.5}") {
+  const std::string ends = rigid_ends ? "{length: 0.3, mass: 0.118, rigid: true}" : "{length: 0.3, mass: 0.118, mass_points: 5}";
+  const std::string rocker = rigid_ends ? "{length: 0.6, mass: 0.235, rigid: true}" : "{length: 0.6, mass: 0.235, mass_points: 10}";
   return fmt::format(R"(schema: 1
 mechanism:
   type: four_bar
@@ -46,9 +47,9 @@ mechanism:
 model: {{form: load, initial_acceleration: consistent}}
 damping: {{rayleigh_mass: {}, rayleigh_stiffness: {}}}
 time: {{end: 1.0, steps: 200}}
-integrator: {{type: newmark, beta: 0.25, gamma: 0.5}}
+integrator: {}
 solver: {{type: auto}}
-)", ends, coupler_points, rocker, omega, rayleigh_mass, rayleigh_stiffness);
+)", ends, coupler_points, rocker, omega, rayleigh_mass, rayleigh_stiffness, integrator);
 }
 
 std::string write(const std::string& text, const std::string& name) {
@@ -103,6 +104,7 @@ SpeedResult one_speed(double omega, long steps) {
 
 int main(int argc, char** argv) {
   const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
+  const bool seed_only = argc > 1 && std::strcmp(argv[1], "--seed") == 0;
   const int reps = quick ? 5 : 21;
   const long steps = 200;
   const double omega = 20;
@@ -138,7 +140,7 @@ int main(int argc, char** argv) {
   }
 
   // 2. a 100-speed sweep, serial and parallel.
-  {
+  if (!seed_only) {
     const int speeds = 100;
     std::vector<double> w(speeds);
     for (int i = 0; i < speeds; ++i) w[i] = 5.0 + 55.0 * i / (speeds - 1);
@@ -165,8 +167,9 @@ int main(int argc, char** argv) {
   }
 
   // 3. one long lightly damped link: matrix-free steady state against the settling transient.
+  if (!seed_only)
   for (const int n : quick ? std::vector<int>{500, 2000} : std::vector<int>{500, 1000, 2000, 4000}) {
-    const Scene scene = load_scene(write(seed_scene(omega, n, 0.5, 2e-7, true), fmt::format("long_{}", n)));
+    const Scene scene = load_scene(write(seed_scene(omega, n, 0.5, 2e-7, true, "{type: generalized_alpha, rho_inf: 0.8}"), fmt::format("long_{}", n)));
     Model model = build_model(scene);
     ShootingOptions o;
     o.period = T;
@@ -190,10 +193,11 @@ int main(int argc, char** argv) {
       ++revs;
     }
     const double t_transient = seconds_since(t0);
-    const double agree = (s.u - st.start.u).norm() / st.start.u.norm();
+    const double agree = st.start.u.size() ? (s.u - st.start.u).norm() / st.start.u.norm() : -1.0;
     fmt::print("link N = {}: steady {:.3f} s ({} GMRES revolutions, rho = {:.6f}, residual {:.1e}), transient to "
                "1e-6/rev {:.3f} s ({} revolutions), ratio transient/steady = {:.1f}, states agree to {:.1e}\n",
                n, t_steady, st.krylov_iterations, st.rho, st.residual, t_transient, revs, t_transient / t_steady, agree);
+    std::fflush(stdout);
   }
   return 0;
 }
