@@ -65,6 +65,9 @@ class ReplicatedSolver final : public LinearSolver {
   void analyze(const SparseMatrix& A) override;
   void factorize(const SparseMatrix& A) override;
   void solve(const Vector& b, Vector& x) override;
+  std::unique_ptr<LinearSolver> clone() const override {
+    return std::make_unique<ReplicatedSolver>(inner_->clone(), copies_);
+  }
 
  private:
   std::unique_ptr<LinearSolver> inner_;

@@ -20,6 +20,7 @@
 #include "analyses/Simulation.hpp"
 #include "mechanisms/FourBar.hpp"
 #include "analyses/Stability.hpp"
+#include "analyses/SteadyRun.hpp"
 
 namespace {
 
@@ -122,6 +123,15 @@ void print_info(const std::string& scene_file, const Scene& scene, Model& model)
              st.omega_max_start, st.omega_max, st.omega_max_time, st.samples);
   for (const ExplicitBound& b : st.explicit_bounds)
     fmt::print("stable_dt    {:<20} {:.6g} s (omega dt <= {:.4g})\n", b.integrator, b.stable_dt, b.omega_dt);
+  // First natural frequency of each elastic link frozen at t = 0 (analyses/FrozenModes).
+  model.system->set_time(0.0);
+  ModesOptions first;
+  first.count = 1;
+  for (const BlockModes& b : frozen_modes(*model.system, first))
+    for (int k = 0; k < model.system->element_count(); ++k)
+      if (model.system->element(k).dofs() > 0 && model.system->offset(k) == b.block.offset)
+        fmt::print("frequency    {:<8} {:.6g} rad/s ({:.6g} Hz) at t = 0\n", model.system->element(k).name(),
+                   b.omega[0], b.omega[0] / (2 * 3.14159265358979323846));
 }
 
 }  // namespace
@@ -153,6 +163,27 @@ int main(int argc, char** argv) {
   add_scene_args(validate);
   CLI::App* info = app.add_subcommand("info", "describe a scene: mechanism, Grashof class, DOFs, time step, solver");
   add_scene_args(info);
+  // The constant-speed analyses (analyses/SteadyRun, docs/analyses.md).
+  CycleOptions cycle;
+  SweepOptions sweep_options;
+  std::string speed_range;
+  auto add_cycle_args = [&](CLI::App* sub, bool shooting) {
+    add_scene_args(sub);
+    sub->add_option("-o,--out", out_dir, "output directory (default out/<scene name>/<subcommand>/)");
+    if (shooting)
+      sub->add_option("--steps-per-rev", cycle.steps_per_revolution,
+                      "time steps per revolution (default: the scene's dt, rounded)")->check(CLI::PositiveNumber);
+    sub->add_option("--modes", cycle.modes, "frequencies per link (default 3)")->check(CLI::Range(1, 1000));
+    sub->add_option("--angles", cycle.angles, "frozen crank angles per revolution (default 72)")->check(CLI::Range(1, 100000));
+  };
+  CLI::App* steady = app.add_subcommand("steady", "periodic steady state at the scene's constant speed, Floquet stability");
+  add_cycle_args(steady, true);
+  CLI::App* modes = app.add_subcommand("modes", "natural frequencies frozen at crank angles over one revolution");
+  add_cycle_args(modes, false);
+  CLI::App* sweep = app.add_subcommand("sweep", "steady state, stability and frequencies over a range of speeds");
+  add_cycle_args(sweep, true);
+  sweep->add_option("--speed", speed_range, "FROM:TO:STEP in rad/s, or FROM:TO:STEPrpm")->required();
+  sweep->add_option("--jobs", sweep_options.jobs, "parallel speeds (default: every core)")->check(CLI::NonNegativeNumber);
 
   try {
     app.parse(argc, argv);
@@ -166,6 +197,48 @@ int main(int argc, char** argv) {
   std::signal(SIGTERM, on_signal);
   try {
     const Scene scene = load_scene(scene_file, overrides);
+    if (*steady || *modes || *sweep) {
+      const std::string what = *steady ? "steady" : *modes ? "modes" : "sweep";
+      const std::filesystem::path dir =
+          out_dir.empty() ? std::filesystem::path("out") / scene.name / what : std::filesystem::path(out_dir);
+      if (*sweep) {
+        sweep_options.speeds = parse_speed_range(speed_range);
+        sweep_options.cycle = cycle;
+        const bool tty = !quiet && isatty(STDERR_FILENO);
+        const auto results = sweep_scene(scene_file, overrides, dir, sweep_options, [&](int done, int total) {
+          check_interrupt(done, 0.0);
+          if (tty) fmt::print(stderr, "\rsweep: {}/{} speeds", done, total), std::fflush(stderr);
+        });
+        if (tty) fmt::print(stderr, "\r{:40}\r", "");
+        if (!quiet) {
+          int unstable = 0;
+          for (const auto& r : results) unstable += r.verdict != "stable";
+          fmt::print("{}: {} speeds, {} not stable; wrote {}\n", scene_file, results.size(), unstable, dir.string());
+        }
+        return 0;
+      }
+      const CycleSummary r = *steady ? steady_scene(scene, dir, cycle) : modes_scene(scene, dir, cycle);
+      if (!quiet) {
+        fmt::print("{}: omega = {:.6g} rad/s ({:.6g} rpm){}\n", scene_file, r.omega, r.omega * 30 / 3.14159265358979323846,
+                   *steady ? fmt::format(", {} steps/rev, rho = {:.6g} ({}), residual {:.2e}", r.steps, r.rho, r.verdict, r.residual)
+                           : "");
+        for (const LinkCycle& l : r.links) {
+          if (l.rigid) continue;
+          std::string line = fmt::format("  {:<8}", l.name);
+          if (*steady)
+            line += fmt::format(" max |v| = {:.6e} m at point {} ({:.1f} deg)", l.peak_deflection, l.peak_deflection_point,
+                                l.peak_deflection_deg) +
+                    (l.has_stress ? fmt::format(", max |stress| = {:.6e} Pa at point {} ({:.1f} deg)", l.peak_stress,
+                                                l.peak_stress_point, l.peak_stress_deg)
+                                  : "");
+          if (!l.omega_min.empty())
+            line += fmt::format(" omega1 {:.6g}..{:.6g} rad/s", l.omega_min[0], l.omega_max[0]);
+          fmt::print("{}\n", line);
+        }
+        fmt::print("  wrote {}\n", dir.string());
+      }
+      return 0;
+    }
     if (*validate || *info) {
       Model model = build_model(scene);
       Report::check_options(scene, *model.system);

@@ -10,6 +10,7 @@
 #include "TestSupport.hpp"
 #include "analyses/FrozenModes.hpp"
 #include "analyses/Simulation.hpp"
+#include "elements/LumpedFdLink.hpp"
 
 namespace flexlink {
 namespace {
@@ -105,6 +106,100 @@ TEST(AnalysesModes, ZeroSpeedGivesThePinnedPinnedBeam) {
     if (previous > 0) EXPECT_LT(worst, 0.3 * previous) << n;
     previous = worst;
   }
+}
+
+// lambda_1 of one element's (K, M) for a given rigid motion and coupling, and its output axial force.
+double first_lambda(LumpedFdLink& e, const LinkMotion& motion, const LinkCoupling& coupling) {
+  e.update(motion, coupling);
+  const int n = e.dofs();
+  Eigen::MatrixXd K = Eigen::MatrixXd::Zero(n, n), M = Eigen::MatrixXd::Zero(n, n);
+  std::vector<double> v(e.pattern().size());
+  e.values(0, 0, 1, v.data());
+  for (std::size_t q = 0; q < v.size(); ++q) K(e.pattern()[q].first, e.pattern()[q].second) = v[q];
+  e.values(1, 0, 0, v.data());
+  for (std::size_t q = 0; q < v.size(); ++q) M(e.pattern()[q].first, e.pattern()[q].second) = v[q];
+  return Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd>(K, M, Eigen::EigenvaluesOnly).eigenvalues()[0];
+}
+
+TEST(AnalysesModes, AxialForceTermsMatchTheEulerColumn) {
+  // A static pinned-pinned column under an end load P (tension > 0): omega^2(P) = omega0^2 (1 + P/P_E),
+  // P_E = pi^2 EI / L^2, to the difference scheme's O(h^2) (python: 5.3e-4 at N = 20, 1.4e-4 at 40,
+  // for P/P_E = 0.3). The load enters as the hinge force on the link at its start, chord-x
+  // component: a tension pulls the start hinge towards -x.
+  for (const int n : {20, 40}) {
+    LinkSpec spec;
+    spec.name = "rod";
+    spec.length = 0.3;
+    spec.mass = 0.0667557;
+    spec.mass_points = n;
+    spec.E = 2e11;
+    spec.I = std::numbers::pi * std::pow(0.006, 4) / 64;
+    LumpedFdLink rod(spec);
+    const double PE = std::numbers::pi * std::numbers::pi * spec.E * spec.I / (spec.length * spec.length);
+    const LinkMotion rest;
+    const double l0 = first_lambda(rod, rest, LinkCoupling{});
+    for (const double ratio : {-0.3, 0.3, 0.6}) {
+      LinkCoupling c;
+      c.axial_start = -ratio * PE;
+      const double l = first_lambda(rod, rest, c);
+      EXPECT_NEAR(l / l0 - 1, ratio, 0.8 * std::abs(ratio) / (n * n)) << "n " << n << " P/P_E " << ratio;
+      if (ratio > 0) EXPECT_GT(l, l0);
+      if (ratio < 0) EXPECT_LT(l, l0);
+    }
+  }
+}
+
+TEST(AnalysesModes, SliderCrankRodFrequencyFollowsItsForceOverTheCycle) {
+  // Over the Ellenbroek slider-crank's revolution: omega1^2 of the rod with the geometric terms,
+  // minus omega1^2 without them, equals the first-order shift (pi/L)^2 Nbar/mu - thetadot^2 with
+  // Nbar = (2/L) int N(x) cos^2(pi x/L) dx the mode-weighted axial force (tension > 0) and
+  // -thetadot^2 the centrifugal shift, to the second-order term ~ (Nbar/P_E)^2: the rod is stiffer
+  // in tension, softer in compression.
+  const std::string file = FLEXLINK_SOURCE_DIR "/input/slider_crank_ellenbroek.yaml";
+  const Scene on = load_scene(file), off = load_scene(file, {"model.geometric_stiffness=false"});
+  Model a = build_model(on), b = build_model(off);
+  const int rod = 1;
+  const LinkElement& e = a.system->element(rod);
+  const double L = e.length(), mu = 0.0667557 / L;
+  const double EI = 2e11 * std::numbers::pi * std::pow(0.006, 4) / 64, PE = std::numbers::pi * std::numbers::pi * EI / (L * L);
+  ModesOptions o;
+  o.count = 1;
+  int tension = 0, compression = 0;
+  for (int j = 0; j < 24; ++j) {
+    const double t = 2 * std::numbers::pi / 150 * j / 24;
+    a.system->set_time(t);
+    b.system->set_time(t);
+    const double w = frozen_modes(*a.system, o).front().omega[0], w0 = frozen_modes(*b.system, o).front().omega[0];
+    // The rod's axial force from its rigid loads (docs/model.md): the chord-x force on the segment
+    // right of station k is N_k = Q_O + sum_{j<=k} D_x,j (compression positive), with
+    // D_x,j = -m_j (R''.e_x - x_j thetadot^2); tension at station i is -(N_{i-1} + N_i)/2.
+    const LinkMotion& mo = a.system->rigid().motion[rod];
+    const LinkCoupling& co = a.system->rigid().coupling[rod];
+    const Eigen::VectorXd& x = e.stations();
+    const Eigen::Vector2d ex(std::cos(mo.theta), std::sin(mo.theta));
+    const double mj = 0.0667557 / x.size();
+    double nbar = 0, left = co.axial_start;
+    for (int i = 0; i < x.size(); ++i) {
+      const double right = left - mj * (mo.origin_acc.dot(ex) - x[i] * mo.omega * mo.omega);
+      nbar += 2.0 / x.size() * (-(left + right) / 2) * std::pow(std::cos(std::numbers::pi * x[i] / L), 2);
+      left = right;
+    }
+    const double thetadot = a.system->rigid().motion[rod].omega;
+    const double predicted = std::pow(std::numbers::pi / L, 2) * nbar / mu - thetadot * thetadot;
+    const double shift = w * w - w0 * w0;
+    EXPECT_NEAR(shift, predicted, 0.1 * std::abs(predicted) + 0.01 * w0 * w0 * std::pow(nbar / PE, 2))
+        << "t " << t << " Nbar/P_E " << nbar / PE;
+    if (nbar / PE > 0.01) {
+      ++tension;
+      EXPECT_GT(w * w + thetadot * thetadot, w0 * w0);
+    }
+    if (nbar / PE < -0.01) {
+      ++compression;
+      EXPECT_LT(w * w + thetadot * thetadot, w0 * w0);
+    }
+  }
+  EXPECT_GT(tension, 0);
+  EXPECT_GT(compression, 0);
 }
 
 }  // namespace

@@ -1,0 +1,448 @@
+#include "analyses/SteadyRun.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <mutex>
+#include <numbers>
+#include <thread>
+
+#include "core/Error.hpp"
+#include "integrators/IntegratorRegistry.hpp"
+#include "integrators/Newmark.hpp"
+#include "output/Recorder.hpp"
+
+namespace flexlink {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+std::string json_text(const std::string& text) {
+  std::string out;
+  for (const char c : text) {
+    if (c == '"' || c == '\\') out += '\\', out += c;
+    else if (static_cast<unsigned char>(c) < 0x20) out += fmt::format("\\u{:04x}", static_cast<int>(c));
+    else out += c;
+  }
+  return out;
+}
+
+// A JSON number, or null for a value that is not finite (never NaN or Inf in an output).
+std::string num(double x) { return std::isfinite(x) ? fmt::format("{:.17g}", x) : "null"; }
+// A CSV field: empty for a value that is not finite.
+std::string csv(double x) { return std::isfinite(x) ? fmt::format("{:.10g}", x) : ""; }
+
+Propagator propagator_for(const Scene& scene, const Model& model) {
+  const LinearSolver* prototype = model.solver.get();
+  return {[&scene]() -> std::unique_ptr<Integrator> {
+            if (scene.integrator) return integrators().make(*scene.integrator);
+            return std::make_unique<Newmark>(0.25, 0.5);
+          },
+          [prototype] { return prototype->clone(); }};
+}
+
+double crank_deg(double theta0, double omega, double t) {
+  double d = std::fmod((theta0 + omega * t) * 180.0 / kPi, 360.0);
+  return d < 0 ? d + 360.0 : d;
+}
+
+// Link k of the model for a diagonal block, by its first DOF; -1 when no link starts there.
+int link_of_block(const ElasticModel& m, const DiagonalBlock& b) {
+  for (int k = 0; k < m.element_count(); ++k)
+    if (m.element(k).dofs() > 0 && m.offset(k) == b.offset) return k;
+  return -1;
+}
+
+std::vector<LinkCycle> link_list(const ElasticModel& m) {
+  std::vector<LinkCycle> links;
+  for (int k = 0; k < m.element_count(); ++k) {
+    LinkCycle l;
+    l.name = m.element(k).name();
+    l.rigid = m.element(k).dofs() == 0;
+    l.has_stress = !l.rigid && (m.element(k).output_fields() & kStress) && m.element(k).stress_per_moment() > 0;
+    links.push_back(std::move(l));
+  }
+  return links;
+}
+
+void fill_floquet(const ElasticModel& m, const SteadyState& st, CycleSummary& s) {
+  s.rho = st.rho;
+  s.verdict = to_string(st.verdict);
+  s.residual = st.residual;
+  s.copies = st.copies;
+  s.krylov_iterations = st.krylov_iterations;
+  for (const BlockFloquet& b : st.blocks) {
+    const int k = link_of_block(m, b.block);
+    if (k < 0) {  // a block shared by several links (coupled): every link in it gets its verdict
+      for (int j = 0; j < m.element_count(); ++j)
+        if (m.offset(j) < 0 || (m.offset(j) >= b.block.offset && m.offset(j) < b.block.offset + b.block.size)) {
+          s.links[j].rho = std::max(s.links[j].rho, b.rho);
+          s.links[j].verdict = to_string(b.verdict);
+        }
+      continue;
+    }
+    s.links[k].rho = b.rho;
+    s.links[k].verdict = to_string(b.verdict);
+  }
+}
+
+void write_cycle_summary(const Scene& scene, const CycleSummary& s, const fs::path& dir, const std::string& analysis,
+                         const std::vector<std::string>& files) {
+  AtomicFile f(dir, "summary.json");
+  auto out = std::back_inserter(f.buffer());
+  fmt::format_to(out, "{{\n  \"analysis\": \"{}\",\n  \"scene\": \"{}\",\n", analysis, json_text(scene.file));
+  fmt::format_to(out, "  \"omega\": {},\n  \"rpm\": {},\n  \"period\": {},\n  \"steps_per_revolution\": {},\n",
+                 num(s.omega), num(s.omega * 30 / kPi), num(s.period), s.steps);
+  if (analysis == "steady")
+    fmt::format_to(out,
+                   "  \"rho\": {},\n  \"verdict\": \"{}\",\n  \"residual\": {},\n  \"replicated_copies\": {},\n"
+                   "  \"krylov_revolutions\": {},\n",
+                   num(s.rho), s.verdict, num(s.residual), s.copies, s.krylov_iterations);
+  fmt::format_to(out, "  \"wall_seconds\": {:.6g},\n  \"links\": {{", s.wall_seconds);
+  for (std::size_t k = 0; k < s.links.size(); ++k) {
+    const LinkCycle& l = s.links[k];
+    fmt::format_to(out, "{}\n    \"{}\": {{", k ? "," : "", json_text(l.name));
+    if (l.rigid) {
+      fmt::format_to(out, "\"rigid\": true}}");
+      continue;
+    }
+    std::string sep;
+    if (analysis == "steady") {
+      fmt::format_to(out, "\"max_abs_deflection\": {}, \"point\": {}, \"crank_deg\": {}", num(l.peak_deflection),
+                     l.peak_deflection_point, num(l.peak_deflection_deg));
+      if (l.has_stress)
+        fmt::format_to(out, ", \"max_abs_stress\": {}, \"stress_point\": {}, \"stress_crank_deg\": {}",
+                       num(l.peak_stress), l.peak_stress_point, num(l.peak_stress_deg));
+      fmt::format_to(out, ", \"rho\": {}, \"verdict\": \"{}\"", num(l.rho), l.verdict);
+      sep = ", ";
+    }
+    if (!l.omega_min.empty()) {
+      fmt::format_to(out, "{}\"omega_min\": [", sep);
+      for (std::size_t i = 0; i < l.omega_min.size(); ++i) fmt::format_to(out, "{}{}", i ? ", " : "", num(l.omega_min[i]));
+      fmt::format_to(out, "], \"omega_max\": [");
+      for (std::size_t i = 0; i < l.omega_max.size(); ++i) fmt::format_to(out, "{}{}", i ? ", " : "", num(l.omega_max[i]));
+      fmt::format_to(out, "]");
+    }
+    fmt::format_to(out, "}}");
+  }
+  fmt::format_to(out, "\n  }},\n  \"files\": [");
+  for (std::size_t i = 0; i < files.size(); ++i) fmt::format_to(out, "{}\"{}\"", i ? ", " : "", json_text(files[i]));
+  fmt::format_to(out, "]\n}}\n");
+  f.commit();
+}
+
+ShootingOptions shooting_options(const Scene& scene, const CycleOptions& o, double omega) {
+  ShootingOptions so;
+  so.t0 = 0;
+  so.period = 2 * kPi / omega;
+  so.steps = steps_per_revolution(scene, o);
+  return so;
+}
+
+}  // namespace
+
+double constant_speed(const Scene& scene) {
+  const SceneNode drive = scene.mechanism.at("drive");
+  const std::string law = drive.has("law") ? drive.at("law").text() : "constant_acceleration";
+  if (law != "constant_speed") {
+    const std::string why = fmt::format(
+        "the steady state, frozen frequencies and sweeps need a crank at constant speed (drive.law: "
+        "constant_speed); '{}' has no periodic steady state",
+        law);
+    if (drive.has("law")) drive.at("law").fail(why);
+    drive.fail(why);
+  }
+  const double omega = drive.at("omega").number();
+  if (!(omega > 0)) drive.at("omega").fail("the crank speed must be positive for a steady state (rad/s)");
+  return omega;
+}
+
+long steps_per_revolution(const Scene& scene, const CycleOptions& o) {
+  if (o.steps_per_revolution > 0) return o.steps_per_revolution;
+  const double T = 2 * kPi / constant_speed(scene);
+  const double dt = scene.t_end / static_cast<double>(scene.steps);
+  return std::max<long>(16, std::lround(T / dt));
+}
+
+ModesTable frozen_cycle(Model& model, double omega, const CycleOptions& o, std::vector<LinkCycle>& links) {
+  ModesTable table;
+  const double T = 2 * kPi / omega;
+  const double theta0 = model.mechanism->drive().at(0.0).theta;
+  ModesOptions mo;
+  mo.count = o.modes;
+  for (LinkCycle& l : links)
+    if (!l.rigid) {
+      l.omega_min.assign(o.modes, std::numeric_limits<double>::infinity());
+      l.omega_max.assign(o.modes, -std::numeric_limits<double>::infinity());
+    }
+  for (int j = 0; j < o.angles; ++j) {
+    const double t = T * j / o.angles;
+    model.system->set_time(t);
+    table.t.push_back(t);
+    table.theta_deg.push_back(crank_deg(theta0, omega, t));
+    std::vector<std::vector<double>> row(links.size());
+    for (const BlockModes& b : frozen_modes(*model.system, mo)) {
+      const int k = link_of_block(*model.system, b.block);
+      if (k < 0) continue;
+      row[k].assign(b.omega.data(), b.omega.data() + b.omega.size());
+      for (int i = 0; i < b.omega.size(); ++i) {
+        links[k].omega_min[i] = std::min(links[k].omega_min[i], b.omega[i]);
+        links[k].omega_max[i] = std::max(links[k].omega_max[i], b.omega[i]);
+      }
+    }
+    table.omega.push_back(std::move(row));
+  }
+  for (LinkCycle& l : links) {  // a link with fewer DOFs than modes
+    while (!l.omega_min.empty() && !std::isfinite(l.omega_min.back())) l.omega_min.pop_back();
+    l.omega_max.resize(l.omega_min.size());
+  }
+  return table;
+}
+
+CycleSummary steady_scene(const Scene& scene, const fs::path& out_dir, const CycleOptions& o) {
+  const auto start = std::chrono::steady_clock::now();
+  const double omega = constant_speed(scene);
+  Model model = build_model(scene);
+  CycleSummary s;
+  s.omega = omega;
+  const ShootingOptions so = shooting_options(scene, o, omega);
+  s.period = so.period;
+  s.steps = so.steps;
+  s.links = link_list(*model.system);
+  fs::create_directories(out_dir);
+  Recorder recorder(scene, *model.system, out_dir);
+  const SteadyState st = shoot(*model.system, propagator_for(scene, model), so, [&](long k, const State& x) {
+    if (k % scene.output.every == 0 || k == so.steps) {
+      recorder.record(model.system->rigid(), x.u);
+    }
+  });
+  fill_floquet(*model.system, st, s);
+  const double theta0 = model.mechanism->drive().at(0.0).theta;
+  std::vector<std::string> files;
+  if (st.verdict != Verdict::resonant) {
+    for (std::size_t k = 0; k < s.links.size(); ++k) {
+      const LinkExtremes& x = recorder.extremes()[k];
+      LinkCycle& l = s.links[k];
+      l.peak_deflection = x.max_deflection;
+      l.peak_deflection_point = x.max_deflection_point;
+      l.peak_deflection_deg = crank_deg(theta0, omega, x.max_deflection_t);
+      l.has_stress = x.has_stress;
+      l.peak_stress = x.max_stress;
+      l.peak_stress_point = x.max_stress_point;
+      l.peak_stress_deg = crank_deg(theta0, omega, x.max_stress_t);
+    }
+    recorder.commit();
+    for (const std::string& f : recorder.files()) files.push_back(f);
+  }
+  s.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  write_cycle_summary(scene, s, out_dir, "steady", files);
+  if (st.verdict == Verdict::resonant)
+    throw NumericalError(fmt::format(
+        "resonance at omega = {:.6g} rad/s: a Floquet multiplier is 1 to working precision (I - Phi singular), "
+        "so there is no periodic steady state; summary.json has the multipliers' verdict per link, no cycle was written",
+        omega));
+  return s;
+}
+
+CycleSummary modes_scene(const Scene& scene, const fs::path& out_dir, const CycleOptions& o) {
+  const auto start = std::chrono::steady_clock::now();
+  const double omega = constant_speed(scene);
+  Model model = build_model(scene);
+  CycleSummary s;
+  s.omega = omega;
+  s.period = 2 * kPi / omega;
+  s.steps = o.angles;
+  s.links = link_list(*model.system);
+  const ModesTable table = frozen_cycle(model, omega, o, s.links);
+  fs::create_directories(out_dir);
+  AtomicFile f(out_dir, "modes.csv");
+  auto out = std::back_inserter(f.buffer());
+  fmt::format_to(out, "crank_deg,t");
+  for (const LinkCycle& l : s.links)
+    for (std::size_t i = 0; i < l.omega_min.size(); ++i) fmt::format_to(out, ",{}.omega{}", l.name, i + 1);
+  fmt::format_to(out, "\n");
+  for (std::size_t j = 0; j < table.t.size(); ++j) {
+    fmt::format_to(out, "{:.10g},{:.17g}", table.theta_deg[j], table.t[j]);
+    for (std::size_t k = 0; k < s.links.size(); ++k)
+      for (std::size_t i = 0; i < s.links[k].omega_min.size(); ++i)
+        fmt::format_to(out, ",{}", csv(i < table.omega[j][k].size() ? table.omega[j][k][i] : NAN));
+    fmt::format_to(out, "\n");
+  }
+  f.commit();
+  s.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  write_cycle_summary(scene, s, out_dir, "modes", {(out_dir / "modes.csv").string()});
+  return s;
+}
+
+CycleSummary cycle_at_speed(const Scene& scene, const CycleOptions& o) {
+  const double omega = constant_speed(scene);
+  Model model = build_model(scene);
+  CycleSummary s;
+  s.omega = omega;
+  const ShootingOptions so = shooting_options(scene, o, omega);
+  s.period = so.period;
+  s.steps = so.steps;
+  s.links = link_list(*model.system);
+  const ElasticModel& m = *model.system;
+  const double theta0 = model.mechanism->drive().at(0.0).theta;
+  Eigen::VectorXd local;
+  StationOutput station;
+  const SteadyState st = shoot(*model.system, propagator_for(scene, model), so, [&](long, const State& x) {
+    for (int k = 0; k < m.element_count(); ++k) {
+      LinkCycle& l = s.links[k];
+      if (l.rigid) continue;
+      m.local_values(k, x.u, local);
+      m.element(k).output(local, kDeflection | (l.has_stress ? kStress : 0u), station);
+      Eigen::Index i = 0;
+      const double v = station.deflection.cwiseAbs().maxCoeff(&i);
+      if (v > l.peak_deflection)
+        l.peak_deflection = v, l.peak_deflection_point = static_cast<int>(i) + 1,
+        l.peak_deflection_deg = crank_deg(theta0, omega, x.t);
+      if (l.has_stress) {
+        const double sg = station.stress.cwiseAbs().maxCoeff(&i);
+        if (sg > l.peak_stress)
+          l.peak_stress = sg, l.peak_stress_point = static_cast<int>(i) + 1, l.peak_stress_deg = crank_deg(theta0, omega, x.t);
+      }
+    }
+  });
+  fill_floquet(m, st, s);
+  if (st.verdict == Verdict::resonant)
+    for (LinkCycle& l : s.links) l.peak_deflection = l.peak_stress = std::numeric_limits<double>::quiet_NaN();
+  frozen_cycle(model, omega, o, s.links);
+  return s;
+}
+
+std::vector<double> parse_speed_range(const std::string& text) {
+  std::string body = text;
+  double unit = 1;
+  if (body.size() > 3 && body.compare(body.size() - 3, 3, "rpm") == 0) {
+    body.resize(body.size() - 3);
+    unit = kPi / 30;
+  }
+  double v[3];
+  std::size_t at = 0;
+  for (int i = 0; i < 3; ++i) {
+    const std::size_t colon = i < 2 ? body.find(':', at) : body.size();
+    if (colon == std::string::npos) throw InputError("--speed", fmt::format("'{}' is not FROM:TO:STEP", text));
+    const std::string part = body.substr(at, colon - at);
+    std::size_t used = 0;
+    try {
+      v[i] = std::stod(part, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != part.size() || !std::isfinite(v[i]))
+      throw InputError("--speed", fmt::format("'{}' in '{}' is not a number", part, text));
+    at = colon + 1;
+  }
+  if (!(v[0] > 0) || !(v[1] >= v[0]) || !(v[2] > 0))
+    throw InputError("--speed", fmt::format("'{}': need 0 < FROM <= TO and STEP > 0", text));
+  const long count = std::lround(std::floor((v[1] - v[0]) / v[2] * (1 + 1e-12))) + 1;
+  if (count > 100000) throw InputError("--speed", fmt::format("'{}' gives {} speeds (at most 100000)", text, count));
+  std::vector<double> speeds;
+  for (long k = 0; k < count; ++k) speeds.push_back(unit * (v[0] + v[2] * static_cast<double>(k)));
+  return speeds;
+}
+
+std::vector<CycleSummary> sweep_scene(const std::string& scene_file, const std::vector<std::string>& overrides,
+                                      const fs::path& out_dir, const SweepOptions& o,
+                                      const std::function<void(int, int)>& on_done) {
+  const int n = static_cast<int>(o.speeds.size());
+  const Scene first = load_scene(scene_file, overrides);
+  constant_speed(first);  // refuses another drive law before any work
+  std::vector<CycleSummary> results(n);
+  const int jobs = std::max(1, std::min(n, o.jobs > 0 ? o.jobs : static_cast<int>(std::thread::hardware_concurrency())));
+  std::atomic<int> next{0}, done{0};
+  std::mutex report;
+  std::exception_ptr failure;
+  auto work = [&] {
+    for (int i = next++; i < n; i = next++) {
+      try {
+        std::vector<std::string> ov = overrides;
+        ov.push_back(fmt::format("mechanism.drive.omega={:.17g}", o.speeds[i]));
+        results[i] = cycle_at_speed(load_scene(scene_file, ov), o.cycle);
+        const int d = ++done;
+        std::lock_guard<std::mutex> lock(report);
+        if (!failure && on_done) on_done(d, n);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(report);
+        if (!failure) failure = std::current_exception();
+        next = n;
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int j = 1; j < jobs; ++j) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+
+  fs::create_directories(out_dir);
+  AtomicFile f(out_dir, "sweep.csv");
+  auto out = std::back_inserter(f.buffer());
+  fmt::format_to(out, "omega,rpm,rho,verdict");
+  const std::vector<LinkCycle>& links = results.front().links;
+  for (const LinkCycle& l : links) {
+    if (l.rigid) continue;
+    fmt::format_to(out, ",{0}.max_abs_deflection,{0}.deflection_crank_deg", l.name);
+    if (l.has_stress) fmt::format_to(out, ",{0}.max_abs_stress,{0}.stress_crank_deg", l.name);
+    fmt::format_to(out, ",{}.rho", l.name);
+    for (std::size_t i = 0; i < l.omega_min.size(); ++i) fmt::format_to(out, ",{0}.omega{1}_min,{0}.omega{1}_max", l.name, i + 1);
+  }
+  fmt::format_to(out, "\n");
+  for (const CycleSummary& r : results) {
+    fmt::format_to(out, "{},{},{},{}", csv(r.omega), csv(r.omega * 30 / kPi), csv(r.rho), r.verdict);
+    for (std::size_t k = 0; k < r.links.size(); ++k) {
+      const LinkCycle& l = r.links[k];
+      if (l.rigid) continue;
+      fmt::format_to(out, ",{},{}", csv(l.peak_deflection), csv(l.peak_deflection_deg));
+      if (l.has_stress) fmt::format_to(out, ",{},{}", csv(l.peak_stress), csv(l.peak_stress_deg));
+      fmt::format_to(out, ",{}", csv(l.rho));
+      for (std::size_t i = 0; i < links[k].omega_min.size(); ++i)
+        fmt::format_to(out, ",{},{}", csv(i < l.omega_min.size() ? l.omega_min[i] : NAN),
+                       csv(i < l.omega_max.size() ? l.omega_max[i] : NAN));
+    }
+    fmt::format_to(out, "\n");
+  }
+  f.commit();
+  // summary.json: the speed range and, per link, the worst speed for stress and the unstable speeds.
+  AtomicFile js(out_dir, "summary.json");
+  auto j = std::back_inserter(js.buffer());
+  fmt::format_to(j, "{{\n  \"analysis\": \"sweep\",\n  \"scene\": \"{}\",\n  \"speeds\": {},\n", json_text(first.file), n);
+  fmt::format_to(j, "  \"omega_from\": {},\n  \"omega_to\": {},\n  \"jobs\": {},\n", num(o.speeds.front()),
+                 num(o.speeds.back()), jobs);
+  int unstable = 0, resonant = 0;
+  double rho_max = 0, rho_max_at = 0;
+  for (const CycleSummary& r : results) {
+    unstable += r.verdict == "parametrically unstable";
+    resonant += r.verdict == "resonant";
+    if (r.rho > rho_max) rho_max = r.rho, rho_max_at = r.omega;
+  }
+  fmt::format_to(j, "  \"unstable_speeds\": {},\n  \"resonant_speeds\": {},\n  \"rho_max\": {},\n  \"rho_max_omega\": {},\n",
+                 unstable, resonant, num(rho_max), num(rho_max_at));
+  fmt::format_to(j, "  \"links\": {{");
+  bool first_link = true;
+  for (std::size_t k = 0; k < links.size(); ++k) {
+    if (links[k].rigid) continue;
+    double peak = -1, at = 0;
+    for (const CycleSummary& r : results) {
+      const double v = links[k].has_stress ? r.links[k].peak_stress : r.links[k].peak_deflection;
+      if (std::isfinite(v) && v > peak) peak = v, at = r.omega;
+    }
+    fmt::format_to(j, "{}\n    \"{}\": {{\"{}\": {}, \"omega\": {}}}", first_link ? "" : ",", json_text(links[k].name),
+                   links[k].has_stress ? "max_abs_stress" : "max_abs_deflection", num(peak), num(at));
+    first_link = false;
+  }
+  fmt::format_to(j, "\n  }},\n  \"files\": [\"{}\"]\n}}\n", json_text((out_dir / "sweep.csv").string()));
+  js.commit();
+  return results;
+}
+
+}  // namespace flexlink

@@ -1,0 +1,90 @@
+#pragma once
+// The scene-level analyses of a crank at constant speed (docs/analyses.md, docs/cli.md):
+//   steady  - the periodic cycle by shooting (analyses/SteadyState), its CSV files through the
+//             Recorder (the columns of `run`), peaks and the Floquet verdict per link in summary.json;
+//   modes   - frozen-configuration frequencies over one revolution (analyses/FrozenModes): modes.csv;
+//   sweep   - both over a range of speeds, in parallel: sweep.csv.
+// All three need `drive: {law: constant_speed}`; any other law is refused with the reason.
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "analyses/FrozenModes.hpp"
+#include "analyses/Simulation.hpp"
+#include "analyses/SteadyState.hpp"
+#include "core/Scene.hpp"
+
+namespace flexlink {
+
+struct CycleOptions {
+  long steps_per_revolution = 0;  // 0: the scene's dt, rounded to a whole number per revolution
+  int modes = 3;                  // frequencies per link
+  int angles = 72;                // frozen instants per revolution for the frequencies
+};
+
+// The crank speed of a constant_speed scene (rad/s); InputError naming drive.law otherwise.
+double constant_speed(const Scene& scene);
+long steps_per_revolution(const Scene& scene, const CycleOptions& options);
+
+struct LinkCycle {
+  std::string name;
+  bool rigid = false;
+  double peak_deflection = 0, peak_deflection_deg = 0;  // |v| max (m), at crank angle (deg)
+  int peak_deflection_point = 0;                        // 1-based station
+  bool has_stress = false;
+  double peak_stress = 0, peak_stress_deg = 0;  // Pa
+  int peak_stress_point = 0;
+  double rho = 0;
+  std::string verdict;
+  std::vector<double> omega_min, omega_max;  // per mode over the revolution (rad/s)
+};
+
+struct CycleSummary {
+  double omega = 0, period = 0;  // rad/s, s
+  long steps = 0;                // per revolution
+  double rho = 0, residual = 0;
+  std::string verdict;
+  long copies = 0;
+  int krylov_iterations = 0;
+  std::vector<LinkCycle> links;
+  double wall_seconds = 0;
+};
+
+// Frequencies of every elastic link at `angles` crank angles over one revolution (theta0 + 360 k/angles):
+// per angle, per link, the first `modes` frequencies (rad/s). Fills links[].omega_min/max.
+struct ModesTable {
+  std::vector<double> theta_deg, t;
+  std::vector<std::vector<std::vector<double>>> omega;  // [angle][link][mode]
+};
+ModesTable frozen_cycle(Model& model, double omega, const CycleOptions& options, std::vector<LinkCycle>& links);
+
+// `flexlink steady`: writes the cycle's CSV files (one revolution, t from 0 to T: crank angle
+// theta0 + omega t) and summary.json into out_dir. A resonant verdict is an error (NumericalError)
+// after summary.json is written without any cycle file; an unstable or neutral one is reported in
+// the summary and by the caller (the periodic solution exists, but a transient does not settle on it).
+CycleSummary steady_scene(const Scene& scene, const std::filesystem::path& out_dir, const CycleOptions& options);
+
+// `flexlink modes`: modes.csv and summary.json.
+CycleSummary modes_scene(const Scene& scene, const std::filesystem::path& out_dir, const CycleOptions& options);
+
+// One speed of a sweep, in memory.
+CycleSummary cycle_at_speed(const Scene& scene, const CycleOptions& options);
+
+struct SweepOptions {
+  std::vector<double> speeds;  // rad/s
+  int jobs = 0;                // 0: every core
+  CycleOptions cycle;
+};
+// Parses FROM:TO:STEP (rad/s) or with an "rpm" suffix on the whole (e.g. 500:3000:25rpm); InputError
+// naming --speed otherwise.
+std::vector<double> parse_speed_range(const std::string& text);
+
+// `flexlink sweep`: every speed through cycle_at_speed on `jobs` threads (results identical to a
+// serial run: each speed builds its own model), sweep.csv and summary.json. on_done(k, total) after
+// each speed (progress; it may throw to abandon the sweep, which then writes nothing).
+std::vector<CycleSummary> sweep_scene(const std::string& scene_file, const std::vector<std::string>& overrides,
+                                      const std::filesystem::path& out_dir, const SweepOptions& options,
+                                      const std::function<void(int, int)>& on_done = {});
+
+}  // namespace flexlink
