@@ -28,3 +28,7 @@ target_compile_definitions(monotone_error PRIVATE FLEXLINK_SOURCE_DIR="${PROJECT
 add_executable(bench_linkage bench_linkage.cpp)
 target_link_libraries(bench_linkage PRIVATE flexlink)
 target_compile_definitions(bench_linkage PRIVATE FLEXLINK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Steady state (shooting) against the transient, the 100-speed sweep, and a long link (docs/analyses.md).
+add_executable(bench_steady bench_steady.cpp)
+target_link_libraries(bench_steady PRIVATE flexlink)
