@@ -1,0 +1,147 @@
+#pragma once
+// The finite-element link's mathematics ("hermite_fe"): a uniform planar frame discretised into k
+// two-node elements in the link's rigid-body (chord) frame. Per node three DOFs: axial displacement
+// u (linear shape functions), transverse displacement v and rotation phi = v' (cubic Hermite).
+// docs/model.md ("Finite-element links") derives every matrix below.
+//
+// Per link, in the chord frame and linearised about the rigid motion (theta, omega, alpha, R''):
+//     M q'' + C q' + [K_e + K_g(T) - omega^2 M_c] q = F(t)
+//  - M: consistent mass (axial rho A h/6 [2 1; 1 2], Hermite rho A h/420 [...]) or the HRZ-lumped
+//    diagonal (rho A h/2 per translation, rho A h^3/78 per rotation);
+//  - K_e: EA/h and EI/h^3 [...]; C = a M + b K_e (Rayleigh, constant);
+//  - K_g: integral of T(x) N'^T N' over the transverse shape functions, T(x) the tension of the
+//    rigid motion: T(x) = -Q_O + rho A (R''.e_x) x - rho A omega^2 x^2 / 2 (quadratic, exact by
+//    4-point Gauss);
+//  - -omega^2 M_c: centrifugal softening of the chord frame, M_c the translational mass (M for the
+//    consistent matrix, M without its rotational entries when lumped);
+//  - F: work-equivalent d'Alembert loads of the rigid motion, -rho A (R''.e_x - omega^2 x) along u
+//    and -rho A (R''.e_y + alpha x) along v, plus a transverse point force and a moment -M(0) on
+//    the start node's rotation (the drive torque of a pinned crank).
+// Coriolis (2 omega u', 2 omega v') and the skew alpha coupling are dropped: they make H
+// unsymmetric, and their effect is second order in the bending equations (docs/model.md).
+//
+// End frames: the translations of the first and last node may be expressed in a frame turned by an
+// angle beta from the chord (e.g. the global frame of a shared hinge, beta = -theta): the element
+// then works with Q^T H Q, Q the rotation of those two translations. Interior nodes stay in the
+// chord frame. This is how links with different chord angles share hinge translations.
+//
+// No yaml-cpp here: the scene adapter (HermiteFeLink) fills HermiteFeProperties.
+#include <Eigen/Core>
+
+#include <array>
+#include <utility>
+#include <vector>
+
+#include "elements/LinkElement.hpp"
+
+namespace flexlink {
+
+struct HermiteFeProperties {
+  double length = 0;          // m
+  double E = 0;               // Pa
+  double area = 0;            // m^2
+  double I = 0;               // m^4
+  double mass = 0;            // kg (rho A L)
+  double fibre_distance = 0;  // m, 0 = not known
+  int elements = 0;           // k >= 1
+  bool lumped_mass = false;   // HRZ-lumped instead of consistent
+};
+
+class HermiteFeBeam {
+ public:
+  using Matrix6 = Eigen::Matrix<double, 6, 6>;
+  using Vector6 = Eigen::Matrix<double, 6, 1>;
+  static constexpr int kNodeDofs = 3;  // u, v, phi
+  static int u_dof(int node) { return 3 * node; }
+  static int v_dof(int node) { return 3 * node + 1; }
+  static int phi_dof(int node) { return 3 * node + 2; }
+
+  explicit HermiteFeBeam(const HermiteFeProperties& p);
+
+  int elements() const { return ne_; }
+  int nodes() const { return ne_ + 1; }
+  int dofs() const { return 3 * (ne_ + 1); }
+  double length() const { return L_; }
+  double element_length() const { return h_; }
+  double mass() const { return m_; }
+  // Rigid moments of the uniform mass about the start hinge: m L / 2 and m L^2 / 3.
+  double first_moment() const { return m_ * L_ / 2; }
+  double second_moment() const { return m_ * L_ * L_ / 3; }
+  double EI() const { return EI_; }
+  double EA() const { return EA_; }
+  const HermiteFeProperties& properties() const { return p_; }
+  // Node positions x_i = i h along the chord (m).
+  const Eigen::VectorXd& node_stations() const { return x_; }
+
+  void set_damping(double a, double b) { damp_a_ = a, damp_b_ = b; }
+  void set_geometric_stiffness(bool on) { geometric_ = on; }
+  // Angles (rad) from the chord to the frames of the start and far node translations; 0 = chord.
+  void set_end_frames(double start, double end);
+
+  // Evaluates the time-varying part for the rigid motion and hinge loads. Returns true when a
+  // value of M, C or K changed since the previous call (the first call returns true).
+  bool update(const LinkMotion& motion, const LinkCoupling& coupling);
+
+  // Element matrices in the chord frame, DOFs (u1 v1 phi1 u2 v2 phi2).
+  const Matrix6& element_mass() const { return me_; }
+  const Matrix6& element_elastic_stiffness() const { return ke_; }
+  // Time-varying stiffness K_g - omega^2 M_c of element e at the last update(), chord frame.
+  Matrix6 element_varying_stiffness(int e) const;
+  // H_e = cM M + cC C + cK K of element e in its DOF frames (end rotations applied).
+  Matrix6 element_matrix(int e, double cM, double cC, double cK) const;
+  // Work-equivalent load of element e in its DOF frames.
+  Vector6 element_load(int e) const;
+
+  // Local pattern of H (block tridiagonal with 3x3 node blocks), column-major, rows ascending.
+  const std::vector<std::pair<int, int>>& pattern() const { return pattern_; }
+  void values(double cM, double cC, double cK, double* out) const;
+  void apply(double cM, double cC, double cK, Eigen::Ref<const Eigen::VectorXd> x,
+             Eigen::Ref<Eigen::VectorXd> y) const;
+  void load(Eigen::Ref<Eigen::VectorXd> f) const;
+
+  // Tension T(x) of the rigid motion at the last update() (N, positive in tension).
+  double rigid_tension(double x) const { return t0_ + x * (t1_ + x * t2_); }
+
+  // Output at the nodes from the DOF values q (in the DOF frames):
+  //  deflection relative to the deformed chord v(x) - v(0) - (v(L) - v(0)) x / L (m),
+  //  slope relative to that chord v'(x) - (v(L) - v(0)) / L (rad),
+  //  bending moment EI v'' (N m, seed sign: sagging positive), the mean of the two elements at an
+  //  interior node; axial force EA u' (N, tension positive), likewise.
+  struct NodalOutput {
+    Eigen::VectorXd deflection, slope, moment, axial;
+  };
+  void nodal_output(Eigen::Ref<const Eigen::VectorXd> q, NodalOutput& out) const;
+  // q in the chord frame (end rotations undone).
+  Eigen::VectorXd to_chord_frame(Eigen::Ref<const Eigen::VectorXd> q) const;
+
+ private:
+  Matrix6 end_transform(int e) const;
+
+  HermiteFeProperties p_;
+  int ne_;
+  double L_, h_, m_, rhoA_, EI_, EA_;
+  Eigen::VectorXd x_;
+  Matrix6 me_, mc_, ke_;
+  // s^k-weighted integrals over one element of N'_i N'_j for the 4 transverse shape functions,
+  // k = 0, 1, 2 (s from the element's start): the geometric stiffness for a quadratic tension.
+  std::array<Eigen::Matrix4d, 3> g_;
+  // Integrals of N and s N over one element: linear (u) and Hermite (v, phi) shape functions,
+  // ordered as the element's DOFs (entries of the other field zero).
+  Vector6 pu0_, pu1_, pv0_, pv1_;
+
+  double damp_a_ = 0, damp_b_ = 0;
+  bool geometric_ = true;
+  bool first_update_ = true;
+  double beta_start_ = 0, beta_end_ = 0;
+  // Last rigid state: tension coefficients, omega^2, accelerations, end moment, point force.
+  double t0_ = 0, t1_ = 0, t2_ = 0, omega2_ = 0;  // stiffness (0 with the geometric part off)
+  double omega_load2_ = 0;                         // omega^2 of the centrifugal load
+  double acc_x_ = 0, acc_y_ = 0, alpha_ = 0;
+  double start_moment_ = 0, point_force_ = 0, point_station_ = 0;
+
+  std::vector<std::pair<int, int>> pattern_;
+  // Per element: index into values() of each of its 36 entries (column-major in the element).
+  std::vector<std::array<int, 36>> position_;
+};
+
+}  // namespace flexlink
