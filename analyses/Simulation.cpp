@@ -12,6 +12,7 @@
 #include "integrators/IntegratorRegistry.hpp"
 #include "integrators/Newmark.hpp"
 #include "mechanisms/MechanismRegistry.hpp"
+#include "model/HingeCoupling.hpp"
 
 namespace flexlink {
 
@@ -19,13 +20,22 @@ namespace fs = std::filesystem;
 
 Model build_model(const Scene& scene) {
   Model m;
-  std::unique_ptr<MechanismParts> parts = mechanisms().make(scene.mechanism, scene.model.form);
+  const bool fe = scene.model.element == "hermite_fe";
+  std::unique_ptr<MechanismParts> parts = mechanisms().make(scene.mechanism, fe ? "hermite_fe" : scene.model.form);
   int dofs = 0;
   for (const auto& e : parts->elements) dofs += e->dofs();
   if (dofs == 0) scene.mechanism.at("links").fail("every link is rigid: there is no elastic motion to compute");
   m.mechanism = std::shared_ptr<const Mechanism>(std::move(parts->mechanism));
-  m.system = std::make_unique<ElasticModel>(m.mechanism, std::move(parts->elements), scene.damping.mass,
-                                            scene.damping.stiffness, scene.model.geometric_stiffness);
+  if (fe) {  // finite-element links share their hinge translations (model/HingeCoupling.hpp)
+    DofMap map = couple_hinges(parts->elements, m.mechanism->topology(),
+                               {scene.model.crank_root == "clamped", scene.model.mass == "lumped"});
+    m.system = std::make_unique<ElasticModel>(m.mechanism, std::move(parts->elements), std::move(map),
+                                              scene.damping.mass, scene.damping.stiffness,
+                                              scene.model.geometric_stiffness);
+  } else {
+    m.system = std::make_unique<ElasticModel>(m.mechanism, std::move(parts->elements), scene.damping.mass,
+                                              scene.damping.stiffness, scene.model.geometric_stiffness);
+  }
   m.integrator = scene.integrator ? integrators().make(*scene.integrator)
                                   : std::make_unique<Newmark>(0.25, 0.5);
   m.solver = make_linear_solver(scene.solver, m.system->symmetric());

@@ -18,3 +18,8 @@ endif()
 add_executable(stress_study stress_study.cpp)
 target_link_libraries(stress_study PRIVATE flexlink)
 target_compile_definitions(stress_study PRIVATE FLEXLINK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Finite-element links (coupled, CHOLMOD) against lumped_fd (banded): cost per DOF and accuracy per cost.
+add_executable(fe_accuracy_cost fe_accuracy_cost.cpp)
+target_link_libraries(fe_accuracy_cost PRIVATE flexlink)
+target_compile_definitions(fe_accuracy_cost PRIVATE FLEXLINK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -15,6 +15,9 @@ struct LinkSpec {
   double E = 0;               // Pa (0 for a rigid link)
   double I = 0;               // m^4, second moment of area about the bending axis (0 if rigid)
   double fibre_distance = 0;  // m, outer-fibre distance for stress; 0 = not known
+  double area = 0;            // m^2, cross-section area (0 = not given); hermite_fe needs it (EA)
+  int elements = 0;           // hermite_fe: number of elements k >= 1
+  bool lumped_mass = false;   // hermite_fe: HRZ-lumped instead of consistent mass
   std::string where;          // file:line:col of the link's entry, for later errors
 };
 

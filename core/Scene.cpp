@@ -50,7 +50,8 @@ SectionProps parse_section(const SceneNode& s) {
 LinkSpec parse_link(const SceneNode& mechanism, const std::string& name, const std::string& form) {
   const SceneNode links = mechanism.at("links");
   const SceneNode l = links.at(name);
-  l.allow({"length", "mass", "mass_points", "rigid", "material", "section"});
+  const bool fe = form == "hermite_fe";
+  l.allow({"length", "mass", fe ? "elements" : "mass_points", "rigid", "material", "section"});
   LinkSpec spec;
   spec.name = name;
   spec.where = l.where();
@@ -58,7 +59,13 @@ LinkSpec parse_link(const SceneNode& mechanism, const std::string& name, const s
   spec.rigid = l.boolean("rigid", false);
   if (spec.rigid && l.has("mass_points"))
     l.at("mass_points").fail("a rigid link has no elastic degrees of freedom: remove mass_points or rigid");
-  if (!spec.rigid) {
+  if (spec.rigid && l.has("elements"))
+    l.at("elements").fail("a rigid link has no elastic degrees of freedom: remove elements or rigid");
+  if (fe && !spec.rigid) {
+    const SceneNode k = l.at("elements");
+    spec.elements = static_cast<int>(k.integer(1, kMaxFiniteElements));
+  }
+  if (!spec.rigid && !fe) {
     const SceneNode points = l.at("mass_points");
     const long n = points.integer(1, 2000000000L);
     const bool moment = form == "moment";
@@ -94,6 +101,9 @@ LinkSpec parse_link(const SceneNode& mechanism, const std::string& name, const s
     spec.E = E;
     spec.I = sec.I;
     spec.fibre_distance = sec.fibre_distance;
+    spec.area = sec.area;
+    if (fe && !(sec.area > 0))
+      section_node->fail("element hermite_fe needs the section's area (axial stiffness EA): give area, circle or rectangle");
   }
 
   if (l.has("mass")) {
@@ -120,9 +130,18 @@ Scene load_scene(const std::string& file, const std::vector<std::string>& overri
   if (!s.mechanism.is_map()) s.mechanism.fail("expected a map with a 'type'");
 
   if (auto m = root.find("model")) {
-    m->allow({"form", "coriolis", "initial_acceleration", "torque_coupling", "geometric_stiffness"});
+    m->allow({"form", "coriolis", "initial_acceleration", "torque_coupling", "geometric_stiffness", "element",
+              "mass", "crank_root"});
     s.model.geometric_stiffness = m->boolean("geometric_stiffness", true);
     s.model.form = m->choice("form", "load", {"load", "moment"});
+    s.model.element = m->choice("element", "lumped_fd", {"lumped_fd", "hermite_fe"});
+    s.model.mass = m->choice("mass", "consistent", {"consistent", "lumped"});
+    s.model.crank_root = m->choice("crank_root", "clamped", {"clamped", "pinned"});
+    if (s.model.element != "hermite_fe")
+      for (const char* key : {"mass", "crank_root"})
+        if (m->has(key)) m->at(key).fail(std::string(key) + " applies to element: hermite_fe only");
+    if (s.model.element == "hermite_fe" && m->has("form") && s.model.form == "moment")
+      m->at("form").fail("form: moment is the lumped_fd link's seed form; hermite_fe has none");
     s.model.initial_acceleration =
         m->choice("initial_acceleration", "consistent", {"consistent", "zero"});
     if (m->boolean("coriolis", false))

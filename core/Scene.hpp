@@ -20,13 +20,21 @@ inline constexpr long kMaxMassPointsMomentForm = 2000;
 
 // Reads mechanism.links.<name> with the mechanism-wide material and section as defaults. A link
 // with `rigid: true` takes no mass_points and needs material and section only to compute its mass.
-// `form` (load | moment) selects the mass-point cap above.
+// `form` (load | moment) selects the mass-point cap above; form "hermite_fe" reads `elements: k`
+// (at most kMaxFiniteElements) instead of mass_points, and the section's area.
+// Cap on a finite-element link's elements: 3 DOFs per node, about 1 kB per element in the coupled
+// model with its CHOLMOD factor; the cap keeps one link below ~200 MB.
+inline constexpr long kMaxFiniteElements = 200000;
+
 LinkSpec parse_link(const SceneNode& mechanism, const std::string& name, const std::string& form = "load");
 
 struct ModelOptions {
   std::string form = "load";                       // load (production) | moment (seed reference)
   std::string initial_acceleration = "consistent"; // consistent | zero
   bool geometric_stiffness = true;                 // centrifugal and axial-force stiffness
+  std::string element = "lumped_fd";               // lumped_fd | hermite_fe (finite-element links)
+  std::string mass = "consistent";                 // hermite_fe: consistent | lumped
+  std::string crank_root = "clamped";              // hermite_fe: clamped | pinned
 };
 
 struct DampingSpec {

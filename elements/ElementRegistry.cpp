@@ -1,6 +1,7 @@
 #include "elements/ElementRegistry.hpp"
 
 #include "core/Error.hpp"
+#include "elements/HermiteFeLink.hpp"
 #include "elements/LumpedFdLink.hpp"
 #include "elements/RigidLink.hpp"
 
@@ -34,6 +35,8 @@ const ElementRegistry& elements() {
           [](const LinkSpec& s) { return std::make_unique<LumpedFdLink>(s); });
     r.add("lumped_fd_moment", "concentrated-mass link in the seed's moment form (dense, reference)",
           [](const LinkSpec& s) { return std::make_unique<LumpedFdMomentLink>(s); });
+    r.add("hermite_fe", "finite-element link: k planar frame elements (linear axial, cubic Hermite bending), hinges shared",
+          [](const LinkSpec& s) { return std::make_unique<HermiteFeLink>(s); });
     r.add("rigid", "rigid link: no elastic DOFs, its mass only in the rigid reactions",
           [](const LinkSpec& s) { return std::make_unique<RigidLink>(s); });
     return r;
@@ -43,6 +46,7 @@ const ElementRegistry& elements() {
 
 std::string element_kind(const LinkSpec& spec, const std::string& form) {
   if (spec.rigid) return "rigid";
+  if (form == "hermite_fe") return "hermite_fe";
   return form == "moment" ? "lumped_fd_moment" : "lumped_fd";
 }
 

@@ -4,6 +4,7 @@
 // YAML node (elements never see YAML), so it lives here rather than on core/Registry.
 //   lumped_fd         LumpedFdLink, the production load form
 //   lumped_fd_moment  LumpedFdMomentLink, the seed's moment form (reference)
+//   hermite_fe        HermiteFeLink, planar frame finite elements; hinges shared (model/HingeCoupling)
 //   rigid             RigidLink, no elastic DOFs
 #include <functional>
 #include <map>
@@ -36,8 +37,9 @@ class ElementRegistry {
 
 const ElementRegistry& elements();
 
-// The element kind a link gets today: "rigid" when spec.rigid, else the lumped_fd link in the model
-// form ("load" -> lumped_fd, "moment" -> lumped_fd_moment).
+// The element kind a link gets: "rigid" when spec.rigid, "hermite_fe" for the form "hermite_fe"
+// (model.element: hermite_fe), else the lumped_fd link in the model form ("load" -> lumped_fd,
+// "moment" -> lumped_fd_moment).
 std::string element_kind(const LinkSpec& spec, const std::string& form);
 // elements().make(element_kind(spec, form), spec): every mechanism adapter builds its links this way,
 // so `rigid: true` works everywhere.

@@ -38,6 +38,13 @@ class FourBar final : public Mechanism {
   std::string type() const override { return "four_bar"; }
   std::string describe() const override;
   std::vector<std::string> hinge_names() const override { return {"O1", "A", "B", "O2"}; }
+  // O1: crank start (driven); A: crank end - coupler start; B: coupler end - rocker end; O2: rocker start.
+  MechanismTopology topology() const override {
+    MechanismTopology t;
+    t.ground = {{0, 0}, {2, 0}};
+    t.revolute = {{{0, 1}, {1, 0}}, {{1, 1}, {2, 1}}};
+    return t;
+  }
   using Mechanism::evaluate;
   void evaluate(const DriveValue& drive, RigidState& out) const override;
 

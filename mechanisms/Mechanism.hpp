@@ -16,6 +16,7 @@
 
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/SceneReader.hpp"
@@ -44,6 +45,23 @@ struct LinkInertia {
 // The inertia of an element's mass distribution.
 LinkInertia link_inertia(const LinkElement& e);
 
+// Which link ends meet at which joint: what finite-element links need to share their hinge
+// translations (model/HingeCoupling.hpp). Ends: 0 = a link's start hinge, 1 = its far hinge.
+struct LinkEnd {
+  int link = 0, end = 0;
+};
+struct MechanismTopology {
+  std::vector<std::pair<LinkEnd, LinkEnd>> revolute;  // pins between two links
+  std::vector<LinkEnd> ground;                        // pins to the ground
+  struct Slide {
+    LinkEnd at;
+    double guide_angle = 0;  // global angle of the straight, frictionless guide (rad)
+    double mass = 0;         // the slider's mass (kg)
+  };
+  std::vector<Slide> slides;  // ends on a slider
+  int driven_link = 0;        // its start hinge is the driven shaft
+};
+
 class Mechanism {
  public:
   // links: one per link in the mechanism's link order (documented per mechanism).
@@ -59,6 +77,10 @@ class Mechanism {
   // See the contract above.
   virtual void evaluate(const DriveValue& drive, RigidState& out) const = 0;
   void evaluate(double t, RigidState& out) const { evaluate(drive_->at(t), out); }
+
+  // Which link ends meet at which joint (for links that share hinge DOFs); empty by default: the
+  // links are then independent (rigid-reaction coupling only).
+  virtual MechanismTopology topology() const { return {}; }
 
   int link_count() const { return static_cast<int>(links_.size()); }
   const LinkInertia& link(int k) const { return links_[k]; }

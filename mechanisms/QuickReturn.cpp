@@ -32,7 +32,7 @@ MechanismParts read_quick_return(const SceneNode& node, const std::string& form)
   node.at("links").allow({"crank", "rocker", "link"});
   QuickReturnGeometry g;
   g.side = node.choice("branch", "right", {"right", "left"}) == "right" ? 1 : -1;
-  g.link = parse_link(node, "link").length;
+  g.link = parse_link(node, "link", form).length;
   g.ram_height = node.at("ram_height").number();
   g.pivot_distance = node.at("pivot_distance").positive();
   const LinkSpec crank = parse_link(node, "crank", form), rocker = parse_link(node, "rocker", form);

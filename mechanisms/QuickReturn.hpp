@@ -45,6 +45,16 @@ class QuickReturn final : public Mechanism {
   // (normal to the slot); O1: on the rocker by the ground; C: on the link by the rocker; D: on the
   // ram by the link; guide: on the ram by its guide (x = 0).
   std::vector<std::string> hinge_names() const override { return {"O2", "A", "block", "O1", "C", "D", "guide"}; }
+  // O2: crank start (driven); O1: rocker start; C: rocker end - link start; D: link end on the ram,
+  // guide along +x. The block in the slot is no joint here: it stays the rocker's point load, and
+  // the crank's tip A is held in its chord frame (the slot's moving station is not a node).
+  MechanismTopology topology() const override {
+    MechanismTopology t;
+    t.ground = {{0, 0}, {1, 0}};
+    t.revolute = {{{1, 1}, {2, 0}}};
+    t.slides = {{{2, 1}, 0.0, ram_mass_}};
+    return t;
+  }
   using Mechanism::evaluate;
   void evaluate(const DriveValue& drive, RigidState& out) const override;
 

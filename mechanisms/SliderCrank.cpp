@@ -23,10 +23,10 @@ MechanismParts read_slider_crank(const SceneNode& node, const std::string& form)
   node.allow({"type", "offset", "branch", "material", "section", "links", "slider", "drive"});
   node.at("links").allow({"crank", "rod"});
   SliderCrankGeometry g;
-  g.rod = parse_link(node, "rod").length;
+  g.rod = parse_link(node, "rod", form).length;
   g.side = node.choice("branch", "right", {"right", "left"}) == "right" ? 1 : -1;
   g.offset = node.number("offset", 0.0);
-  g.crank = parse_link(node, "crank").length;
+  g.crank = parse_link(node, "crank", form).length;
   MechanismParts parts;
   parts.elements.push_back(make_link_element(parse_link(node, "crank", form), form));
   parts.elements.push_back(make_link_element(parse_link(node, "rod", form), form));

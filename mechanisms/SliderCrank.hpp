@@ -47,6 +47,15 @@ class SliderCrank final : public Mechanism {
   double offset() const { return dyad_.offset(); }
   double slider_mass() const { return slider_mass_; }
 
+  // O: crank start (driven); A: crank end - rod start; B: rod end on the slider, guide along +x.
+  MechanismTopology topology() const override {
+    MechanismTopology t;
+    t.ground = {{0, 0}};
+    t.revolute = {{{0, 1}, {1, 0}}};
+    t.slides = {{{1, 1}, 0.0, slider_mass_}};
+    return t;
+  }
+
  private:
   double crank_;
   SliderDyad dyad_;

@@ -1,0 +1,191 @@
+#include "elements/HermiteFeLink.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "core/Error.hpp"
+
+namespace flexlink {
+
+namespace {
+
+HermiteFeProperties properties_of(const LinkSpec& spec) {
+  if (spec.elements < 1) throw Error("hermite_fe link '" + spec.name + "': needs elements >= 1");
+  if (!(spec.area > 0))
+    throw InputError(spec.where.empty() ? spec.name : spec.where,
+                     "hermite_fe link '" + spec.name + "' needs the section's area (axial stiffness EA)");
+  HermiteFeProperties p;
+  p.length = spec.length;
+  p.E = spec.E;
+  p.area = spec.area;
+  p.I = spec.I;
+  p.mass = spec.mass;
+  p.fibre_distance = spec.fibre_distance;
+  p.elements = spec.elements;
+  p.lumped_mass = spec.lumped_mass;
+  return p;
+}
+
+}  // namespace
+
+HermiteFeLink::HermiteFeLink(const LinkSpec& spec)
+    : name_(spec.name),
+      beam_(properties_of(spec)),
+      stress_factor_(spec.fibre_distance / spec.I),
+      area_(spec.area) {
+  build_reduction();
+}
+
+void HermiteFeLink::set_lumped_mass(bool lumped) {
+  HermiteFeProperties p = beam_.properties();
+  p.lumped_mass = lumped;
+  beam_ = HermiteFeBeam(p);
+  build_reduction();
+}
+
+void HermiteFeLink::set_ends(const HermiteFeEnd& start, const HermiteFeEnd& end) {
+  ends_[0] = start;
+  ends_[1] = end;
+  foreign_guide_ = start.guide_link != nullptr || end.guide_link != nullptr;
+  build_reduction();
+}
+
+void HermiteFeLink::build_reduction() {
+  const int n = beam_.dofs(), last = beam_.nodes() - 1;
+  std::vector<char> keep(n, 1);
+  for (int w = 0; w < 2; ++w) {
+    const int node = w == 0 ? 0 : last;
+    const HermiteFeEnd& e = ends_[w];
+    if (e.translation == HermiteFeEnd::Translation::fixed) keep[HermiteFeBeam::u_dof(node)] = 0;
+    if (e.translation != HermiteFeEnd::Translation::shared) keep[HermiteFeBeam::v_dof(node)] = 0;
+    if (e.rotation_fixed) keep[HermiteFeBeam::phi_dof(node)] = 0;
+  }
+  kept_.clear();
+  std::vector<int> local(n, -1);
+  for (int d = 0; d < n; ++d)
+    if (keep[d]) local[d] = static_cast<int>(kept_.size()), kept_.push_back(d);
+  pattern_.clear();
+  from_beam_.clear();
+  const auto& bp = beam_.pattern();
+  for (std::size_t k = 0; k < bp.size(); ++k) {
+    const int r = local[bp[k].first], c = local[bp[k].second];
+    if (r < 0 || c < 0) continue;
+    pattern_.emplace_back(r, c);
+    from_beam_.push_back(static_cast<int>(k));
+  }
+  for (int w = 0; w < 2; ++w) {
+    slide_dof_[w] = -1;
+    if (ends_[w].translation == HermiteFeEnd::Translation::slide && ends_[w].slide_mass > 0)
+      slide_dof_[w] = local[HermiteFeBeam::u_dof(w == 0 ? 0 : last)];
+    slide_entry_[w] = -1;
+    for (std::size_t k = 0; k < pattern_.size(); ++k)
+      if (slide_dof_[w] >= 0 && pattern_[k] == std::make_pair(slide_dof_[w], slide_dof_[w])) slide_entry_[w] = static_cast<int>(k);
+  }
+  scratch_.resize(bp.size());
+  full_x_.setZero(n);
+  full_y_.setZero(n);
+}
+
+int HermiteFeLink::translation_dof(int which, int axis) const {
+  const HermiteFeEnd& e = ends_[which];
+  const int node = which == 0 ? 0 : beam_.nodes() - 1;
+  int beam_dof = -1;
+  if (e.translation == HermiteFeEnd::Translation::shared) beam_dof = 3 * node + axis;
+  if (e.translation == HermiteFeEnd::Translation::slide && axis == 0) beam_dof = HermiteFeBeam::u_dof(node);
+  if (beam_dof < 0) return -1;
+  const auto it = std::lower_bound(kept_.begin(), kept_.end(), beam_dof);
+  return static_cast<int>(it - kept_.begin());
+}
+
+double HermiteFeLink::guide(int which) const {
+  const HermiteFeEnd& e = ends_[which];
+  return e.guide_link ? e.guide_link->chord_angle() : e.guide_angle;
+}
+
+void HermiteFeLink::set_damping(double a, double b) {
+  damp_a_ = a;
+  beam_.set_damping(a, b);
+}
+
+bool HermiteFeLink::update(const LinkMotion& motion, const LinkCoupling& coupling) {
+  theta_ = motion.theta;
+  // Frames of the end translations, as angles from the chord: global (shared), the guide (slide).
+  double beta[2] = {0, 0};
+  for (int w = 0; w < 2; ++w) {
+    if (ends_[w].translation == HermiteFeEnd::Translation::shared) beta[w] = -motion.theta;
+    if (ends_[w].translation == HermiteFeEnd::Translation::slide) beta[w] = guide(w) - motion.theta;
+  }
+  bool changed = beam_.update(motion, coupling);
+  // The end rotations enter every matrix: a change of the chord angle changes H. A guide from
+  // another link changes with that link's motion, which this one does not see: always changed.
+  changed = changed || foreign_guide_;
+  beam_.set_end_frames(beta[0], beta[1]);
+  changed = changed || beta[0] != last_beta_[0] || beta[1] != last_beta_[1];
+  last_beta_[0] = beta[0], last_beta_[1] = beta[1];
+  // d'Alembert load of a slider mass on its guide: -m (a_end . e_guide), a_end the end's rigid
+  // acceleration, R'' at the start and R'' + L (alpha e_y - omega^2 e_x) at the far end.
+  const Eigen::Vector2d ex(std::cos(motion.theta), std::sin(motion.theta)), ey(-ex.y(), ex.x());
+  for (int w = 0; w < 2; ++w) {
+    slide_load_[w] = 0;
+    if (slide_dof_[w] < 0) continue;
+    Eigen::Vector2d acc = motion.origin_acc;
+    if (w == 1) acc += length() * (motion.alpha * ey - motion.omega * motion.omega * ex);
+    const double g = guide(w);
+    slide_load_[w] = -ends_[w].slide_mass * acc.dot(Eigen::Vector2d(std::cos(g), std::sin(g)));
+  }
+  return changed;
+}
+
+void HermiteFeLink::values(double cM, double cC, double cK, double* out) const {
+  beam_.values(cM, cC, cK, scratch_.data());
+  for (std::size_t k = 0; k < from_beam_.size(); ++k) out[k] = scratch_[from_beam_[k]];
+  for (int w = 0; w < 2; ++w)
+    if (slide_entry_[w] >= 0) out[slide_entry_[w]] += (cM + cC * damp_a_) * ends_[w].slide_mass;
+}
+
+Eigen::VectorXd HermiteFeLink::expand(Eigen::Ref<const Eigen::VectorXd> local) const {
+  Eigen::VectorXd full = Eigen::VectorXd::Zero(beam_.dofs());
+  for (std::size_t i = 0; i < kept_.size(); ++i) full[kept_[i]] = local[i];
+  return full;
+}
+
+void HermiteFeLink::apply(double cM, double cC, double cK, Eigen::Ref<const Eigen::VectorXd> x,
+                          Eigen::Ref<Eigen::VectorXd> y) const {
+  full_x_.setZero();
+  for (std::size_t i = 0; i < kept_.size(); ++i) full_x_[kept_[i]] = x[i];
+  beam_.apply(cM, cC, cK, full_x_, full_y_);
+  for (std::size_t i = 0; i < kept_.size(); ++i) y[i] = full_y_[kept_[i]];
+  for (int w = 0; w < 2; ++w)
+    if (slide_dof_[w] >= 0) y[slide_dof_[w]] += (cM + cC * damp_a_) * ends_[w].slide_mass * x[slide_dof_[w]];
+}
+
+void HermiteFeLink::load(Eigen::Ref<Eigen::VectorXd> f) const {
+  beam_.load(full_y_);
+  for (std::size_t i = 0; i < kept_.size(); ++i) f[i] = full_y_[kept_[i]];
+  for (int w = 0; w < 2; ++w)
+    if (slide_dof_[w] >= 0) f[slide_dof_[w]] += slide_load_[w];
+}
+
+unsigned HermiteFeLink::output_fields() const {
+  return kDeflection | kSlope | kMoment | kAxialForce | (stress_factor_ > 0 ? kStress : 0u);
+}
+
+void HermiteFeLink::output(Eigen::Ref<const Eigen::VectorXd> dofs, unsigned fields, StationOutput& out) const {
+  HermiteFeBeam::NodalOutput n;
+  beam_.nodal_output(expand(dofs), n);
+  if (fields & kDeflection) out.deflection = n.deflection;
+  if (fields & kSlope) out.slope = n.slope;
+  if (fields & kMoment) out.moment = n.moment;
+  if (fields & kAxialForce) out.axial_force = n.axial;
+  // The fibre at y = -c (lumped_fd's): bending M c / I plus the axial N / A.
+  if ((fields & kStress) && stress_factor_ > 0) out.stress = n.moment * stress_factor_ + n.axial / area_;
+}
+
+void HermiteFeLink::moment(Eigen::Ref<const Eigen::VectorXd> v, Eigen::Ref<Eigen::VectorXd> out) const {
+  HermiteFeBeam::NodalOutput n;
+  beam_.nodal_output(expand(v), n);
+  out = n.moment;
+}
+
+}  // namespace flexlink

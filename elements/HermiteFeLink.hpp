@@ -1,0 +1,102 @@
+#pragma once
+// The finite-element link as the elastic model sees it (`element: hermite_fe`): HermiteFeBeam's
+// frame elements, with the end conditions that join it to its neighbours (docs/model.md,
+// "Finite-element links"). Its local DOFs are the beam's DOFs that are not held:
+//  - an end whose translations are `fixed` (ground pivot, a rigid neighbour, or a link that is not
+//    coupled) drops both; `shared` keeps both, in the global frame, for the elastic model to share
+//    with the neighbour's; `slide` keeps only the component along a guide (a slider's line, or the
+//    chord of a pinned crank), the transverse one is held;
+//  - an end's rotation is free (pinned) unless `rotation_fixed` (a crank clamped to its shaft).
+// Default ends: both translations fixed, rotations free: the link pinned at both hinges of its chord
+// frame, as lumped_fd (links independent, rigid-reaction coupling).
+//
+// Contract: set_ends() is called before the model numbers the DOFs (dofs() changes with it) and
+// never afterwards. A guide taken from another link (HermiteFeEnd::guide_link) needs that link
+// updated first: the model updates the elements in link order, so it must have a lower index.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/LinkSpec.hpp"
+#include "elements/HermiteFeBeam.hpp"
+#include "elements/LinkElement.hpp"
+
+namespace flexlink {
+
+class HermiteFeLink;
+
+struct HermiteFeEnd {
+  enum class Translation { fixed, shared, slide };
+  Translation translation = Translation::fixed;
+  // slide: the guide's global angle (rad), or the chord of guide_link when that is set.
+  double guide_angle = 0;
+  const HermiteFeLink* guide_link = nullptr;
+  double slide_mass = 0;  // slide: a point mass moving with the end along the guide (kg)
+  bool rotation_fixed = false;
+};
+
+class HermiteFeLink final : public LinkElement {
+ public:
+  // spec.elements elements (>= 1), consistent mass unless spec.lumped_mass; spec.area > 0.
+  explicit HermiteFeLink(const LinkSpec& spec);
+
+  // Consistent (false, the default) or HRZ-lumped mass; before set_ends(), like it.
+  void set_lumped_mass(bool lumped);
+  // End conditions at the start (0) and far (1) hinge; see the contract above.
+  void set_ends(const HermiteFeEnd& start, const HermiteFeEnd& end);
+  const HermiteFeEnd& end(int which) const { return ends_[which]; }
+  // Local index of the end's translation along global x (axis 0) or y (axis 1) when `shared`, or
+  // along the guide (axis 0) when `slide`; -1 when that translation is held.
+  int translation_dof(int which, int axis) const;
+  // Chord angle of the last update() (rad): a guide for a neighbour's end.
+  double chord_angle() const { return theta_; }
+  const HermiteFeBeam& beam() const { return beam_; }
+  // The beam DOF of each local DOF.
+  const std::vector<int>& kept() const { return kept_; }
+
+  const std::string& name() const override { return name_; }
+  int dofs() const override { return static_cast<int>(kept_.size()); }
+  double length() const override { return beam_.length(); }
+  double mass() const override { return beam_.mass(); }
+  double first_moment() const override { return beam_.first_moment(); }
+  double second_moment() const override { return beam_.second_moment(); }
+  const Eigen::VectorXd& stations() const override { return beam_.node_stations(); }
+  unsigned output_fields() const override;
+  void output(Eigen::Ref<const Eigen::VectorXd> dofs, unsigned fields, StationOutput& out) const override;
+  void set_damping(double a, double b) override;
+  bool is_symmetric() const override { return true; }
+  bool mass_is_diagonal() const override { return beam_.properties().lumped_mass; }
+  void set_geometric_stiffness(bool on) override { beam_.set_geometric_stiffness(on); }
+  bool update(const LinkMotion& motion, const LinkCoupling& coupling) override;
+  const std::vector<std::pair<int, int>>& pattern() const override { return pattern_; }
+  void values(double cM, double cC, double cK, double* out) const override;
+  void apply(double cM, double cC, double cK, Eigen::Ref<const Eigen::VectorXd> x,
+             Eigen::Ref<Eigen::VectorXd> y) const override;
+  void load(Eigen::Ref<Eigen::VectorXd> f) const override;
+  double stress_per_moment() const override { return stress_factor_; }
+  void moment(Eigen::Ref<const Eigen::VectorXd> v, Eigen::Ref<Eigen::VectorXd> out) const override;
+
+ private:
+  void build_reduction();
+  double guide(int which) const;  // the end's guide angle (global, rad)
+  Eigen::VectorXd expand(Eigen::Ref<const Eigen::VectorXd> local) const;
+
+  std::string name_;
+  HermiteFeBeam beam_;
+  HermiteFeEnd ends_[2];
+  double stress_factor_ = 0, area_ = 0;
+  double damp_a_ = 0;
+  std::vector<int> kept_;                         // local -> beam DOF
+  std::vector<std::pair<int, int>> pattern_;      // local pattern
+  std::vector<int> from_beam_;                    // local pattern entry -> beam pattern entry
+  int slide_dof_[2] = {-1, -1};                   // local DOF of a slide with mass, per end
+  int slide_entry_[2] = {-1, -1};                 // its diagonal entry in pattern()
+  double last_beta_[2] = {0, 0};                  // end frames of the previous update()
+  double slide_load_[2] = {0, 0};                 // its d'Alembert load (N)
+  double theta_ = 0;
+  bool foreign_guide_ = false;
+  mutable std::vector<double> scratch_;
+  mutable Eigen::VectorXd full_x_, full_y_;
+};
+
+}  // namespace flexlink
