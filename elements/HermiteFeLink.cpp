@@ -47,7 +47,6 @@ void HermiteFeLink::set_lumped_mass(bool lumped) {
 void HermiteFeLink::set_ends(const HermiteFeEnd& start, const HermiteFeEnd& end) {
   ends_[0] = start;
   ends_[1] = end;
-  foreign_guide_ = start.guide_link != nullptr || end.guide_link != nullptr;
   build_reduction();
 }
 
@@ -117,9 +116,8 @@ bool HermiteFeLink::update(const LinkMotion& motion, const LinkCoupling& couplin
     if (ends_[w].translation == HermiteFeEnd::Translation::slide) beta[w] = guide(w) - motion.theta;
   }
   bool changed = beam_.update(motion, coupling);
-  // The end rotations enter every matrix: a change of the chord angle changes H. A guide from
-  // another link changes with that link's motion, which this one does not see: always changed.
-  changed = changed || foreign_guide_;
+  // The end rotations enter every matrix: a change of the chord angle, or of a guide link's (updated
+  // before this one, see the header), changes H.
   beam_.set_end_frames(beta[0], beta[1]);
   changed = changed || beta[0] != last_beta_[0] || beta[1] != last_beta_[1];
   last_beta_[0] = beta[0], last_beta_[1] = beta[1];

@@ -94,7 +94,6 @@ class HermiteFeLink final : public LinkElement {
   double last_beta_[2] = {0, 0};                  // end frames of the previous update()
   double slide_load_[2] = {0, 0};                 // its d'Alembert load (N)
   double theta_ = 0;
-  bool foreign_guide_ = false;
   mutable std::vector<double> scratch_;
   mutable Eigen::VectorXd full_x_, full_y_;
 };

@@ -125,6 +125,26 @@ TEST(HermiteFeCoupling, FourBarMatrixIsSymmetricPositiveDefinite) {
   }
 }
 
+// CHOLMOD's symbolic analysis is done once per operator (integrators/Integrator.cpp) and the numeric
+// factorization only when a value changed: with the linkage at rest (drive speed 0) every matrix is
+// constant, so 100 steps factor H once, crank clamped or pinned (the pinned crank's neighbour reads
+// the crank's chord as its guide, and sees that it did not move); moving, every step refactors
+// (the chord angles turn the shared hinges' frames, and K_g(t) changes).
+TEST(HermiteFeCoupling, FactorsOnlyWhenValuesChange) {
+  for (const std::string root : {"clamped", "pinned"}) {
+    for (const bool moving : {false, true}) {
+      std::vector<std::string> set = {"model.crank_root=" + root, "time.steps=100", "time.end=0.1"};
+      if (!moving) set.push_back("mechanism.drive={law: constant_speed, theta0_deg: 30, omega: 0}");
+      const Scene scene = load_scene(FLEXLINK_SOURCE_DIR "/input/vesal_fourbar_fe.yaml", set);
+      Model m = build_model(scene);
+      simulate(scene, m, [](const State&, const RigidState&) {});
+      const long newmark = m.solver->factorizations();
+      if (moving) EXPECT_GE(newmark, 100) << root;
+      else EXPECT_LE(newmark, 2) << root << ": the mass solve of the start and one H";
+    }
+  }
+}
+
 // Mid-span deflection of link `k` (relative to its deformed chord) over a run, from the element's
 // output mapping; peak |value| returned.
 double midspan_peak(const Scene& scene, int k) {
