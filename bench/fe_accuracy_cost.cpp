@@ -73,7 +73,7 @@ int main(int argc, char** argv) {
   const long largest = argc > 1 ? std::atol(argv[1]) : 100000;
   std::printf("# 1. cost per DOF per Newmark step, seed four-bar\n");
   std::printf("%-10s %-8s %10s %14s %s\n", "model", "scale", "n", "ns/DOF/step", "solver");
-  for (long s : {1L, 4L, 16L, 64L, 256L, 1024L, 2048L}) {
+  for (long s : {1L, 4L, 16L, 64L, 256L, 1024L, 1852L}) {  // n up to 1e5
     const int steps = s <= 64 ? 200 : 20;
     // hermite_fe: (4, 8, 6) elements x s -> n = 54 s - 1 DOFs; lumped_fd: (5, 13, 10) x s -> 28 s.
     const Scene fe = load_scene(kSeedFe, {"solver.type=cholmod", "output.fields=[deflection]",
