@@ -32,3 +32,8 @@ target_compile_definitions(bench_linkage PRIVATE FLEXLINK_SOURCE_DIR="${PROJECT_
 # Steady state (shooting) against the transient, the 100-speed sweep, and a long link (docs/analyses.md).
 add_executable(bench_steady bench_steady.cpp)
 target_link_libraries(bench_steady PRIVATE flexlink)
+
+# Finite-element links (coupled, CHOLMOD) against lumped_fd (banded): cost per DOF and accuracy per cost.
+add_executable(fe_accuracy_cost fe_accuracy_cost.cpp)
+target_link_libraries(fe_accuracy_cost PRIVATE flexlink)
+target_compile_definitions(fe_accuracy_cost PRIVATE FLEXLINK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
