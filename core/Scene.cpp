@@ -107,7 +107,10 @@ LinkSpec parse_link(const SceneNode& mechanism, const std::string& name, const s
 }
 
 Scene load_scene(const std::string& file, const std::vector<std::string>& overrides) {
-  const SceneNode root = load_scene_tree(file, overrides);
+  return load_scene(load_scene_tree(file, overrides), file);
+}
+
+Scene load_scene(const SceneNode& root, const std::string& file) {
   root.allow({"schema", "mechanism", "model", "damping", "time", "integrator", "solver", "output"});
   const long schema = root.at("schema").integer(1, 1000);
   if (schema != 1) root.at("schema").fail("this flexlink reads schema 1");

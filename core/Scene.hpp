@@ -70,5 +70,7 @@ struct Scene {
 
 // Reads and checks everything but the mechanism's and the integrator's own keys.
 Scene load_scene(const std::string& file, const std::vector<std::string>& overrides = {});
+// The same checks on a tree already read (scene_tree() in core/SceneReader.hpp); `file` names it.
+Scene load_scene(const SceneNode& root, const std::string& file);
 
 }  // namespace flexlink

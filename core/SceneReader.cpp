@@ -216,17 +216,25 @@ std::string SceneNode::choice(const std::string& key, const char* fallback,
   return has(key) ? at(key).choice(options) : std::string(fallback);
 }
 
-SceneNode load_scene_tree(const std::string& file, const std::vector<std::string>& overrides) {
-  auto source = std::make_shared<SceneSource>();
-  source->file = file;
-  std::ifstream in(file);
-  if (!in) throw InputError(file, "cannot open the scene file");
-  YAML::Node root;
+YAML::Node parse_scene(const std::string& text, const std::string& file) {
   try {
-    root = YAML::Load(in);
+    return YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw InputError(mark_text(file, e.mark), "malformed YAML: " + e.msg);
   }
+}
+
+SceneNode load_scene_tree(const std::string& file, const std::vector<std::string>& overrides) {
+  std::ifstream in(file);
+  if (!in) throw InputError(file, "cannot open the scene file");
+  std::stringstream text;
+  text << in.rdbuf();
+  return scene_tree(parse_scene(text.str(), file), file, overrides);
+}
+
+SceneNode scene_tree(YAML::Node root, const std::string& file, const std::vector<std::string>& overrides) {
+  auto source = std::make_shared<SceneSource>();
+  source->file = file;
   if (!root.IsMap()) throw InputError(file, "a scene must be a map of keys");
   for (const auto& o : overrides) {
     const auto eq = o.find('=');

@@ -65,6 +65,12 @@ class SceneNode {
 // Parses the file, applies "key.path=value" overrides (value parsed as YAML, so typed like the
 // file), and returns the root. Parse errors become InputError with file:line:column.
 SceneNode load_scene_tree(const std::string& file, const std::vector<std::string>& overrides);
+// The two halves of load_scene_tree, for scenes that do not come from a file on disk (the Python
+// module keeps a scene's text, or builds the tree from a dict): parse_scene() parses `text` as the
+// contents of `file` (errors name file:line:col); scene_tree() checks that `root` is a map, applies
+// the overrides to it (it is modified: pass a fresh tree) and returns it with `file` as its source.
+YAML::Node parse_scene(const std::string& text, const std::string& file);
+SceneNode scene_tree(YAML::Node root, const std::string& file, const std::vector<std::string>& overrides);
 
 // Closest candidate by edit distance, or "" when nothing is reasonably close.
 std::string closest_match(const std::string& word, const std::vector<std::string>& candidates);

@@ -46,23 +46,23 @@ void AtomicFile::commit() {
 }
 
 namespace {
-void header(fmt::memory_buffer& b, const Mechanism& m, const std::vector<int>& columns) {
+void header(fmt::memory_buffer& b, const std::vector<std::string>& columns) {
   fmt::format_to(std::back_inserter(b), "t");
-  for (int dof : columns)
-    for (int k = 0; k < m.link_count(); ++k)
-      if (dof >= m.offset(k) && dof < m.offset(k + 1))
-        fmt::format_to(std::back_inserter(b), ",{}.{}", m.element(k).name(), dof - m.offset(k) + 1);
+  for (const auto& c : columns) fmt::format_to(std::back_inserter(b), ",{}", c);
   b.push_back('\n');
 }
 inline void number(fmt::memory_buffer& b, double x) { fmt::format_to(std::back_inserter(b), ",{:.17g}", x); }
-}  // namespace
 
-Recorder::Recorder(const Scene& scene, const Mechanism& mechanism, const fs::path& dir)
-    : mechanism_(mechanism), spec_(scene.output) {
+const fs::path& checked_directory(const fs::path& dir) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec || !fs::is_directory(dir))
     throw Error(fmt::format("{}: cannot create the output directory: {}", dir.string(), ec.message()));
+  return dir;
+}
+}  // namespace
+
+RecordRows::RecordRows(const Scene& scene, const Mechanism& mechanism) : mechanism_(mechanism), spec_(scene.output) {
   const int links = mechanism.link_count();
   extremes_.resize(links);
   for (int k = 0; k < links; ++k) {
@@ -81,25 +81,33 @@ Recorder::Recorder(const Scene& scene, const Mechanism& mechanism, const fs::pat
   for (int dof : columns_) moment_link_[column_link_[dof]] = need_moment_;
   for (int k = 0; k < links; ++k) extremes_[k].has_moment = moment_link_[k];
   for (int k = 0; k < links; ++k) extremes_[k].has_stress = moment_link_[k] && spec_.stress && fibre_[k] > 0;
-  auto open = [&](const char* name) {
-    files_.push_back(std::make_unique<AtomicFile>(dir, name));
-    return files_.back().get();
-  };
-  if (spec_.deflection) header((deflection_ = open("deflection.csv"))->buffer(), mechanism, columns_);
-  if (spec_.moment) header((moment_ = open("moment.csv"))->buffer(), mechanism, columns_);
-  if (spec_.stress) header((stress_ = open("stress.csv"))->buffer(), mechanism, stress_columns_);
-  if (spec_.reactions) {
-    reactions_ = open("reactions.csv");
-    auto& b = reactions_->buffer();
-    fmt::format_to(std::back_inserter(b), "t,T");
-    for (const auto& h : mechanism.hinge_names()) fmt::format_to(std::back_inserter(b), ",{0}.x,{0}.y", h);
-    b.push_back('\n');
-  }
   moment_values_.resize(mechanism.dofs());
+  if (spec_.deflection) deflection_.resize(columns_.size());
+  if (spec_.moment) moment_.resize(columns_.size());
+  if (spec_.stress) stress_.resize(stress_columns_.size());
+  if (spec_.reactions) reactions_.resize(1 + 2 * mechanism.hinge_names().size());
 }
 
-void Recorder::record(const RigidState& rigid, const Vector& u) {
-  const double t = rigid.t;
+std::vector<std::string> RecordRows::names(const std::vector<int>& columns) const {
+  const Mechanism& m = mechanism_;
+  std::vector<std::string> out;
+  for (int dof : columns)
+    for (int k = 0; k < m.link_count(); ++k)
+      if (dof >= m.offset(k) && dof < m.offset(k + 1))
+        out.push_back(fmt::format("{}.{}", m.element(k).name(), dof - m.offset(k) + 1));
+  return out;
+}
+
+std::vector<std::string> RecordRows::field_columns() const { return names(columns_); }
+std::vector<std::string> RecordRows::stress_columns() const { return names(stress_columns_); }
+std::vector<std::string> RecordRows::reaction_columns() const {
+  std::vector<std::string> out{"T"};
+  for (const auto& h : mechanism_.hinge_names()) out.push_back(h + ".x"), out.push_back(h + ".y");
+  return out;
+}
+
+void RecordRows::compute(const RigidState& rigid, const Vector& u) {
+  const double t = t_ = rigid.t;
   const int links = mechanism_.link_count();
   for (int k = 0; k < links; ++k) {
     const LinkElement& e = mechanism_.element(k);
@@ -121,28 +129,50 @@ void Recorder::record(const RigidState& rigid, const Vector& u) {
       }
     }
   }
-  auto row = [&](AtomicFile* f, const std::vector<int>& columns, auto value) {
-    if (!f) return;
-    auto& b = f->buffer();
-    fmt::format_to(std::back_inserter(b), "{:.17g}", t);
-    for (int i : columns) number(b, value(i));
-    b.push_back('\n');
-    f->flush_if_large();
-  };
-  row(deflection_, columns_, [&](int i) { return u[i]; });
-  row(moment_, columns_, [&](int i) { return moment_values_[i]; });
-  row(stress_, stress_columns_, [&](int i) { return moment_values_[i] * fibre_[column_link_[i]]; });
-  if (reactions_) {
-    auto& b = reactions_->buffer();
-    fmt::format_to(std::back_inserter(b), "{:.17g}", t);
-    number(b, rigid.drive_torque);
-    for (const auto& f : rigid.hinge_force) number(b, f.x()), number(b, f.y());
-    b.push_back('\n');
-    reactions_->flush_if_large();
+  for (std::size_t c = 0; c < deflection_.size(); ++c) deflection_[c] = u[columns_[c]];
+  for (std::size_t c = 0; c < moment_.size(); ++c) moment_[c] = moment_values_[columns_[c]];
+  for (std::size_t c = 0; c < stress_.size(); ++c) {
+    const int i = stress_columns_[c];
+    stress_[c] = moment_values_[i] * fibre_[column_link_[i]];
+  }
+  if (!reactions_.empty()) {
+    reactions_[0] = rigid.drive_torque;
+    std::size_t c = 1;
+    for (const auto& f : rigid.hinge_force) reactions_[c++] = f.x(), reactions_[c++] = f.y();
   }
 }
 
-void Recorder::select_columns(const OutputSpec& spec) {
+Recorder::Recorder(const Scene& scene, const Mechanism& mechanism, const fs::path& dir)
+    : dir_(checked_directory(dir)), rows_(scene, mechanism) {
+  auto open = [&](const char* name, const std::vector<std::string>& columns) {
+    files_.push_back(std::make_unique<AtomicFile>(dir_, name));
+    header(files_.back()->buffer(), columns);
+    return files_.back().get();
+  };
+  const OutputSpec& spec = rows_.spec();
+  if (spec.deflection) deflection_ = open("deflection.csv", rows_.field_columns());
+  if (spec.moment) moment_ = open("moment.csv", rows_.field_columns());
+  if (spec.stress) stress_ = open("stress.csv", rows_.stress_columns());
+  if (spec.reactions) reactions_ = open("reactions.csv", rows_.reaction_columns());
+}
+
+void Recorder::record(const RigidState& rigid, const Vector& u) {
+  rows_.compute(rigid, u);
+  auto row = [&](AtomicFile* f, const std::vector<double>& values) {
+    if (!f) return;
+    auto& b = f->buffer();
+    fmt::format_to(std::back_inserter(b), "{:.17g}", rows_.t());
+    for (const double x : values) number(b, x);
+    b.push_back('\n');
+    f->flush_if_large();
+  };
+  row(deflection_, rows_.deflection());
+  row(moment_, rows_.moment());
+  row(stress_, rows_.stress());
+  row(reactions_, rows_.reactions());
+}
+
+void RecordRows::select_columns(const OutputSpec& spec) {
   const Mechanism& m = mechanism_;
   std::vector<std::string> names;
   for (int k = 0; k < m.link_count(); ++k) {

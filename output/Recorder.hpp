@@ -47,18 +47,33 @@ struct LinkExtremes {
   double max_moment = 0;
 };
 
-// Writes the fields the scene asks for at each recorded step.
-class Recorder {
+// The numbers of one recorded step, column by column as the CSV files hold them, and the per-link
+// extremes. The Recorder writes these rows; in-memory results (the Python module) copy them, so
+// both hold the same doubles.
+class RecordRows {
  public:
-  Recorder(const Scene& scene, const Mechanism& mechanism, const std::filesystem::path& dir);
-  // u: deflections of all DOFs at rigid.t.
-  void record(const RigidState& rigid, const Vector& u);
-  void commit();
+  // Selects the columns (output.links / output.points) and checks them against the mechanism;
+  // InputError naming the scene key when they do not fit.
+  RecordRows(const Scene& scene, const Mechanism& mechanism);
+  // Computes the rows of the step at rigid.t with deflections u of all DOFs, and updates the extremes.
+  void compute(const RigidState& rigid, const Vector& u);
+
+  const OutputSpec& spec() const { return spec_; }
+  // Column names after "t", in file order: deflection.csv and moment.csv share field_columns().
+  std::vector<std::string> field_columns() const;
+  std::vector<std::string> stress_columns() const;
+  std::vector<std::string> reaction_columns() const;  // "T", then "<hinge>.x", "<hinge>.y"
+  // The rows of the last compute() (empty for a field not asked for).
+  double t() const { return t_; }
+  const std::vector<double>& deflection() const { return deflection_; }
+  const std::vector<double>& moment() const { return moment_; }
+  const std::vector<double>& stress() const { return stress_; }
+  const std::vector<double>& reactions() const { return reactions_; }
   const std::vector<LinkExtremes>& extremes() const { return extremes_; }
-  std::vector<std::string> files() const;
 
  private:
   void select_columns(const OutputSpec& spec);
+  std::vector<std::string> names(const std::vector<int>& columns) const;
 
   const Mechanism& mechanism_;
   OutputSpec spec_;
@@ -68,10 +83,27 @@ class Recorder {
   std::vector<int> column_link_;     // link of each global DOF
   std::vector<bool> moment_link_;    // links whose moment is computed at recorded steps
   std::vector<double> fibre_;  // per link: stress per moment c/I, 0 = unknown
-  std::vector<std::unique_ptr<AtomicFile>> files_;
-  AtomicFile *deflection_ = nullptr, *moment_ = nullptr, *stress_ = nullptr, *reactions_ = nullptr;
   std::vector<LinkExtremes> extremes_;
   Vector moment_values_;
+  double t_ = 0;
+  std::vector<double> deflection_, moment_, stress_, reactions_;
+};
+
+// Writes the fields the scene asks for at each recorded step.
+class Recorder {
+ public:
+  Recorder(const Scene& scene, const Mechanism& mechanism, const std::filesystem::path& dir);
+  // u: deflections of all DOFs at rigid.t.
+  void record(const RigidState& rigid, const Vector& u);
+  void commit();
+  const std::vector<LinkExtremes>& extremes() const { return rows_.extremes(); }
+  std::vector<std::string> files() const;
+
+ private:
+  std::filesystem::path dir_;  // created before the rows check the columns
+  RecordRows rows_;
+  std::vector<std::unique_ptr<AtomicFile>> files_;
+  AtomicFile *deflection_ = nullptr, *moment_ = nullptr, *stress_ = nullptr, *reactions_ = nullptr;
 };
 
 }  // namespace flexlink
