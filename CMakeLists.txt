@@ -13,6 +13,23 @@ option(FLEXLINK_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(FLEXLINK_BUILD_BENCH "Build the benchmarks in bench/" ON)
 option(FLEXLINK_BUILD_FUZZER "Build the libFuzzer target for the scene loader (clang only)" OFF)
 option(FLEXLINK_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# The Python package (python/, docs/python.md): on by default when pybind11 and the headers of
+# FLEXLINK_PYTHON_EXECUTABLE's Python are found; off in sanitizer and fuzzer builds (an
+# instrumented module cannot be loaded into the uninstrumented interpreter).
+set(FLEXLINK_PYTHON_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python the module is built for (Debian's: numpy, pandas)")
+set(_flexlink_python_default OFF)
+if(NOT FLEXLINK_SANITIZE AND NOT FLEXLINK_BUILD_FUZZER)
+  set(Python_EXECUTABLE ${FLEXLINK_PYTHON_EXECUTABLE})
+  find_package(Python COMPONENTS Interpreter Development.Module QUIET)
+  if(Python_FOUND)
+    set(PYBIND11_FINDPYTHON ON)
+    find_package(pybind11 CONFIG QUIET)
+  endif()
+  if(Python_FOUND AND pybind11_FOUND)
+    set(_flexlink_python_default ON)
+  endif()
+endif()
+option(FLEXLINK_BUILD_PYTHON "Build the Python module (needs pybind11-dev and python3-dev)" ${_flexlink_python_default})
 include(GNUInstallDirs)
 
 if(FLEXLINK_SANITIZE)
@@ -54,6 +71,12 @@ file(GLOB FLEXLINK_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/output/*.cpp)
 add_library(flexlink ${FLEXLINK_SOURCES})
 add_library(flexlink::flexlink ALIAS flexlink)
+if(FLEXLINK_BUILD_PYTHON)
+  # The static library is linked into the Python module, a shared object. Without semantic
+  # interposition the compiler still inlines and calls directly within the library.
+  set_target_properties(flexlink PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_compile_options(flexlink PRIVATE -fno-semantic-interposition)
+endif()
 # SuiteSparse paths stay out of the installed package: flexlinkConfig.cmake finds them again.
 target_include_directories(flexlink PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
@@ -81,6 +104,14 @@ endif()
 
 if(FLEXLINK_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+
+if(FLEXLINK_BUILD_PYTHON)
+  if(NOT pybind11_FOUND)
+    message(FATAL_ERROR "FLEXLINK_BUILD_PYTHON needs pybind11 (Debian: pybind11-dev) and the headers of "
+                        "${FLEXLINK_PYTHON_EXECUTABLE} (python3-dev)")
+  endif()
+  add_subdirectory(python)
 endif()
 # Installation: library, headers (keeping their folder layout
 # under include/flexlink), the CLI, and a CMake package: find_package(flexlink) gives

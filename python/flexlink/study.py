@@ -1,0 +1,199 @@
+"""Parameter studies: every combination of a grid of scene keys, one row per case (docs/python.md).
+
+    frame = flexlink.study(scene, grid={"mechanism.drive.omega": [50, 100, 150],
+                                        "mechanism.links.coupler.mass_points": [9, 13]})
+
+Cases run in local processes (executor=None: one per core), in any concurrent.futures executor,
+or on a Dask cluster (a distributed.Client). Each case starts from the same scene with its values
+set like --set, so its numbers do not depend on where or in which order it ran; only the
+`seconds` column (its wall time) does. A case that fails is a row whose `error` holds the message;
+it never stops the others.
+"""
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+import concurrent.futures as cf
+import itertools
+import math
+import multiprocessing
+import os
+import signal
+import time
+
+from . import _flexlink
+
+__all__ = ["study", "run_cases"]
+
+ANALYSES = ("run", "steady")
+
+
+def _result_columns(summary_links: Mapping) -> dict:
+    out = {}
+    for link, x in summary_links.items():
+        if x.get("rigid"):
+            continue
+        if "max_abs_stress" in x:
+            out[f"{link}.max_abs_stress"] = x["max_abs_stress"]
+        out[f"{link}.max_abs_deflection"] = x["max_abs_deflection"]
+    return out
+
+
+def run_cases(scene_core: _flexlink.Scene, keys: Sequence[str], cases: Sequence[tuple[int, tuple]]) -> list[dict]:
+    """Runs cases (index, values) of a study in this process; one dict per case. Workers call this."""
+    rows = []
+    for index, values in cases:
+        start = time.perf_counter()
+        row = {"case": index}
+        try:
+            scene = scene_core.copy()
+            scene.set_overrides([_flexlink.Scene.override_text(k, v) for k, v in zip(keys, values)])
+            data = _flexlink.run(scene, False, False)
+            row.update(_result_columns(data.summary["links"]))
+            row["error"] = None
+        except _flexlink.Error as e:
+            row["error"] = str(e)
+        except Exception as e:  # a bad grid value (TypeError), out of memory, ...: the case's own failure
+            row["error"] = f"{type(e).__name__}: {e}"
+        row["seconds"] = time.perf_counter() - start
+        rows.append(row)
+    return rows
+
+
+def _ignore_sigint():
+    # Ctrl-C reaches the whole process group; the parent stops the study and ends the workers.
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def _local_workers() -> int:
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # not Linux
+        return os.cpu_count() or 1
+
+
+def _is_dask_client(executor) -> bool:
+    return type(executor).__module__.split(".")[0] == "distributed" and hasattr(executor, "scheduler_info")
+
+
+def _end_pool(pool: cf.ProcessPoolExecutor) -> None:
+    """Ends a process pool now: pending cases cancelled, running workers terminated and reaped."""
+    # concurrent.futures keeps its worker processes in _processes (pid -> Process) and offers no
+    # public way to stop a running task; without them, shutdown() would wait for every running case.
+    processes = list((getattr(pool, "_processes", None) or {}).values())
+    pool.shutdown(wait=False, cancel_futures=True)
+    for p in processes:
+        if p.is_alive():
+            p.terminate()
+    for p in processes:
+        p.join(5)
+        if p.is_alive():
+            p.kill()
+            p.join()
+
+
+def study(scene, grid: Mapping[str, Sequence], analysis: str = "run", executor=None, *,
+          chunksize: int | None = None, workers: int | None = None):
+    """Runs every combination of the grid's values and returns one pandas DataFrame.
+
+    scene     a flexlink.Scene (not changed)
+    grid      {"key.path": [values...]}: keys as --set takes them, values set like Scene.set
+    analysis  "run" (a transient run per case); "steady" (steady state and its multipliers)
+    executor  None: local processes, `workers` of them (default: one per core); a
+              concurrent.futures.Executor; or a Dask distributed.Client
+    chunksize cases per task (default: about four tasks per worker, at most 64 cases a task)
+
+    Columns: the grid keys (one per key, in grid order), then per elastic link
+    "<link>.max_abs_stress" (Pa, when stress is recorded) and "<link>.max_abs_deflection" (m), the
+    peaks over the recorded steps as in summary.json; "seconds" (the case's wall time) and
+    "error" (the message of a case that failed, else missing). Rows follow the grid's product order.
+    Result columns are pandas' nullable Float64: a failed case has missing values, never NaN.
+    """
+    from . import Scene  # the package's Scene wrapper
+
+    if not isinstance(scene, Scene):
+        raise TypeError(f"study takes a flexlink.Scene, not a {type(scene).__name__}")
+    if analysis not in ANALYSES:
+        raise ValueError(f"analysis must be one of {', '.join(ANALYSES)}, not {analysis!r}")
+    if analysis == "steady":
+        raise NotImplementedError("flexlink.study(analysis='steady'): the steady analysis is not part of this "
+                                  "flexlink build")
+    if not isinstance(grid, Mapping) or not grid:
+        raise ValueError("grid must be a non-empty mapping of scene keys to lists of values")
+    keys = [str(k) for k in grid]
+    axes = []
+    for k in keys:
+        values = grid[k]
+        if isinstance(values, (str, bytes)) or not hasattr(values, "__iter__"):
+            raise ValueError(f"grid[{k!r}] must be a list of values, not {values!r}")
+        values = list(values.tolist() if hasattr(values, "tolist") else values)
+        if not values:
+            raise ValueError(f"grid[{k!r}] has no values")
+        axes.append(values)
+    cases = list(enumerate(itertools.product(*axes)))
+    core = scene._core
+
+    if executor is None:
+        n_workers = workers or _local_workers()
+    elif _is_dask_client(executor):
+        n_workers = max(1, sum(w.get("nthreads", 1) for w in executor.scheduler_info()["workers"].values()))
+    else:
+        n_workers = getattr(executor, "_max_workers", None) or _local_workers()
+    if chunksize is None:
+        chunksize = max(1, min(64, math.ceil(len(cases) / (4 * n_workers))))
+    chunks = [cases[i:i + chunksize] for i in range(0, len(cases), chunksize)]
+
+    rows: list[dict] = []
+    if executor is None and n_workers == 1:
+        for chunk in chunks:
+            rows.extend(run_cases(core, keys, chunk))
+    elif executor is None:
+        context = multiprocessing.get_context("forkserver")
+        pool = cf.ProcessPoolExecutor(max_workers=min(n_workers, len(chunks)), mp_context=context,
+                                      initializer=_ignore_sigint)
+        try:
+            futures = [pool.submit(run_cases, core, keys, chunk) for chunk in chunks]
+            for f in cf.as_completed(futures):
+                rows.extend(f.result())
+        except BaseException:
+            _end_pool(pool)
+            raise
+        pool.shutdown(wait=True)
+    elif _is_dask_client(executor):
+        import distributed
+
+        futures = [executor.submit(run_cases, core, keys, chunk, pure=False) for chunk in chunks]
+        try:
+            for f in distributed.as_completed(futures):
+                rows.extend(f.result())
+        except BaseException:
+            executor.cancel(futures)
+            raise
+    else:
+        futures = [executor.submit(run_cases, core, keys, chunk) for chunk in chunks]
+        try:
+            for f in cf.as_completed(futures):
+                rows.extend(f.result())
+        except BaseException:
+            for f in futures:
+                f.cancel()
+            raise
+    return _frame(keys, axes, cases, rows)
+
+
+def _frame(keys, axes, cases, rows):
+    import pandas as pd
+
+    by_case = {r["case"]: r for r in rows}
+    result_columns: list[str] = []
+    for index, _ in cases:
+        for c in by_case[index]:
+            if c not in ("case", "error", "seconds") and c not in result_columns:
+                result_columns.append(c)
+    data = {}
+    for j, k in enumerate(keys):
+        data[k] = [values[j] for _, values in cases]
+    for c in result_columns:
+        data[c] = pd.array([by_case[i].get(c) for i, _ in cases], dtype="Float64")
+    data["seconds"] = [by_case[i]["seconds"] for i, _ in cases]
+    data["error"] = pd.array([by_case[i]["error"] for i, _ in cases], dtype="string")
+    return pd.DataFrame(data)

@@ -1,0 +1,451 @@
+// The compiled half of the Python package `flexlink` (docs/python.md): scenes read and checked by
+// the same code as the CLI, a run recorded in memory through output/Recorder's RecordRows (the
+// numbers deflection.csv holds, bit for bit), and the CLI's errors as Python exceptions.
+//
+// Threads: a run releases the GIL from the moment its scene is read until its arrays are handed
+// over, so runs in several Python threads use several cores. A run in the main thread takes the
+// GIL back every 50 ms to let Python handle a pending signal (Ctrl-C raises KeyboardInterrupt
+// there; the run is abandoned after a whole step).
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include "analyses/Simulation.hpp"
+#include "analyses/Stability.hpp"
+#include "core/Error.hpp"
+#include "core/Scene.hpp"
+#include "core/SceneReader.hpp"
+#include "output/Recorder.hpp"
+#include "output/Report.hpp"
+
+namespace py = pybind11;
+
+namespace flexlink {
+namespace {
+
+// ---------------------------------------------------------------------------------------------
+// Exceptions: flexlink.Error (RuntimeError) is the base of every error flexlink raises on purpose;
+// SceneError (also a ValueError) is bad input, what the CLI reports with exit code 2; its subclass
+// KinematicsError is a linkage that cannot make the scene's motion (exit code 1 in the CLI, one of
+// the bad inputs all the same); NumericalError is a solution that broke down.
+PyObject* g_error = nullptr;
+PyObject* g_scene_error = nullptr;
+PyObject* g_kinematics_error = nullptr;
+PyObject* g_numerical_error = nullptr;
+
+// Thrown from inside a run once Python has a pending exception from a signal handler
+// (KeyboardInterrupt); carries nothing, the Python error indicator holds the exception.
+struct PythonSignal {};
+
+// ---------------------------------------------------------------------------------------------
+// Python values -> YAML nodes. Scalars keep the text a YAML file would hold: an int as its digits,
+// a float as repr() (the shortest text that reads back to the same double), a bool as true/false.
+// Nodes built here carry no file position, so errors about them name the scene, not a line.
+YAML::Node to_yaml(const py::handle& value, const std::string& path);
+
+std::string float_text(double x) {
+  if (std::isnan(x)) return ".nan";
+  if (std::isinf(x)) return x > 0 ? ".inf" : "-.inf";
+  return py::repr(py::float_(x)).cast<std::string>();
+}
+
+[[noreturn]] void type_error(const std::string& path, const py::handle& value) {
+  throw py::type_error(fmt::format("'{}': cannot be a {} (give numbers, text, booleans, lists and dicts)", path,
+                                   py::str(py::type::of(value).attr("__name__")).cast<std::string>()));
+}
+
+YAML::Node to_yaml(const py::handle& value, const std::string& path) {
+  if (value.is_none()) return YAML::Node(YAML::NodeType::Null);
+  if (py::isinstance<py::bool_>(value)) return YAML::Node(value.cast<bool>() ? "true" : "false");
+  if (py::isinstance<py::int_>(value)) return YAML::Node(py::str(value).cast<std::string>());
+  if (py::isinstance<py::float_>(value)) return YAML::Node(float_text(value.cast<double>()));
+  if (py::isinstance<py::str>(value)) return YAML::Node(value.cast<std::string>());
+  if (py::isinstance<py::dict>(value)) {
+    YAML::Node map(YAML::NodeType::Map);
+    for (const auto& [k, v] : value.cast<py::dict>()) {
+      if (!py::isinstance<py::str>(k))
+        throw py::type_error(fmt::format("'{}': keys must be text, found {}", path, py::repr(k).cast<std::string>()));
+      const std::string key = k.cast<std::string>();
+      map[key] = to_yaml(v, path.empty() ? key : path + "." + key);
+    }
+    return map;
+  }
+  if (py::isinstance<py::list>(value) || py::isinstance<py::tuple>(value)) {
+    YAML::Node seq(YAML::NodeType::Sequence);
+    std::size_t i = 0;
+    for (const auto& item : value) seq.push_back(to_yaml(item, fmt::format("{}[{}]", path, i++)));
+    return seq;
+  }
+  // numpy scalars and arrays (np.float64 is a float already; np.int64, np.bool_ and arrays are not).
+  const py::module_ numpy = py::module_::import("numpy");
+  if (py::isinstance(value, numpy.attr("generic")) || py::isinstance(value, numpy.attr("ndarray")))
+    return to_yaml(value.attr("tolist")(), path);
+  type_error(path, value);
+}
+
+// A copy with fresh nodes: same content, no file positions (YAML::Clone would give every node the
+// position 1:1).
+YAML::Node fresh_copy(const YAML::Node& node) {
+  switch (node.Type()) {
+    case YAML::NodeType::Scalar: return YAML::Node(node.Scalar());
+    case YAML::NodeType::Sequence: {
+      YAML::Node seq(YAML::NodeType::Sequence);
+      for (const auto& item : node) seq.push_back(fresh_copy(item));
+      return seq;
+    }
+    case YAML::NodeType::Map: {
+      YAML::Node map(YAML::NodeType::Map);
+      for (const auto& kv : node) map[kv.first.Scalar()] = fresh_copy(kv.second);
+      return map;
+    }
+    default: return YAML::Node(YAML::NodeType::Null);
+  }
+}
+
+std::string emit_flow(const YAML::Node& node) {
+  YAML::Emitter out;
+  out << YAML::Flow << node;
+  return out.c_str();
+}
+
+// ---------------------------------------------------------------------------------------------
+// A scene as the Python module holds it: the text it was read from (a file's contents, or a
+// dict's tree written as YAML) and the --set overrides applied since. Every change is checked at
+// once by reading the whole scene again, as the CLI would read it.
+class PyScene {
+ public:
+  PyScene(std::string file, std::string text, bool positions, std::vector<std::string> overrides = {})
+      : file_(std::move(file)), text_(std::move(text)), positions_(positions), overrides_(std::move(overrides)) {}
+
+  static PyScene from_file(const std::string& path) {
+    std::ifstream in(path);
+    if (!in) throw InputError(path, "cannot open the scene file");
+    std::stringstream text;
+    text << in.rdbuf();
+    PyScene s(path, text.str(), true);
+    s.check();
+    return s;
+  }
+
+  static PyScene from_dict(const py::dict& d, const std::string& name) {
+    PyScene s(name, emit_flow(to_yaml(d, "")), false);
+    s.check();
+    return s;
+  }
+
+  // The checked scene (load_scene's checks; the mechanism's and integrator's keys are checked
+  // by build_model()).
+  Scene scene() const {
+    YAML::Node root = parse_scene(text_, file_);
+    if (!positions_) root = fresh_copy(root);
+    return load_scene(scene_tree(root, file_, overrides_), file_);
+  }
+
+  // What `flexlink validate` checks before it walks the motion: every key, the built model, the
+  // report options.
+  void check() const {
+    const Scene s = scene();
+    Model m = build_model(s);
+    Report::check_options(s, *m.mechanism);
+  }
+
+  // Applies "key=value" overrides; on any error the scene stays as it was.
+  void set(const std::vector<std::string>& overrides) {
+    const std::size_t before = overrides_.size();
+    overrides_.insert(overrides_.end(), overrides.begin(), overrides.end());
+    try {
+      check();
+    } catch (...) {
+      overrides_.resize(before);
+      throw;
+    }
+  }
+
+  const std::string& file() const { return file_; }
+  const std::string& text() const { return text_; }
+  bool positions() const { return positions_; }
+  const std::vector<std::string>& overrides() const { return overrides_; }
+
+ private:
+  std::string file_;
+  std::string text_;
+  bool positions_;  // text is the file's: errors name file:line:col
+  std::vector<std::string> overrides_;
+};
+
+// The override text for scene.set(key, value): text as given (exactly like --set key=text),
+// anything else written as YAML.
+std::string override_text(const std::string& key, const py::handle& value) {
+  if (py::isinstance<py::str>(value)) return key + "=" + value.cast<std::string>();
+  return key + "=" + emit_flow(to_yaml(value, key));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Between steps: is Python asking to stop? Only the main thread handles signals; it takes the
+// GIL at most every 50 ms to look.
+class SignalCheck {
+ public:
+  SignalCheck() {
+    const py::module_ threading = py::module_::import("threading");
+    main_ = threading.attr("current_thread")().is(threading.attr("main_thread")());
+  }
+  void operator()() {
+    if (!main_) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_ < std::chrono::milliseconds(50)) return;
+    last_ = now;
+    py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() != 0) throw PythonSignal{};
+  }
+
+ private:
+  bool main_ = false;
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+
+// The recorded rows of a run, one row-major block per field; the numpy arrays are views on them.
+struct RunData {
+  long rows = 0;
+  std::vector<double> time, deflection, moment, stress, reactions;  // reactions: T, then hinges
+  std::vector<std::string> field_columns, stress_columns, reaction_columns;
+  bool has_deflection = false, has_moment = false, has_stress = false, has_reactions = false;
+  py::dict summary;
+};
+
+RunSummary run_in_memory(const PyScene& ps, const Scene& scene, bool force, bool record, RunData& out,
+                         SignalCheck& signals) {
+  if (!force) require_stable_step(scene);
+  const auto start = std::chrono::steady_clock::now();
+  Model model = build_model(scene);
+  RecordRows rows(scene, *model.mechanism);
+  RunSummary r;
+  r.scene = ps.file();
+  r.mechanism = model.mechanism->describe();
+  r.integrator = model.integrator->name();
+  r.dofs = static_cast<int>(model.system->size());
+  r.steps = scene.steps;
+  r.t_end = scene.t_end;
+  r.dt = scene.t_end / static_cast<double>(scene.steps);
+  const OutputSpec& spec = rows.spec();
+  out.field_columns = rows.field_columns();
+  out.stress_columns = rows.stress_columns();
+  out.reaction_columns = rows.reaction_columns();
+  out.has_deflection = spec.deflection, out.has_moment = spec.moment;
+  out.has_stress = spec.stress, out.has_reactions = spec.reactions;
+  if (record) {
+    // build_model() has checked that the recording fits kMaxOutputBytes.
+    const auto expected = static_cast<std::size_t>(scene.steps / spec.every + 2);
+    out.time.reserve(expected);
+    out.deflection.reserve(expected * rows.deflection().size());
+    out.moment.reserve(expected * rows.moment().size());
+    out.stress.reserve(expected * rows.stress().size());
+    out.reactions.reserve(expected * rows.reactions().size());
+  }
+  auto append = [](std::vector<double>& to, const std::vector<double>& row) { to.insert(to.end(), row.begin(), row.end()); };
+  long step = 0;
+  simulate(scene, model, [&](const State& s, const RigidState& rigid) {
+    if (step % spec.every == 0 || step == scene.steps) {
+      rows.compute(rigid, s.u);
+      if (record) {
+        out.time.push_back(rows.t());
+        append(out.deflection, rows.deflection());
+        append(out.moment, rows.moment());
+        append(out.stress, rows.stress());
+        append(out.reactions, rows.reactions());
+        ++out.rows;
+      }
+      ++r.recorded;
+    }
+    signals();
+    ++step;
+  });
+  r.solver = model.solver->name();
+  r.factorizations = model.solver->factorizations();
+  r.integrator_steps = model.integrator->statistics().steps;
+  r.rejected_steps = model.integrator->statistics().rejected;
+  r.links = rows.extremes();
+  r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return r;
+}
+
+// summary.json's content as a dict (same keys).
+py::dict summary_dict(const RunSummary& r) {
+  py::dict d;
+  d["scene"] = r.scene;
+  d["mechanism"] = r.mechanism;
+  d["integrator"] = r.integrator;
+  d["solver"] = r.solver;
+  d["dofs"] = r.dofs;
+  d["steps"] = r.steps;
+  d["dt"] = r.dt;
+  d["t_end"] = r.t_end;
+  d["integrator_steps"] = r.integrator_steps;
+  d["rejected_steps"] = r.rejected_steps;
+  d["recorded_steps"] = r.recorded;
+  d["factorizations"] = r.factorizations;
+  d["wall_seconds"] = r.wall_seconds;
+  py::dict links;
+  for (const LinkExtremes& x : r.links) {
+    py::dict l;
+    if (x.rigid) {
+      l["rigid"] = true;
+    } else {
+      l["max_abs_deflection"] = x.max_deflection;
+      l["point"] = x.max_deflection_point;
+      l["t"] = x.max_deflection_t;
+      if (x.has_moment) l["max_abs_moment"] = x.max_moment;
+      if (x.has_stress) {
+        l["max_abs_stress"] = x.max_stress;
+        l["stress_point"] = x.max_stress_point;
+        l["stress_t"] = x.max_stress_t;
+      }
+    }
+    links[py::str(x.name)] = l;
+  }
+  d["links"] = links;
+  return d;
+}
+
+// A read-only numpy view of rows x cols doubles owned by `owner`.
+py::object view(const py::object& owner, const std::vector<double>& data, long rows, long cols, bool two_d) {
+  py::array_t<double> a;
+  if (two_d)
+    a = py::array_t<double>({rows, cols}, {static_cast<long>(sizeof(double)) * cols, static_cast<long>(sizeof(double))},
+                            data.data(), owner);
+  else
+    a = py::array_t<double>({rows}, {static_cast<long>(sizeof(double))}, data.data(), owner);
+  a.attr("setflags")(py::arg("write") = false);
+  return std::move(a);
+}
+
+std::shared_ptr<RunData> run(const PyScene& ps, bool force, bool record) {
+  auto data = std::make_shared<RunData>();
+  SignalCheck signals;
+  const Scene scene = ps.scene();  // with the GIL: reads the scene's text
+  RunSummary r;
+  try {
+    py::gil_scoped_release release;
+    r = run_in_memory(ps, scene, force, record, *data, signals);
+  } catch (const PythonSignal&) {
+    throw py::error_already_set();
+  }
+  data->summary = summary_dict(r);
+  return data;
+}
+
+// `flexlink validate`: the checks of load(), then the whole rigid motion at every step.
+void validate(const PyScene& ps) {
+  SignalCheck signals;
+  const Scene scene = ps.scene();
+  try {
+    py::gil_scoped_release release;
+    Model model = build_model(scene);
+    Report::check_options(scene, *model.mechanism);
+    const double dt = scene.t_end / static_cast<double>(scene.steps);
+    for (long n = 0; n <= scene.steps; ++n) {
+      if (n % 1024 == 0) signals();
+      model.system->set_time(dt * static_cast<double>(n));
+    }
+  } catch (const PythonSignal&) {
+    throw py::error_already_set();
+  }
+}
+
+PyObject* new_exception(const char* name, py::tuple bases, const char* doc) {
+  PyObject* type = PyErr_NewExceptionWithDoc(name, doc, bases.ptr(), nullptr);
+  if (!type) throw py::error_already_set();
+  return type;
+}
+
+}  // namespace
+}  // namespace flexlink
+
+PYBIND11_MODULE(_flexlink, m) {
+  using namespace flexlink;
+  m.doc() = "flexlink's compiled core; use the flexlink package (docs/python.md)";
+  m.attr("__version__") = FLEXLINK_VERSION;
+
+  g_error = new_exception("flexlink.Error", py::make_tuple(py::handle(PyExc_RuntimeError)),
+                          "Every error flexlink raises on purpose.");
+  g_scene_error = new_exception("flexlink.SceneError",
+                                py::make_tuple(py::handle(g_error), py::handle(PyExc_ValueError)),
+                                "Bad input: the text is the CLI's message, starting with file:line:col, "
+                                "the file, or '--set key'.");
+  g_kinematics_error = new_exception("flexlink.KinematicsError", py::make_tuple(py::handle(g_scene_error)),
+                                     "The linkage cannot make the scene's motion (cannot assemble, toggle).");
+  g_numerical_error = new_exception("flexlink.NumericalError", py::make_tuple(py::handle(g_error)),
+                                    "The numerical solution broke down (the text names the step and time).");
+  m.attr("Error") = py::handle(g_error);
+  m.attr("SceneError") = py::handle(g_scene_error);
+  m.attr("KinematicsError") = py::handle(g_kinematics_error);
+  m.attr("NumericalError") = py::handle(g_numerical_error);
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const InputError& e) {
+      PyErr_SetString(g_scene_error, e.what());
+    } catch (const KinematicsError& e) {
+      PyErr_SetString(g_kinematics_error, e.what());
+    } catch (const NumericalError& e) {
+      PyErr_SetString(g_numerical_error, e.what());
+    } catch (const Error& e) {
+      PyErr_SetString(g_error, e.what());
+    }
+  });
+
+  py::class_<PyScene>(m, "Scene")
+      .def_static("load", &PyScene::from_file, py::arg("path"))
+      .def_static("from_dict", &PyScene::from_dict, py::arg("scene"), py::arg("name") = "<dict>")
+      .def("set_overrides", &PyScene::set, py::arg("overrides"))
+      .def_static("override_text", [](const std::string& key, const py::object& value) { return override_text(key, value); })
+      .def("validate", &validate)
+      .def_property_readonly("file", &PyScene::file)
+      .def_property_readonly("text", &PyScene::text)
+      .def_property_readonly("overrides", &PyScene::overrides)
+      .def_property_readonly("steps", [](const PyScene& s) { return s.scene().steps; })
+      .def_property_readonly("t_end", [](const PyScene& s) { return s.scene().t_end; })
+      .def("copy", [](const PyScene& s) { return PyScene(s); })
+      .def(py::pickle(
+          [](const PyScene& s) { return py::make_tuple(s.file(), s.text(), s.positions(), s.overrides()); },
+          [](const py::tuple& t) {
+            return PyScene(t[0].cast<std::string>(), t[1].cast<std::string>(), t[2].cast<bool>(),
+                           t[3].cast<std::vector<std::string>>());
+          }));
+
+  py::class_<RunData, std::shared_ptr<RunData>>(m, "RunData")
+      .def_readonly("rows", &RunData::rows)
+      .def_readonly("summary", &RunData::summary)
+      .def_property_readonly("columns",
+                             [](const RunData& d) {
+                               py::dict c;
+                               if (d.has_deflection) c["deflection"] = d.field_columns;
+                               if (d.has_moment) c["moment"] = d.field_columns;
+                               if (d.has_stress) c["stress"] = d.stress_columns;
+                               if (d.has_reactions) c["reactions"] = d.reaction_columns;
+                               return c;
+                             })
+      .def_property_readonly("arrays", [](const py::object& self) {
+        const RunData& d = self.cast<const RunData&>();
+        py::dict a;
+        a["time"] = view(self, d.time, d.rows, 1, false);
+        if (d.has_deflection) a["deflection"] = view(self, d.deflection, d.rows, static_cast<long>(d.field_columns.size()), true);
+        if (d.has_moment) a["moment"] = view(self, d.moment, d.rows, static_cast<long>(d.field_columns.size()), true);
+        if (d.has_stress) a["stress"] = view(self, d.stress, d.rows, static_cast<long>(d.stress_columns.size()), true);
+        if (d.has_reactions)
+          a["reactions"] = view(self, d.reactions, d.rows, static_cast<long>(d.reaction_columns.size()), true);
+        return a;
+      });
+
+  m.def("run", &run, py::arg("scene"), py::arg("force") = false, py::arg("record") = true);
+}
