@@ -67,8 +67,8 @@ def main():
     stress = table.to_numpy(dtype=float, na_value=np.nan) * 1e-6  # MPa; a failed case stays blank
     fig, ax = plt.subplots(figsize=(7, 4.5), layout="constrained")
     mesh = ax.pcolormesh(table.columns.to_numpy(), table.index.to_numpy() * 1e3, stress, shading="nearest",
-                         cmap="viridis")
-    fig.colorbar(mesh, ax=ax, label="peak coupler stress (MPa)")
+                         cmap="viridis", norm=matplotlib.colors.LogNorm())
+    fig.colorbar(mesh, ax=ax, label="peak coupler stress (MPa, log scale)")
     ax.set_xlabel("crank speed after spin-up (rad/s)")
     ax.set_ylabel("coupler height h (mm), width 6 mm")
     ax.set_title("Seed four-bar: peak coupler stress over 1 s")
