@@ -62,39 +62,39 @@ const fs::path& checked_directory(const fs::path& dir) {
 }
 }  // namespace
 
-RecordRows::RecordRows(const Scene& scene, const Mechanism& mechanism) : mechanism_(mechanism), spec_(scene.output) {
-  const int links = mechanism.link_count();
+RecordRows::RecordRows(const Scene& scene, const ElasticModel& model) : model_(model), spec_(scene.output) {
+  const int links = model.element_count();
   extremes_.resize(links);
+  values_.resize(links);
   for (int k = 0; k < links; ++k) {
-    extremes_[k].name = mechanism.element(k).name();
-    extremes_[k].rigid = mechanism.element(k).dofs() == 0;
-    fibre_.push_back(mechanism.element(k).stress_per_moment());
+    extremes_[k].name = model.element(k).name();
+    extremes_[k].rigid = model.element(k).dofs() == 0;
   }
   select_columns(scene.output);
-  for (int dof : columns_)
-    if (fibre_[column_link_[dof]] > 0) stress_columns_.push_back(dof);
+  for (const Column& c : columns_)
+    if (model.element(c.link).output_fields() & kStress) stress_columns_.push_back(c);
   if (spec_.stress && stress_columns_.empty())
     throw InputError(scene.file, "output.fields asks for stress, but no selected link's section gives the "
                                  "outer-fibre distance (section.fibre_distance, or a circle/rectangle section)");
-  need_moment_ = spec_.moment || spec_.stress;
-  moment_link_.assign(links, false);
-  for (int dof : columns_) moment_link_[column_link_[dof]] = need_moment_;
-  for (int k = 0; k < links; ++k) extremes_[k].has_moment = moment_link_[k];
-  for (int k = 0; k < links; ++k) extremes_[k].has_stress = moment_link_[k] && spec_.stress && fibre_[k] > 0;
-  moment_values_.resize(mechanism.dofs());
+  const bool need_moment = spec_.moment || spec_.stress;
+  std::vector<bool> moment_link(links, false);
+  for (const Column& c : columns_) moment_link[c.link] = need_moment;
+  fields_.assign(links, 0u);
+  for (int k = 0; k < links; ++k) {
+    const unsigned has = model.element(k).output_fields();
+    extremes_[k].has_moment = moment_link[k] && (has & kMoment);
+    extremes_[k].has_stress = moment_link[k] && spec_.stress && (has & kStress);
+    fields_[k] = (has & kDeflection) | (extremes_[k].has_moment ? kMoment : 0u) | (extremes_[k].has_stress ? kStress : 0u);
+  }
   if (spec_.deflection) deflection_.resize(columns_.size());
   if (spec_.moment) moment_.resize(columns_.size());
   if (spec_.stress) stress_.resize(stress_columns_.size());
-  if (spec_.reactions) reactions_.resize(1 + 2 * mechanism.hinge_names().size());
+  if (spec_.reactions) reactions_.resize(1 + 2 * model.mechanism().hinge_names().size());
 }
 
-std::vector<std::string> RecordRows::names(const std::vector<int>& columns) const {
-  const Mechanism& m = mechanism_;
+std::vector<std::string> RecordRows::names(const std::vector<Column>& columns) const {
   std::vector<std::string> out;
-  for (int dof : columns)
-    for (int k = 0; k < m.link_count(); ++k)
-      if (dof >= m.offset(k) && dof < m.offset(k + 1))
-        out.push_back(fmt::format("{}.{}", m.element(k).name(), dof - m.offset(k) + 1));
+  for (const Column& c : columns) out.push_back(fmt::format("{}.{}", model_.element(c.link).name(), c.station + 1));
   return out;
 }
 
@@ -102,48 +102,48 @@ std::vector<std::string> RecordRows::field_columns() const { return names(column
 std::vector<std::string> RecordRows::stress_columns() const { return names(stress_columns_); }
 std::vector<std::string> RecordRows::reaction_columns() const {
   std::vector<std::string> out{"T"};
-  for (const auto& h : mechanism_.hinge_names()) out.push_back(h + ".x"), out.push_back(h + ".y");
+  for (const auto& h : model_.mechanism().hinge_names()) out.push_back(h + ".x"), out.push_back(h + ".y");
   return out;
 }
 
 void RecordRows::compute(const RigidState& rigid, const Vector& u) {
   const double t = t_ = rigid.t;
-  const int links = mechanism_.link_count();
+  const int links = model_.element_count();
   for (int k = 0; k < links; ++k) {
-    const LinkElement& e = mechanism_.element(k);
-    const int off = mechanism_.offset(k), n = e.dofs();
+    if (!fields_[k]) continue;
+    const LinkElement& e = model_.element(k);
+    model_.local_values(k, u, local_);
+    StationOutput& out = values_[k];
+    e.output(local_, fields_[k], out);
     LinkExtremes& x = extremes_[k];
-    for (int p = 0; p < n; ++p) {
-      const double d = std::abs(u[off + p]);
-      if (d > x.max_deflection) x.max_deflection = d, x.max_deflection_point = p + 1, x.max_deflection_t = t;
-    }
-    if (moment_link_[k]) {
-      e.moment(u.segment(off, n), moment_values_.segment(off, n));
+    const int n = e.station_count();
+    if (fields_[k] & kDeflection)
       for (int p = 0; p < n; ++p) {
-        const double m = std::abs(moment_values_[off + p]);
-        x.max_moment = std::max(x.max_moment, m);
-        if (x.has_stress) {
-          const double s = m * fibre_[k];
-          if (s > x.max_stress) x.max_stress = s, x.max_stress_point = p + 1, x.max_stress_t = t;
-        }
+        const double d = std::abs(out.deflection[p]);
+        if (d > x.max_deflection) x.max_deflection = d, x.max_deflection_point = p + 1, x.max_deflection_t = t;
       }
-    }
+    if (x.has_moment)
+      for (int p = 0; p < n; ++p) x.max_moment = std::max(x.max_moment, std::abs(out.moment[p]));
+    if (x.has_stress)
+      for (int p = 0; p < n; ++p) {
+        const double s = std::abs(out.stress[p]);
+        if (s > x.max_stress) x.max_stress = s, x.max_stress_point = p + 1, x.max_stress_t = t;
+      }
   }
-  for (std::size_t c = 0; c < deflection_.size(); ++c) deflection_[c] = u[columns_[c]];
-  for (std::size_t c = 0; c < moment_.size(); ++c) moment_[c] = moment_values_[columns_[c]];
-  for (std::size_t c = 0; c < stress_.size(); ++c) {
-    const int i = stress_columns_[c];
-    stress_[c] = moment_values_[i] * fibre_[column_link_[i]];
-  }
+  for (std::size_t i = 0; i < deflection_.size(); ++i)
+    deflection_[i] = values_[columns_[i].link].deflection[columns_[i].station];
+  for (std::size_t i = 0; i < moment_.size(); ++i) moment_[i] = values_[columns_[i].link].moment[columns_[i].station];
+  for (std::size_t i = 0; i < stress_.size(); ++i)
+    stress_[i] = values_[stress_columns_[i].link].stress[stress_columns_[i].station];
   if (!reactions_.empty()) {
     reactions_[0] = rigid.drive_torque;
-    std::size_t c = 1;
-    for (const auto& f : rigid.hinge_force) reactions_[c++] = f.x(), reactions_[c++] = f.y();
+    std::size_t i = 1;
+    for (const auto& f : rigid.hinge_force) reactions_[i++] = f.x(), reactions_[i++] = f.y();
   }
 }
 
-Recorder::Recorder(const Scene& scene, const Mechanism& mechanism, const fs::path& dir)
-    : dir_(checked_directory(dir)), rows_(scene, mechanism) {
+Recorder::Recorder(const Scene& scene, const ElasticModel& model, const fs::path& dir)
+    : dir_(checked_directory(dir)), rows_(scene, model) {
   auto open = [&](const char* name, const std::vector<std::string>& columns) {
     files_.push_back(std::make_unique<AtomicFile>(dir_, name));
     header(files_.back()->buffer(), columns);
@@ -173,12 +173,9 @@ void Recorder::record(const RigidState& rigid, const Vector& u) {
 }
 
 void RecordRows::select_columns(const OutputSpec& spec) {
-  const Mechanism& m = mechanism_;
+  const ElasticModel& m = model_;
   std::vector<std::string> names;
-  for (int k = 0; k < m.link_count(); ++k) {
-    names.push_back(m.element(k).name());
-    for (int p = 0; p < m.element(k).dofs(); ++p) column_link_.push_back(k);
-  }
+  for (int k = 0; k < m.element_count(); ++k) names.push_back(m.element(k).name());
   auto link_of = [&](const SceneNode& node, const std::string& name) {
     const auto it = std::find(names.begin(), names.end(), name);
     if (it == names.end()) {
@@ -198,17 +195,17 @@ void RecordRows::select_columns(const OutputSpec& spec) {
       const int k = link_of(item, text.substr(0, dot));
       char* end = nullptr;
       const long p = std::strtol(text.c_str() + dot + 1, &end, 10);
-      if (*end != '\0' || p < 1 || p > m.element(k).dofs())
-        item.fail(fmt::format("the {} has points 1 to {}", names[k], m.element(k).dofs()));
-      columns_.push_back(m.offset(k) + static_cast<int>(p) - 1);
+      if (*end != '\0' || p < 1 || p > m.element(k).station_count())
+        item.fail(fmt::format("the {} has points 1 to {}", names[k], m.element(k).station_count()));
+      columns_.push_back({k, static_cast<int>(p) - 1});
     }
     return;
   }
-  std::vector<bool> chosen(m.link_count(), !spec.links);
+  std::vector<bool> chosen(m.element_count(), !spec.links);
   if (spec.links)
     for (const SceneNode& item : spec.links->items()) chosen[link_of(item, item.text())] = true;
-  for (int k = 0; k < m.link_count(); ++k)
-    for (int p = 0; chosen[k] && p < m.element(k).dofs(); ++p) columns_.push_back(m.offset(k) + p);
+  for (int k = 0; k < m.element_count(); ++k)
+    for (int p = 0; chosen[k] && p < m.element(k).station_count(); ++p) columns_.push_back({k, p});
 }
 
 void Recorder::commit() {

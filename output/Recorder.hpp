@@ -10,7 +10,7 @@
 
 #include "core/Scene.hpp"
 #include "core/SecondOrderSystem.hpp"
-#include "mechanisms/Mechanism.hpp"
+#include "model/ElasticModel.hpp"
 
 namespace flexlink {
 
@@ -35,7 +35,7 @@ class AtomicFile {
   fmt::memory_buffer buffer_;
 };
 
-// Per-link extreme values seen at the recorded steps.
+// Per-link extreme values seen at the recorded steps (from each element's output mapping).
 struct LinkExtremes {
   std::string name;
   bool rigid = false;  // no DOFs: no columns in the CSV files, nothing but the name in the summary
@@ -48,14 +48,16 @@ struct LinkExtremes {
 };
 
 // The numbers of one recorded step, column by column as the CSV files hold them, and the per-link
-// extremes. The Recorder writes these rows; in-memory results (the Python module) copy them, so
-// both hold the same doubles.
+// extremes. Columns are output stations of the elements ("coupler.7" = the coupler's 7th station);
+// values come from LinkElement::output(). The Recorder writes these rows; in-memory results (the
+// Python module) copy them, so both hold the same doubles.
 class RecordRows {
  public:
-  // Selects the columns (output.links / output.points) and checks them against the mechanism;
+  // Selects the columns (output.links / output.points) and checks them against the model;
   // InputError naming the scene key when they do not fit.
-  RecordRows(const Scene& scene, const Mechanism& mechanism);
-  // Computes the rows of the step at rigid.t with deflections u of all DOFs, and updates the extremes.
+  RecordRows(const Scene& scene, const ElasticModel& model);
+  // Computes the rows of the step at rigid.t from the model's global DOF values u (the model's
+  // elements are at rigid.t), and updates the extremes.
   void compute(const RigidState& rigid, const Vector& u);
 
   const OutputSpec& spec() const { return spec_; }
@@ -72,28 +74,29 @@ class RecordRows {
   const std::vector<LinkExtremes>& extremes() const { return extremes_; }
 
  private:
+  struct Column {
+    int link, station;
+  };
   void select_columns(const OutputSpec& spec);
-  std::vector<std::string> names(const std::vector<int>& columns) const;
+  std::vector<std::string> names(const std::vector<Column>& columns) const;
 
-  const Mechanism& mechanism_;
+  const ElasticModel& model_;
   OutputSpec spec_;
-  bool need_moment_ = false;  // moment or stress asked for
-  std::vector<int> columns_;         // global DOF of each field column, in file order
-  std::vector<int> stress_columns_;  // the columns of links with a fibre distance
-  std::vector<int> column_link_;     // link of each global DOF
-  std::vector<bool> moment_link_;    // links whose moment is computed at recorded steps
-  std::vector<double> fibre_;  // per link: stress per moment c/I, 0 = unknown
+  std::vector<Column> columns_;         // field columns, in file order
+  std::vector<Column> stress_columns_;  // the columns of links that give stress
+  std::vector<unsigned> fields_;        // per link: the fields computed at recorded steps
   std::vector<LinkExtremes> extremes_;
-  Vector moment_values_;
+  std::vector<StationOutput> values_;  // per link, at the current recorded step
+  Eigen::VectorXd local_;
   double t_ = 0;
   std::vector<double> deflection_, moment_, stress_, reactions_;
 };
 
-// Writes the fields the scene asks for at each recorded step.
+// Writes the fields the scene asks for at each recorded step (the rows of RecordRows).
 class Recorder {
  public:
-  Recorder(const Scene& scene, const Mechanism& mechanism, const std::filesystem::path& dir);
-  // u: deflections of all DOFs at rigid.t.
+  Recorder(const Scene& scene, const ElasticModel& model, const std::filesystem::path& dir);
+  // u: the model's global DOF values at rigid.t (the model's elements are at rigid.t).
   void record(const RigidState& rigid, const Vector& u);
   void commit();
   const std::vector<LinkExtremes>& extremes() const { return rows_.extremes(); }

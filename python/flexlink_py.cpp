@@ -157,7 +157,7 @@ class PyScene {
   void check() const {
     const Scene s = scene();
     Model m = build_model(s);
-    Report::check_options(s, *m.mechanism);
+    Report::check_options(s, *m.system);
   }
 
   // Applies "key=value" overrides; on any error the scene stays as it was.
@@ -225,10 +225,11 @@ struct RunData {
 
 RunSummary run_in_memory(const PyScene& ps, const Scene& scene, bool force, bool record, RunData& out,
                          SignalCheck& signals) {
-  if (!force) require_stable_step(scene);
-  const auto start = std::chrono::steady_clock::now();
+  // As `flexlink run`: one model for the stability check and the run; the run's clock starts after both.
   Model model = build_model(scene);
-  RecordRows rows(scene, *model.mechanism);
+  if (!force) require_stable_step(scene, model);
+  const auto start = std::chrono::steady_clock::now();
+  RecordRows rows(scene, *model.system);
   RunSummary r;
   r.scene = ps.file();
   r.mechanism = model.mechanism->describe();
@@ -236,7 +237,7 @@ RunSummary run_in_memory(const PyScene& ps, const Scene& scene, bool force, bool
   r.dofs = static_cast<int>(model.system->size());
   r.steps = scene.steps;
   r.t_end = scene.t_end;
-  r.dt = scene.t_end / static_cast<double>(scene.steps);
+  r.dt = scene.dt();
   const OutputSpec& spec = rows.spec();
   out.field_columns = rows.field_columns();
   out.stress_columns = rows.stress_columns();
@@ -270,7 +271,7 @@ RunSummary run_in_memory(const PyScene& ps, const Scene& scene, bool force, bool
     signals();
     ++step;
   });
-  r.solver = model.solver->name();
+  r.solver = model.solver->used_name();
   r.factorizations = model.solver->factorizations();
   r.integrator_steps = model.integrator->statistics().steps;
   r.rejected_steps = model.integrator->statistics().rejected;
@@ -351,8 +352,8 @@ void validate(const PyScene& ps) {
   try {
     py::gil_scoped_release release;
     Model model = build_model(scene);
-    Report::check_options(scene, *model.mechanism);
-    const double dt = scene.t_end / static_cast<double>(scene.steps);
+    Report::check_options(scene, *model.system);
+    const double dt = scene.dt();
     for (long n = 0; n <= scene.steps; ++n) {
       if (n % 1024 == 0) signals();
       model.system->set_time(dt * static_cast<double>(n));
