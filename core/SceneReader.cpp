@@ -256,19 +256,27 @@ std::string SceneNode::choice(const std::string& key, const char* fallback,
   return has(key) ? at(key).choice(options) : std::string(fallback);
 }
 
+YAML::Node parse_scene(const std::string& text, const std::string& file) {
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw InputError(mark_text(file, e.mark), "malformed YAML: " + e.msg);
+  }
+}
+
 SceneNode load_scene_tree(const std::string& file, const std::vector<std::string>& overrides) {
-  auto source = std::make_shared<SceneSource>();
-  source->file = file;
   std::error_code ec;
   if (std::filesystem::is_directory(file, ec)) throw InputError(printable(file, 4096), "is a directory, not a scene file");
   std::ifstream in(file);
   if (!in) throw InputError(printable(file, 4096), "cannot open the scene file");
-  YAML::Node root;
-  try {
-    root = YAML::Load(in);
-  } catch (const YAML::Exception& e) {
-    throw InputError(mark_text(file, e.mark), "malformed YAML: " + e.msg);
-  }
+  std::stringstream text;
+  text << in.rdbuf();
+  return scene_tree(parse_scene(text.str(), file), file, overrides);
+}
+
+SceneNode scene_tree(YAML::Node root, const std::string& file, const std::vector<std::string>& overrides) {
+  auto source = std::make_shared<SceneSource>();
+  source->file = file;
   if (!root.IsMap()) throw InputError(printable(file, 4096), "a scene must be a map of keys");
   struct Applied {
     std::vector<std::string> keys;

@@ -69,10 +69,9 @@ void AtomicFile::commit() {
 }
 
 namespace {
-template <class Columns>
-void header(fmt::memory_buffer& b, const ElasticModel& m, const Columns& columns) {
+void header(fmt::memory_buffer& b, const std::vector<std::string>& columns) {
   fmt::format_to(std::back_inserter(b), "t");
-  for (const auto& c : columns) fmt::format_to(std::back_inserter(b), ",{}.{}", m.element(c.link).name(), c.station + 1);
+  for (const auto& c : columns) fmt::format_to(std::back_inserter(b), ",{}", c);
   b.push_back('\n');
 }
 // The shortest text that reads back as exactly x (0.1, not 0.10000000000000001); -0 as 0. A
@@ -85,14 +84,17 @@ inline void number(fmt::memory_buffer& b, double x) {
   b.push_back(',');
   number_text(b, x);
 }
-}  // namespace
 
-Recorder::Recorder(const Scene& scene, const ElasticModel& model, const fs::path& dir)
-    : model_(model), spec_(scene.output) {
+const fs::path& checked_directory(const fs::path& dir) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec || !fs::is_directory(dir))
     throw Error(fmt::format("{}: cannot create the output directory: {}", dir.string(), ec.message()));
+  return dir;
+}
+}  // namespace
+
+RecordRows::RecordRows(const Scene& scene, const ElasticModel& model) : model_(model), spec_(scene.output) {
   const int links = model.element_count();
   extremes_.resize(links);
   values_.resize(links);
@@ -116,24 +118,28 @@ Recorder::Recorder(const Scene& scene, const ElasticModel& model, const fs::path
     extremes_[k].has_stress = moment_link[k] && spec_.stress && (has & kStress);
     fields_[k] = (has & kDeflection) | (extremes_[k].has_moment ? kMoment : 0u) | (extremes_[k].has_stress ? kStress : 0u);
   }
-  auto open = [&](const char* name) {
-    files_.push_back(std::make_unique<AtomicFile>(dir, name));
-    return files_.back().get();
-  };
-  if (spec_.deflection) header((deflection_ = open("deflection.csv"))->buffer(), model, columns_);
-  if (spec_.moment) header((moment_ = open("moment.csv"))->buffer(), model, columns_);
-  if (spec_.stress) header((stress_ = open("stress.csv"))->buffer(), model, stress_columns_);
-  if (spec_.reactions) {
-    reactions_ = open("reactions.csv");
-    auto& b = reactions_->buffer();
-    fmt::format_to(std::back_inserter(b), "t,T");
-    for (const auto& h : model.mechanism().hinge_names()) fmt::format_to(std::back_inserter(b), ",{0}.x,{0}.y", h);
-    b.push_back('\n');
-  }
+  if (spec_.deflection) deflection_.resize(columns_.size());
+  if (spec_.moment) moment_.resize(columns_.size());
+  if (spec_.stress) stress_.resize(stress_columns_.size());
+  if (spec_.reactions) reactions_.resize(1 + 2 * model.mechanism().hinge_names().size());
 }
 
-void Recorder::record(const RigidState& rigid, const Vector& u) {
-  const double t = rigid.t;
+std::vector<std::string> RecordRows::names(const std::vector<Column>& columns) const {
+  std::vector<std::string> out;
+  for (const Column& c : columns) out.push_back(fmt::format("{}.{}", model_.element(c.link).name(), c.station + 1));
+  return out;
+}
+
+std::vector<std::string> RecordRows::field_columns() const { return names(columns_); }
+std::vector<std::string> RecordRows::stress_columns() const { return names(stress_columns_); }
+std::vector<std::string> RecordRows::reaction_columns() const {
+  std::vector<std::string> out{"T"};
+  for (const auto& h : model_.mechanism().hinge_names()) out.push_back(h + ".x"), out.push_back(h + ".y");
+  return out;
+}
+
+void RecordRows::compute(const RigidState& rigid, const Vector& u) {
+  const double t = t_ = rigid.t;
   const int links = model_.element_count();
   for (int k = 0; k < links; ++k) {
     if (!fields_[k]) continue;
@@ -156,28 +162,49 @@ void Recorder::record(const RigidState& rigid, const Vector& u) {
         if (s > x.max_stress) x.max_stress = s, x.max_stress_point = p + 1, x.max_stress_t = t;
       }
   }
-  auto row = [&](AtomicFile* f, const std::vector<Column>& columns, auto value) {
-    if (!f) return;
-    auto& b = f->buffer();
-    number_text(b, t);
-    for (const Column& c : columns) number(b, value(values_[c.link], c.station));
-    b.push_back('\n');
-    f->flush_if_large();
-  };
-  row(deflection_, columns_, [](const StationOutput& o, int p) { return o.deflection[p]; });
-  row(moment_, columns_, [](const StationOutput& o, int p) { return o.moment[p]; });
-  row(stress_, stress_columns_, [](const StationOutput& o, int p) { return o.stress[p]; });
-  if (reactions_) {
-    auto& b = reactions_->buffer();
-    number_text(b, t);
-    number(b, rigid.drive_torque);
-    for (const auto& f : rigid.hinge_force) number(b, f.x()), number(b, f.y());
-    b.push_back('\n');
-    reactions_->flush_if_large();
+  for (std::size_t i = 0; i < deflection_.size(); ++i)
+    deflection_[i] = values_[columns_[i].link].deflection[columns_[i].station];
+  for (std::size_t i = 0; i < moment_.size(); ++i) moment_[i] = values_[columns_[i].link].moment[columns_[i].station];
+  for (std::size_t i = 0; i < stress_.size(); ++i)
+    stress_[i] = values_[stress_columns_[i].link].stress[stress_columns_[i].station];
+  if (!reactions_.empty()) {
+    reactions_[0] = rigid.drive_torque;
+    std::size_t i = 1;
+    for (const auto& f : rigid.hinge_force) reactions_[i++] = f.x(), reactions_[i++] = f.y();
   }
 }
 
-void Recorder::select_columns(const OutputSpec& spec) {
+Recorder::Recorder(const Scene& scene, const ElasticModel& model, const fs::path& dir)
+    : dir_(checked_directory(dir)), rows_(scene, model) {
+  auto open = [&](const char* name, const std::vector<std::string>& columns) {
+    files_.push_back(std::make_unique<AtomicFile>(dir_, name));
+    header(files_.back()->buffer(), columns);
+    return files_.back().get();
+  };
+  const OutputSpec& spec = rows_.spec();
+  if (spec.deflection) deflection_ = open("deflection.csv", rows_.field_columns());
+  if (spec.moment) moment_ = open("moment.csv", rows_.field_columns());
+  if (spec.stress) stress_ = open("stress.csv", rows_.stress_columns());
+  if (spec.reactions) reactions_ = open("reactions.csv", rows_.reaction_columns());
+}
+
+void Recorder::record(const RigidState& rigid, const Vector& u) {
+  rows_.compute(rigid, u);
+  auto row = [&](AtomicFile* f, const std::vector<double>& values) {
+    if (!f) return;
+    auto& b = f->buffer();
+    number_text(b, rows_.t());
+    for (const double x : values) number(b, x);
+    b.push_back('\n');
+    f->flush_if_large();
+  };
+  row(deflection_, rows_.deflection());
+  row(moment_, rows_.moment());
+  row(stress_, rows_.stress());
+  row(reactions_, rows_.reactions());
+}
+
+void RecordRows::select_columns(const OutputSpec& spec) {
   const ElasticModel& m = model_;
   std::vector<std::string> names;
   for (int k = 0; k < m.element_count(); ++k) names.push_back(m.element(k).name());

@@ -54,33 +54,66 @@ struct LinkExtremes {
   double max_moment = 0;
 };
 
-// Writes the fields the scene asks for at each recorded step. Columns are output stations of the
-// elements ("coupler.7" = the coupler's 7th station); values come from LinkElement::output().
-class Recorder {
+// The numbers of one recorded step, column by column as the CSV files hold them, and the per-link
+// extremes. Columns are output stations of the elements ("coupler.7" = the coupler's 7th station);
+// values come from LinkElement::output(). The Recorder writes these rows; in-memory results (the
+// Python module) copy them, so both hold the same doubles.
+class RecordRows {
  public:
-  Recorder(const Scene& scene, const ElasticModel& model, const std::filesystem::path& dir);
-  // u: the model's global DOF values at rigid.t (the model's elements are at rigid.t).
-  void record(const RigidState& rigid, const Vector& u);
-  void commit();
+  // Selects the columns (output.links / output.points) and checks them against the model;
+  // InputError naming the scene key when they do not fit.
+  RecordRows(const Scene& scene, const ElasticModel& model);
+  // Computes the rows of the step at rigid.t from the model's global DOF values u (the model's
+  // elements are at rigid.t), and updates the extremes.
+  void compute(const RigidState& rigid, const Vector& u);
+
+  const OutputSpec& spec() const { return spec_; }
+  // Column names after "t", in file order: deflection.csv and moment.csv share field_columns().
+  std::vector<std::string> field_columns() const;
+  std::vector<std::string> stress_columns() const;
+  std::vector<std::string> reaction_columns() const;  // "T", then "<hinge>.x", "<hinge>.y"
+  // The rows of the last compute() (empty for a field not asked for).
+  double t() const { return t_; }
+  const std::vector<double>& deflection() const { return deflection_; }
+  const std::vector<double>& moment() const { return moment_; }
+  const std::vector<double>& stress() const { return stress_; }
+  const std::vector<double>& reactions() const { return reactions_; }
   const std::vector<LinkExtremes>& extremes() const { return extremes_; }
-  std::vector<std::string> files() const;
 
  private:
   struct Column {
     int link, station;
   };
   void select_columns(const OutputSpec& spec);
+  std::vector<std::string> names(const std::vector<Column>& columns) const;
 
   const ElasticModel& model_;
   OutputSpec spec_;
   std::vector<Column> columns_;         // field columns, in file order
   std::vector<Column> stress_columns_;  // the columns of links that give stress
   std::vector<unsigned> fields_;        // per link: the fields computed at recorded steps
-  std::vector<std::unique_ptr<AtomicFile>> files_;
-  AtomicFile *deflection_ = nullptr, *moment_ = nullptr, *stress_ = nullptr, *reactions_ = nullptr;
   std::vector<LinkExtremes> extremes_;
   std::vector<StationOutput> values_;  // per link, at the current recorded step
   Eigen::VectorXd local_;
+  double t_ = 0;
+  std::vector<double> deflection_, moment_, stress_, reactions_;
+};
+
+// Writes the fields the scene asks for at each recorded step (the rows of RecordRows).
+class Recorder {
+ public:
+  Recorder(const Scene& scene, const ElasticModel& model, const std::filesystem::path& dir);
+  // u: the model's global DOF values at rigid.t (the model's elements are at rigid.t).
+  void record(const RigidState& rigid, const Vector& u);
+  void commit();
+  const std::vector<LinkExtremes>& extremes() const { return rows_.extremes(); }
+  std::vector<std::string> files() const;
+
+ private:
+  std::filesystem::path dir_;  // created before the rows check the columns
+  RecordRows rows_;
+  std::vector<std::unique_ptr<AtomicFile>> files_;
+  AtomicFile *deflection_ = nullptr, *moment_ = nullptr, *stress_ = nullptr, *reactions_ = nullptr;
 };
 
 }  // namespace flexlink
