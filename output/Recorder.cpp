@@ -162,15 +162,17 @@ void RecordRows::compute(const RigidState& rigid, const Vector& u) {
         if (s > x.max_stress) x.max_stress = s, x.max_stress_point = p + 1, x.max_stress_t = t;
       }
   }
+  // -0 is kept as 0 in the rows, so the in-memory rows equal what the CSV files read back as.
+  auto z = [](double x) { return x == 0 ? 0.0 : x; };
   for (std::size_t i = 0; i < deflection_.size(); ++i)
-    deflection_[i] = values_[columns_[i].link].deflection[columns_[i].station];
-  for (std::size_t i = 0; i < moment_.size(); ++i) moment_[i] = values_[columns_[i].link].moment[columns_[i].station];
+    deflection_[i] = z(values_[columns_[i].link].deflection[columns_[i].station]);
+  for (std::size_t i = 0; i < moment_.size(); ++i) moment_[i] = z(values_[columns_[i].link].moment[columns_[i].station]);
   for (std::size_t i = 0; i < stress_.size(); ++i)
-    stress_[i] = values_[stress_columns_[i].link].stress[stress_columns_[i].station];
+    stress_[i] = z(values_[stress_columns_[i].link].stress[stress_columns_[i].station]);
   if (!reactions_.empty()) {
-    reactions_[0] = rigid.drive_torque;
+    reactions_[0] = z(rigid.drive_torque);
     std::size_t i = 1;
-    for (const auto& f : rigid.hinge_force) reactions_[i++] = f.x(), reactions_[i++] = f.y();
+    for (const auto& f : rigid.hinge_force) reactions_[i++] = z(f.x()), reactions_[i++] = z(f.y());
   }
 }
 

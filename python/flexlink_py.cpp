@@ -21,6 +21,7 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include "analyses/MotionWatch.hpp"
 #include "analyses/Simulation.hpp"
 #include "analyses/Stability.hpp"
 #include "core/Error.hpp"
@@ -345,7 +346,8 @@ std::shared_ptr<RunData> run(const PyScene& ps, bool force, bool record) {
   return data;
 }
 
-// `flexlink validate`: the checks of load(), then the whole rigid motion at every step.
+// `flexlink validate`: the checks of load(), then the whole rigid motion at every step (and between
+// the steps), then the explicit step against its stable limit.
 void validate(const PyScene& ps) {
   SignalCheck signals;
   const Scene scene = ps.scene();
@@ -354,10 +356,13 @@ void validate(const PyScene& ps) {
     Model model = build_model(scene);
     Report::check_options(scene, *model.system);
     const double dt = scene.dt();
+    MotionWatch toggles(*model.mechanism);  // toggles between the steps too, as the CLI's validate
     for (long n = 0; n <= scene.steps; ++n) {
       if (n % 1024 == 0) signals();
       model.system->set_time(dt * static_cast<double>(n));
+      toggles.observe(model.system->rigid());
     }
+    require_stable_step(scene, model);  // as the CLI's validate without --force
   } catch (const PythonSignal&) {
     throw py::error_already_set();
   }

@@ -14,7 +14,8 @@ from conftest import SOURCE
 BAD = sorted((SOURCE / "tests" / "bad_inputs").glob("*.yaml"))
 # Errors of the command line and of the output directory: the Python module has neither.
 CLI_ONLY = {"63_unwritable_output_directory.yaml": "the output directory (Python results stay in memory)",
-            "73_unknown_command_line_option.yaml": "a command-line option"}
+            "73_unknown_command_line_option.yaml": "a command-line option",
+            "79_unknown_command.yaml": "a subcommand of the command line"}
 
 
 def header(scene: Path) -> dict:
@@ -46,7 +47,10 @@ def test_bad_input_raises_the_cli_message(cli, tmp_path, scene):
     expected = lines[0][len("flexlink: "):]
 
     sets = [argv[i + 1] for i, a in enumerate(argv) if a == "--set"]
-    with pytest.raises(flexlink.SceneError) as e:
+    # Exit 2: bad input (SceneError); exit 1: the motion or the numbers fail (KinematicsError,
+    # NumericalError), with the same text.
+    expected_type = flexlink.SceneError if cli_run.returncode == 2 else flexlink.Error
+    with pytest.raises(expected_type) as e:
         s = flexlink.load(scene)
         for text in sets:
             s.override(text)  # the CLI's text as given
@@ -64,7 +68,7 @@ def test_set_takes_the_same_text_as_the_cli():
     assert str(e.value).startswith("--set time.steps: malformed value: ")
     with pytest.raises(flexlink.SceneError) as e:
         s.set("time..steps", 3)
-    assert str(e.value) == "--set time..steps=3: empty key in 'time..steps'"
+    assert str(e.value) == "--set time..steps: empty key in 'time..steps'"
     with pytest.raises(flexlink.SceneError) as e:
         s.set("time.steps", None)
     assert str(e.value) == "--set time.steps: has no value"

@@ -81,7 +81,7 @@ def test_from_dict_errors_name_the_key():
     bad["time"]["stpes"] = 30
     with pytest.raises(flexlink.SceneError) as e:
         flexlink.Scene.from_dict(bad)
-    assert str(e.value) == ("<dict>: unknown key 'time.stpes' (did you mean 'steps'?); valid keys here: end, steps")
+    assert str(e.value) == ("<dict>: unknown key 'time.stpes' (did you mean 'steps'?); valid keys here: end, steps, revolutions, steps_per_revolution")
     bad = copy.deepcopy(tree)
     bad["mechanism"]["links"]["coupler"]["length"] = -0.8
     with pytest.raises(flexlink.SceneError) as e:
