@@ -83,7 +83,7 @@ TEST(IntegratorStability, NewmarkAverageAccelerationIsUnconditionallyStableWitho
 
 TEST(IntegratorStability, NewmarkConditionalPresetsLoseStabilityAtTheirBound) {
   for (auto [beta, bound] : {std::pair{1.0 / 6, std::sqrt(12.0)}, std::pair{1.0 / 12, std::sqrt(6.0)}}) {
-    Factory f = [beta] { return std::make_unique<Newmark>(beta, 0.5); };
+    Factory f = [b = beta] { return std::make_unique<Newmark>(b, 0.5); };
     EXPECT_NEAR(f()->stability_limit(), bound, 1e-12);
     EXPECT_LE(max_rho(f, 0, bound * 0.999), 1.0 + 1e-9) << "beta " << beta;
     EXPECT_GT(rho(f, bound * 1.01), 1.01) << "beta " << beta;
