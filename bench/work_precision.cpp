@@ -18,7 +18,7 @@
 // runs one configuration once, without reference or timing, for whole-process comparisons
 // (bench/whole_process.sh times such processes): METHOD is a flexlink integrator label of the
 // table with SETTING = steps (e.g. modal_exponential_4 600), or cvode_bdf_band, cvode_adams_band,
-// cvode_bdf_dense with SETTING = rtol.
+// cvode_bdf_dense, cvode_adams_dense with SETTING = rtol.
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
 #include <sunlinsol/sunlinsol_band.h>
@@ -155,11 +155,11 @@ int cvode_jac(sunrealtype t, N_Vector, N_Vector, SUNMatrix J, void* data, N_Vect
   return 0;
 }
 
-enum class Peer { bdf_dense, bdf_band, adams_band };
+enum class Peer { bdf_dense, bdf_band, adams_dense, adams_band };
 
 Samples run_cvode(const std::vector<std::string>& base, double rtol, double atol, double atol_v, Peer peer,
                   IntegratorStats& stats) {
-  const bool banded = peer != Peer::bdf_dense;
+  const bool banded = peer == Peer::bdf_band || peer == Peer::adams_band;
   const Scene scene = load_scene(seed, base);
   CvodeModel m{build_model(scene), {}, {}, {}, {}, {}, {}, {}, 0};
   ElasticModel& sys = *m.model.system;
@@ -177,7 +177,7 @@ Samples run_cvode(const std::vector<std::string>& base, double rtol, double atol
   N_VConst(0.0, y);
   for (long i = 0; i < n; ++i) NV_Ith_S(tol, 2 * i) = atol, NV_Ith_S(tol, 2 * i + 1) = atol_v;
   // Adams-Moulton with the (default) Newton iteration once a linear solver is attached.
-  void* mem = CVodeCreate(peer == Peer::adams_band ? CV_ADAMS : CV_BDF, ctx);
+  void* mem = CVodeCreate(peer == Peer::adams_band || peer == Peer::adams_dense ? CV_ADAMS : CV_BDF, ctx);
   CVodeInit(mem, cvode_rhs, 0.0, y);
   CVodeSVtolerances(mem, rtol, tol);
   CVodeSetUserData(mem, &m);
@@ -336,7 +336,8 @@ int run_single(const std::string& method, const std::string& setting, bool dampe
   Samples x;
   const double t0 = cpu_now();
   const std::map<std::string, Peer> peers = {
-      {"cvode_bdf_dense", Peer::bdf_dense}, {"cvode_bdf_band", Peer::bdf_band}, {"cvode_adams_band", Peer::adams_band}};
+      {"cvode_bdf_dense", Peer::bdf_dense}, {"cvode_bdf_band", Peer::bdf_band}, {"cvode_adams_dense", Peer::adams_dense},
+      {"cvode_adams_band", Peer::adams_band}};
   if (const auto p = peers.find(method); p != peers.end()) {
     const double tol = std::stod(setting);
     x = run_cvode(base, tol, tol * 1e-5, tol * 1e-3, p->second, st);
@@ -443,10 +444,11 @@ int main(int argc, char** argv) {
         add("dopri5", fmt::format("rtol={:g}", tol), [&](IntegratorStats& s) { return run_flexlink(base, yaml, kSamples, s); });
       }
     // CVODE: each configuration over its own tolerance ladder, so that the table's "best CVODE"
-    // is the best of all three at every accuracy level.
+    // is the best of all four at every accuracy level.
     const std::vector<std::tuple<std::string, Peer, std::vector<double>>> peers = {
         {"cvode_bdf_dense", Peer::bdf_dense, {1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9}},
         {"cvode_bdf_band", Peer::bdf_band, {1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10}},
+        {"cvode_adams_dense", Peer::adams_dense, {1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11}},
         {"cvode_adams_band", Peer::adams_band, {1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11}}};
     for (const auto& [label, peer, tols] : peers) {
       if (!wanted(label)) continue;
