@@ -64,7 +64,9 @@ ElasticModel::ElasticModel(std::shared_ptr<const Mechanism> mechanism, std::vect
     for (std::size_t q = 0; q < pos.size() && consecutive; ++q)
       consecutive = pos[q] == pos[0] + static_cast<int>(q) && !shared_value_[pos[q]];
     contiguous_.push_back(consecutive ? pos[0] : -1);
-    simple_.push_back(dofs_.consecutive_from(k) >= 0 && dofs_.exclusive(k));
+    const int first = dofs_.consecutive_from(k);
+    simple_.push_back(first >= 0 && dofs_.exclusive(k));
+    first_.push_back(simple_.back() ? first : -1);
     all_simple_ = all_simple_ && simple_.back();
   }
   scratch_.resize(largest);
@@ -125,7 +127,7 @@ void ElasticModel::apply(double cM, double cC, double cK, const Vector& x, Vecto
     const LinkElement& e = *elements_[k];
     const int n = e.dofs();
     if (simple_[k]) {
-      const int off = dofs_.consecutive_from(k);
+      const int off = first_[k];
       e.apply(cM, cC, cK, x.segment(off, n), y.segment(off, n));
       continue;
     }
@@ -143,7 +145,7 @@ void ElasticModel::load(Vector& F) const {
     const LinkElement& e = *elements_[k];
     const int n = e.dofs();
     if (simple_[k]) {
-      e.load(F.segment(dofs_.consecutive_from(k), n));
+      e.load(F.segment(first_[k], n));
       continue;
     }
     ys_.resize(n);
@@ -155,7 +157,7 @@ void ElasticModel::load(Vector& F) const {
 void ElasticModel::local_values(int k, const Vector& u, Eigen::VectorXd& out) const {
   const int n = elements_[k]->dofs();
   if (simple_[k]) {
-    out = u.segment(dofs_.consecutive_from(k), n);
+    out = u.segment(first_[k], n);
     return;
   }
   const std::vector<int>& idx = dofs_.indices(k);

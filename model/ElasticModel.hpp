@@ -59,7 +59,7 @@ class ElasticModel final : public SecondOrderSystem {
   int element_count() const { return static_cast<int>(elements_.size()); }
   const LinkElement& element(int k) const { return *elements_[k]; }
   // First global DOF of element k when its DOFs are consecutive and its own (no sharing), else -1.
-  int offset(int k) const { return simple_[k] ? dofs_.consecutive_from(k) : -1; }
+  int offset(int k) const { return first_[k]; }
   // Element k's local DOF values out of a global vector u (size()).
   void local_values(int k, const Vector& u, Eigen::VectorXd& out) const;
 
@@ -81,6 +81,8 @@ class ElasticModel final : public SecondOrderSystem {
   std::vector<char> shared_value_;          // per value: written by more than one element
   std::vector<int> shared_values_;          // those values (zeroed before the scatter-add)
   std::vector<char> simple_;                // per element: DOFs consecutive and its own
+  std::vector<int> first_;                  // per element: its first global DOF when simple, else -1
+                                            // (found once: apply/load/local_values run every step)
   bool all_simple_ = true;
   mutable std::vector<double> scratch_;
   mutable Eigen::VectorXd xs_, ys_;
