@@ -11,6 +11,7 @@
 #include "analyses/Stability.hpp"
 #include "analyses/Warnings.hpp"
 #include "core/Error.hpp"
+#include "output/JsonText.hpp"
 #include "output/OutputDirectory.hpp"
 #include "output/Report.hpp"
 #include "integrators/IntegratorRegistry.hpp"
@@ -130,17 +131,6 @@ void check_rigid(const RigidState& r, long step) {
                                      step, r.t, r.drive_torque));
 }
 
-// A JSON string literal's contents: quotes, backslashes and control characters escaped.
-std::string json(const std::string& text) {
-  std::string out;
-  for (const char c : text) {
-    if (c == '"' || c == '\\') out += '\\', out += c;
-    else if (static_cast<unsigned char>(c) < 0x20) out += fmt::format("\\u{:04x}", static_cast<int>(c));
-    else out += c;
-  }
-  return out;
-}
-
 // The shortest text that reads back as exactly x; -0 as 0 (JSON has no inf or nan: the run stops
 // before one could reach the summary).
 std::string num(double x) { return fmt::format("{}", x == 0 ? 0.0 : x); }
@@ -154,8 +144,8 @@ struct FileEntry {
 void write_summary(const RunSummary& r, const std::vector<FileEntry>& files, const fs::path& dir) {
   AtomicFile f(dir, "summary.json");
   auto out = std::back_inserter(f.buffer());
-  fmt::format_to(out, "{{\n  \"scene\": \"{}\",\n  \"mechanism\": \"{}\",\n", json(r.scene), json(r.mechanism));
-  fmt::format_to(out, "  \"integrator\": \"{}\",\n  \"solver\": \"{}\",\n", json(r.integrator), json(r.solver));
+  fmt::format_to(out, "{{\n  \"scene\": \"{}\",\n  \"mechanism\": \"{}\",\n", json_escape(r.scene), json_escape(r.mechanism));
+  fmt::format_to(out, "  \"integrator\": \"{}\",\n  \"solver\": \"{}\",\n", json_escape(r.integrator), json_escape(r.solver));
   fmt::format_to(out, "  \"dofs\": {},\n  \"steps\": {},\n  \"dt\": {},\n  \"t_end\": {},\n", r.dofs, r.steps,
                  num(r.dt), num(r.t_end));
   fmt::format_to(out, "  \"integrator_steps\": {},\n  \"rejected_steps\": {},\n", r.integrator_steps, r.rejected_steps);
@@ -165,11 +155,11 @@ void write_summary(const RunSummary& r, const std::vector<FileEntry>& files, con
   for (std::size_t k = 0; k < r.links.size(); ++k) {
     const LinkExtremes& x = r.links[k];
     if (x.rigid) {
-      fmt::format_to(out, "{}\n    \"{}\": {{\"rigid\": true}}", k ? "," : "", json(x.name));
+      fmt::format_to(out, "{}\n    \"{}\": {{\"rigid\": true}}", k ? "," : "", json_escape(x.name));
       continue;
     }
     fmt::format_to(out, "{}\n    \"{}\": {{\"max_abs_deflection\": {}, \"point\": {}, \"t\": {}", k ? "," : "",
-                   json(x.name), num(x.max_deflection), x.max_deflection_point, num(x.max_deflection_t));
+                   json_escape(x.name), num(x.max_deflection), x.max_deflection_point, num(x.max_deflection_t));
     if (x.has_moment) fmt::format_to(out, ", \"max_abs_moment\": {}", num(x.max_moment));
     if (x.has_stress)
       fmt::format_to(out, ", \"max_abs_stress\": {}, \"stress_point\": {}, \"stress_t\": {}", num(x.max_stress),
@@ -179,14 +169,14 @@ void write_summary(const RunSummary& r, const std::vector<FileEntry>& files, con
   // Every other file of this run: a directory with this summary.json holds exactly these.
   fmt::format_to(out, "\n  }},\n  \"files\": [");
   for (std::size_t i = 0; i < files.size(); ++i) {
-    fmt::format_to(out, "{}\n    {{\"name\": \"{}\", \"bytes\": {}", i ? "," : "", json(files[i].name),
+    fmt::format_to(out, "{}\n    {{\"name\": \"{}\", \"bytes\": {}", i ? "," : "", json_escape(files[i].name),
                    files[i].bytes);
     if (files[i].rows >= 0) fmt::format_to(out, ", \"rows\": {}", files[i].rows);
     fmt::format_to(out, "}}");
   }
   fmt::format_to(out, "\n  ],\n  \"warnings\": [");
   for (std::size_t i = 0; i < r.warnings.size(); ++i)
-    fmt::format_to(out, "{}\n    \"{}\"", i ? "," : "", json(r.warnings[i]));
+    fmt::format_to(out, "{}\n    \"{}\"", i ? "," : "", json_escape(r.warnings[i]));
   fmt::format_to(out, "{}]\n}}\n", r.warnings.empty() ? "" : "\n  ");
   f.commit();
 }

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "core/Error.hpp"
+#include "output/JsonText.hpp"
 #include "integrators/IntegratorRegistry.hpp"
 #include "integrators/Newmark.hpp"
 #include "output/Recorder.hpp"
@@ -24,20 +25,11 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-std::string json_text(const std::string& text) {
-  std::string out;
-  for (const char c : text) {
-    if (c == '"' || c == '\\') out += '\\', out += c;
-    else if (static_cast<unsigned char>(c) < 0x20) out += fmt::format("\\u{:04x}", static_cast<int>(c));
-    else out += c;
-  }
-  return out;
-}
-
-// A JSON number, or null for a value that is not finite (never NaN or Inf in an output).
-std::string num(double x) { return std::isfinite(x) ? fmt::format("{:.17g}", x) : "null"; }
-// A CSV field: empty for a value that is not finite.
-std::string csv(double x) { return std::isfinite(x) ? fmt::format("{:.10g}", x) : ""; }
+// A JSON number (the shortest text that reads back exactly, no -0), or null for a value that is
+// not finite (never NaN or Inf in an output).
+std::string num(double x) { return std::isfinite(x) ? fmt::format("{}", x == 0 ? 0.0 : x) : "null"; }
+// A CSV field in the same text: empty for a value that is not finite.
+std::string csv(double x) { return std::isfinite(x) ? fmt::format("{}", x == 0 ? 0.0 : x) : ""; }
 
 Propagator propagator_for(const Scene& scene, const Model& model) {
   const LinearSolver* prototype = model.solver.get();
@@ -97,7 +89,7 @@ void write_cycle_summary(const Scene& scene, const CycleSummary& s, const fs::pa
                          const std::vector<std::string>& files) {
   AtomicFile f(dir, "summary.json");
   auto out = std::back_inserter(f.buffer());
-  fmt::format_to(out, "{{\n  \"analysis\": \"{}\",\n  \"scene\": \"{}\",\n", analysis, json_text(scene.file));
+  fmt::format_to(out, "{{\n  \"analysis\": \"{}\",\n  \"scene\": \"{}\",\n", analysis, json_escape(scene.file));
   fmt::format_to(out, "  \"omega\": {},\n  \"rpm\": {},\n  \"period\": {},\n  \"steps_per_revolution\": {},\n",
                  num(s.omega), num(s.omega * 30 / kPi), num(s.period), s.steps);
   if (analysis == "steady")
@@ -108,7 +100,7 @@ void write_cycle_summary(const Scene& scene, const CycleSummary& s, const fs::pa
   fmt::format_to(out, "  \"wall_seconds\": {:.6g},\n  \"links\": {{", s.wall_seconds);
   for (std::size_t k = 0; k < s.links.size(); ++k) {
     const LinkCycle& l = s.links[k];
-    fmt::format_to(out, "{}\n    \"{}\": {{", k ? "," : "", json_text(l.name));
+    fmt::format_to(out, "{}\n    \"{}\": {{", k ? "," : "", json_escape(l.name));
     if (l.rigid) {
       fmt::format_to(out, "\"rigid\": true}}");
       continue;
@@ -133,7 +125,7 @@ void write_cycle_summary(const Scene& scene, const CycleSummary& s, const fs::pa
     fmt::format_to(out, "}}");
   }
   fmt::format_to(out, "\n  }},\n  \"files\": [");
-  for (std::size_t i = 0; i < files.size(); ++i) fmt::format_to(out, "{}\"{}\"", i ? ", " : "", json_text(files[i]));
+  for (std::size_t i = 0; i < files.size(); ++i) fmt::format_to(out, "{}\"{}\"", i ? ", " : "", json_escape(files[i]));
   fmt::format_to(out, "]\n}}\n");
   f.commit();
 }
@@ -269,7 +261,7 @@ CycleSummary modes_scene(const Scene& scene, const fs::path& out_dir, const Cycl
     for (std::size_t i = 0; i < l.omega_min.size(); ++i) fmt::format_to(out, ",{}.omega{}", l.name, i + 1);
   fmt::format_to(out, "\n");
   for (std::size_t j = 0; j < table.t.size(); ++j) {
-    fmt::format_to(out, "{:.10g},{:.17g}", table.theta_deg[j], table.t[j]);
+    fmt::format_to(out, "{},{}", csv(table.theta_deg[j]), csv(table.t[j]));
     for (std::size_t k = 0; k < s.links.size(); ++k)
       for (std::size_t i = 0; i < s.links[k].omega_min.size(); ++i)
         fmt::format_to(out, ",{}", csv(i < table.omega[j][k].size() ? table.omega[j][k][i] : NAN));
@@ -415,7 +407,7 @@ std::vector<CycleSummary> sweep_scene(const std::string& scene_file, const std::
   // summary.json: the speed range and, per link, the worst speed for stress and the unstable speeds.
   AtomicFile js(out_dir, "summary.json");
   auto j = std::back_inserter(js.buffer());
-  fmt::format_to(j, "{{\n  \"analysis\": \"sweep\",\n  \"scene\": \"{}\",\n  \"speeds\": {},\n", json_text(first.file), n);
+  fmt::format_to(j, "{{\n  \"analysis\": \"sweep\",\n  \"scene\": \"{}\",\n  \"speeds\": {},\n", json_escape(first.file), n);
   fmt::format_to(j, "  \"omega_from\": {},\n  \"omega_to\": {},\n  \"jobs\": {},\n", num(o.speeds.front()),
                  num(o.speeds.back()), jobs);
   int unstable = 0, resonant = 0;
@@ -436,11 +428,11 @@ std::vector<CycleSummary> sweep_scene(const std::string& scene_file, const std::
       const double v = links[k].has_stress ? r.links[k].peak_stress : r.links[k].peak_deflection;
       if (std::isfinite(v) && v > peak) peak = v, at = r.omega;
     }
-    fmt::format_to(j, "{}\n    \"{}\": {{\"{}\": {}, \"omega\": {}}}", first_link ? "" : ",", json_text(links[k].name),
+    fmt::format_to(j, "{}\n    \"{}\": {{\"{}\": {}, \"omega\": {}}}", first_link ? "" : ",", json_escape(links[k].name),
                    links[k].has_stress ? "max_abs_stress" : "max_abs_deflection", num(peak), num(at));
     first_link = false;
   }
-  fmt::format_to(j, "\n  }},\n  \"files\": [\"{}\"]\n}}\n", json_text((out_dir / "sweep.csv").string()));
+  fmt::format_to(j, "\n  }},\n  \"files\": [\"{}\"]\n}}\n", json_escape((out_dir / "sweep.csv").string()));
   js.commit();
   return results;
 }
