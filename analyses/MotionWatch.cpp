@@ -16,23 +16,18 @@ constexpr double kToggle = 1e-6;
 }  // namespace
 
 MotionWatch::MotionWatch(const Mechanism& mechanism) : mechanism_(mechanism) {
-  const std::string type = mechanism.type();
-  kind_ = type == "four_bar" ? 1 : type == "slider_crank" ? 2 : type == "quick_return" ? 3 : 0;
+  // The measure at the start (the mechanism has been checked to assemble there): NaN = none.
+  active_ = !std::isnan(mechanism.toggle_measure(mechanism.drive().at(0.0)));
 }
 
 double MotionWatch::measure(const RigidState& s) const {
-  switch (kind_) {
-    case 1: return std::sin(s.motion[2].theta - s.motion[1].theta);
-    case 2: return std::cos(s.motion[1].theta);
-    case 3: return std::cos(s.motion[2].theta);
-    default: return std::numeric_limits<double>::quiet_NaN();
-  }
+  if (!active_) return std::numeric_limits<double>::quiet_NaN();
+  return mechanism_.toggle_measure({s.t, s.drive_angle, s.drive_speed, s.drive_acceleration});
 }
 
 double MotionWatch::measure_at(double t) const {
-  RigidState s;
-  mechanism_.evaluate(t, s);  // throws the mechanism's KinematicsError at a toggle or lock-up
-  return measure(s);
+  // Throws the mechanism's KinematicsError at a toggle or where it cannot assemble.
+  return mechanism_.toggle_measure(mechanism_.drive().at(t));
 }
 
 void MotionWatch::report(double t, double a, double b) const {
@@ -69,7 +64,7 @@ void MotionWatch::golden(double a, double b) const {
 }
 
 void MotionWatch::observe(const RigidState& state) {
-  if (kind_ == 0) return;
+  if (!active_) return;
   const double t = state.t, g = measure(state);
   if (seen_ >= 1 && g != 0 && g1_ != 0 && (g < 0) != (g1_ < 0)) {
     try {

@@ -4,10 +4,12 @@
 // linkage that passes a change point between two steps would run on with unbounded hinge forces
 // (a four-bar at a change point between samples: 3.3e5 N at one step count, under 1 N at another).
 //
-// MotionWatch follows a signed toggle measure g of every computed instant:
+// MotionWatch follows the mechanism's signed toggle measure g (Mechanism::toggle_measure, the only
+// thing it asks of the mechanism) at every computed instant:
 //   four_bar      g = sin(theta3 - theta2)  (coupler and rocker aligned at g = 0)
 //   slider_crank  g = cos(theta_rod)         (rod perpendicular to the horizontal guide)
 //   quick_return  g = cos(theta_link)        (ram link perpendicular to the ram's guide)
+//   linkage       g = det(Js) / prod |Js e_j| (the constraint Jacobian, Hadamard-normalised)
 // and looks between instants: a sign change of g is bracketed by bisection, a local minimum of |g|
 // over three instants is searched by golden section; the mechanism is evaluated there, which
 // throws its KinematicsError (with the crank angle and time) when the linkage cannot assemble or
@@ -24,6 +26,8 @@ class MotionWatch {
 
   // The toggle measure of a state; NaN for a mechanism without one.
   double measure(const RigidState& state) const;
+  // False for a mechanism without a toggle measure (then observe() does nothing).
+  bool active() const { return active_; }
 
  private:
   double measure_at(double t) const;      // evaluates the mechanism at t
@@ -32,7 +36,7 @@ class MotionWatch {
   [[noreturn]] void report(double t, double a, double b) const;
 
   const Mechanism& mechanism_;
-  int kind_ = 0;  // 0 none, 1 four_bar, 2 slider_crank, 3 quick_return
+  bool active_ = false;  // the mechanism gives a toggle measure
   int seen_ = 0;
   double t1_ = 0, g1_ = 0, t2_ = 0, g2_ = 0;  // the previous instant and the one before it
 };

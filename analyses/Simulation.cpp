@@ -30,6 +30,7 @@ Model build_model(const Scene& scene) {
   int dofs = 0;
   for (const auto& e : parts->elements) dofs += e->dofs();
   if (dofs == 0) scene.mechanism.at("links").fail("every link is rigid: there is no elastic motion to compute");
+  parts->mechanism->set_gravity(Eigen::Vector2d(scene.gravity[0], scene.gravity[1]));
   m.mechanism = std::shared_ptr<const Mechanism>(std::move(parts->mechanism));
   if (fe) {  // finite-element links share their hinge translations (model/HingeCoupling.hpp)
     DofMap map = couple_hinges(parts->elements, m.mechanism->topology(),
@@ -141,6 +142,19 @@ struct FileEntry {
   long rows = -1;  // data rows of a CSV file (lines after the header); -1: not a table
 };
 
+// The extremes of one set as JSON members (no braces): value, 1-based point and time per field.
+template <typename Out>
+void extremes_json(Out out, const ExtremeSet& x, const LinkExtremes& link) {
+  fmt::format_to(out, "\"max_abs_deflection\": {}, \"point\": {}, \"t\": {}", num(x.max_deflection),
+                 x.max_deflection_point, num(x.max_deflection_t));
+  if (link.has_moment)
+    fmt::format_to(out, ", \"max_abs_moment\": {}, \"moment_point\": {}, \"moment_t\": {}", num(x.max_moment),
+                   x.max_moment_point, num(x.max_moment_t));
+  if (link.has_stress)
+    fmt::format_to(out, ", \"max_abs_stress\": {}, \"stress_point\": {}, \"stress_t\": {}", num(x.max_stress),
+                   x.max_stress_point, num(x.max_stress_t));
+}
+
 void write_summary(const RunSummary& r, const std::vector<FileEntry>& files, const fs::path& dir) {
   AtomicFile f(dir, "summary.json");
   auto out = std::back_inserter(f.buffer());
@@ -151,6 +165,7 @@ void write_summary(const RunSummary& r, const std::vector<FileEntry>& files, con
   fmt::format_to(out, "  \"integrator_steps\": {},\n  \"rejected_steps\": {},\n", r.integrator_steps, r.rejected_steps);
   fmt::format_to(out, "  \"recorded_steps\": {},\n  \"factorizations\": {},\n  \"wall_seconds\": {:.6g},\n",
                  r.recorded, r.factorizations, r.wall_seconds);
+  if (r.extremes_after) fmt::format_to(out, "  \"extremes_after\": {},\n", num(*r.extremes_after));
   fmt::format_to(out, "  \"links\": {{");
   for (std::size_t k = 0; k < r.links.size(); ++k) {
     const LinkExtremes& x = r.links[k];
@@ -158,12 +173,13 @@ void write_summary(const RunSummary& r, const std::vector<FileEntry>& files, con
       fmt::format_to(out, "{}\n    \"{}\": {{\"rigid\": true}}", k ? "," : "", json_escape(x.name));
       continue;
     }
-    fmt::format_to(out, "{}\n    \"{}\": {{\"max_abs_deflection\": {}, \"point\": {}, \"t\": {}", k ? "," : "",
-                   json_escape(x.name), num(x.max_deflection), x.max_deflection_point, num(x.max_deflection_t));
-    if (x.has_moment) fmt::format_to(out, ", \"max_abs_moment\": {}", num(x.max_moment));
-    if (x.has_stress)
-      fmt::format_to(out, ", \"max_abs_stress\": {}, \"stress_point\": {}, \"stress_t\": {}", num(x.max_stress),
-                     x.max_stress_point, num(x.max_stress_t));
+    fmt::format_to(out, "{}\n    \"{}\": {{", k ? "," : "", json_escape(x.name));
+    extremes_json(out, x, x);
+    if (x.has_settled) {
+      fmt::format_to(out, ", \"settled\": {{");
+      extremes_json(out, x.settled, x);
+      fmt::format_to(out, "}}");
+    }
     fmt::format_to(out, "}}");
   }
   // Every other file of this run: a directory with this summary.json holds exactly these.
@@ -231,14 +247,13 @@ RunSummary run_scene(const Scene& scene, Model& model, const fs::path& out_dir,
   r.dt = scene.dt();
   r.warnings = input_warnings(scene);
   // A conditionally stable scheme past its stable step gets here only when the caller chose to
-  // (run --force, or the API without require_stable_step): say so in the results.
-  if (std::isfinite(model.integrator->stability_limit())) {
-    const StabilityReport st = stability_report(scene, model);
-    const double stable_dt = st.integrator_omega_dt / st.omega_max;
-    if (r.dt > stable_dt) r.warnings.push_back(forced_step_warning(scene, stable_dt));
-  }
+  // (run --force, or the API without require_stable_step): say so in the results; and a step too
+  // coarse for a link's lowest frequency. The stability walk of require_stable_step is reused.
+  for (const std::string& w : model_warnings(scene, model)) r.warnings.push_back(w);
+  r.extremes_after = scene.output.extremes_after;
   long step = 0;
   simulate(scene, model, [&](const State& s, const RigidState& rigid) {
+    recorder.observe(rigid.t, s.u);  // the extremes see every computed step
     if (step % scene.output.every == 0 || step == scene.steps) {
       recorder.record(rigid, s.u);
       if (html) html->observe(rigid, s.u);

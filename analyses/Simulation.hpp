@@ -4,11 +4,13 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "model/ElasticModel.hpp"
 #include "core/LinearSolver.hpp"
+#include "analyses/Stability.hpp"
 #include "output/Recorder.hpp"
 #include "core/Scene.hpp"
 #include "integrators/Integrator.hpp"
@@ -22,7 +24,8 @@ struct RunSummary {
   long integrator_steps = 0, rejected_steps = 0;  // internal steps of the scheme (adaptive: its own)
   int dofs = 0;
   double dt = 0, t_end = 0, wall_seconds = 0;
-  std::vector<LinkExtremes> links;
+  std::vector<LinkExtremes> links;  // over every computed step; settled ones with extremes_after
+  std::optional<double> extremes_after;  // s: output.extremes_after
   std::vector<std::string> files;
   std::vector<std::string> warnings;  // analyses/Warnings.hpp: one line each, also in summary.json
 };
@@ -33,6 +36,11 @@ struct Model {
   std::unique_ptr<ElasticModel> system;
   std::unique_ptr<Integrator> integrator;
   std::unique_ptr<LinearSolver> solver;
+  // What the analyses of this model found once, for the next one to reuse: the stability walk
+  // (stability_of(), analyses/Stability) and the warnings about the model (model_warnings(),
+  // analyses/Warnings). A check and the run after it then walk the motion once.
+  std::optional<StabilityReport> stability;
+  std::optional<std::vector<std::string>> warnings;
 };
 // Checks what needs the built model (stress output needs a fibre distance; the CSV output must
 // stay below kMaxOutputBytes) and throws InputError naming the scene key.

@@ -76,6 +76,11 @@ StabilityReport stability_report(const Scene& scene, Model& model) {
   return r;
 }
 
+const StabilityReport& stability_of(const Scene& scene, Model& model) {
+  if (!model.stability) model.stability = stability_report(scene, model);
+  return *model.stability;
+}
+
 void require_stable_step(const Scene& scene) {
   if (!scene.integrator) return;
   Model model = build_model(scene);
@@ -85,7 +90,7 @@ void require_stable_step(const Scene& scene) {
 void require_stable_step(const Scene& scene, Model& model) {
   if (!scene.integrator) return;  // the default, Newmark's average acceleration, is unconditionally stable
   if (std::isinf(model.integrator->stability_limit())) return;
-  const StabilityReport r = stability_report(scene, model);
+  const StabilityReport& r = stability_of(scene, model);
   if (!std::isfinite(r.omega_max))
     throw InputError(scene.file, fmt::format(
         "{} is only conditionally stable, and the highest natural frequency of this scene is not finite "

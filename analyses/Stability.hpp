@@ -41,6 +41,8 @@ struct Model;
 StabilityReport stability_report(const Scene& scene, Model& model);
 // The same on a model built here.
 StabilityReport stability_report(const Scene& scene);
+// stability_report(scene, model), computed on the first call and kept in model.stability.
+const StabilityReport& stability_of(const Scene& scene, Model& model);
 
 // Throws InputError naming both dt and the stable dt when the scene's integrator is conditionally
 // stable and dt * omega_max exceeds its bound.

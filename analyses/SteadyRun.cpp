@@ -211,6 +211,7 @@ CycleSummary steady_scene(const Scene& scene, const fs::path& out_dir, const Cyc
   fs::create_directories(out_dir);
   Recorder recorder(scene, *model.system, out_dir);
   const SteadyState st = shoot(*model.system, propagator_for(scene, model), so, [&](long k, const State& x) {
+    recorder.observe(model.system->rigid().t, x.u);  // the cycle's peaks over every computed step
     if (k % scene.output.every == 0 || k == so.steps) {
       recorder.record(model.system->rigid(), x.u);
     }

@@ -1,9 +1,16 @@
 #include "analyses/Warnings.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
+#include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <optional>
+
+#include "analyses/FrozenModes.hpp"
+#include "core/Error.hpp"
+#include "analyses/Simulation.hpp"
 
 namespace flexlink {
 
@@ -57,6 +64,79 @@ std::vector<std::string> input_warnings(const Scene& scene) {
     }
   }
   return out;
+}
+
+std::vector<std::string> resolution_warnings(const Scene& scene, Model& model) {
+  ElasticModel& sys = *model.system;
+  const long samples = std::min<long>(scene.steps, 8);
+  ModesOptions first;
+  first.count = 1;
+  std::vector<BlockModes> blocks;  // per block: its largest first frequency over the samples
+  std::vector<double> at;          // and where
+  for (long k = 0; k <= samples; ++k) {
+    // Computed instants only (step n of the run), and one where the linkage cannot be evaluated is
+    // left out: the run reports it at its step, with its own message.
+    const long n = static_cast<long>(std::llround(static_cast<double>(scene.steps) * static_cast<double>(k) /
+                                                  static_cast<double>(samples)));
+    const double t = scene.t_end * static_cast<double>(n) / static_cast<double>(scene.steps);
+    try {
+      sys.set_time(t);
+    } catch (const KinematicsError&) {
+      continue;
+    }
+    std::vector<BlockModes> now = frozen_modes(sys, first);
+    if (blocks.empty()) blocks = now, at.assign(now.size(), t);
+    for (std::size_t b = 0; b < now.size() && b < blocks.size(); ++b)
+      if (now[b].omega[0] > blocks[b].omega[0]) blocks[b].omega[0] = now[b].omega[0], at[b] = t;
+  }
+  // One line for all links the step does not resolve, the worst first; the advice covers them all.
+  struct Unresolved {
+    std::string names;
+    double omega, at, per_period;
+  };
+  std::vector<Unresolved> found;
+  const double dt = scene.dt();
+  double omega_needed = 0;
+  for (std::size_t b = 0; b < blocks.size(); ++b) {
+    const double omega = blocks[b].omega[0];
+    if (!(omega > 0) || !std::isfinite(omega)) continue;  // buckled or out of range: not this warning's business
+    const double per_period = 2 * std::numbers::pi / (omega * dt);
+    if (per_period >= kMinStepsPerPeriod) continue;
+    std::vector<std::string> names;  // the links of the block (one, unless finite-element links share hinges)
+    const DiagonalBlock& d = blocks[b].block;
+    for (int k = 0; k < sys.element_count(); ++k)
+      if (sys.element(k).dofs() > 0 && sys.offset(k) >= d.offset && sys.offset(k) < d.offset + d.size)
+        names.push_back(sys.element(k).name());
+    found.push_back({fmt::format("{}", fmt::join(names, "/")), omega, at[b], per_period});
+    omega_needed = std::max(omega_needed, omega);
+  }
+  if (found.empty()) return {};
+  std::sort(found.begin(), found.end(), [](const Unresolved& a, const Unresolved& b) { return a.per_period < b.per_period; });
+  std::vector<std::string> parts;
+  for (const Unresolved& u : found)
+    parts.push_back(fmt::format("the {}: {:.6g} rad/s ({:.3g} Hz, at t = {:.6g} s), {:.3g} steps", u.names, u.omega,
+                                u.omega / (2 * std::numbers::pi), u.at, u.per_period));
+  const double needed = std::ceil(kMinStepsPerPeriod * scene.t_end * omega_needed / (2 * std::numbers::pi));
+  return {fmt::format("dt = {:.6g} s takes fewer than {:g} steps per period of a link's lowest natural frequency, "
+                      "so the link's vibration is not resolved and its peaks can be missed ({}){}",
+                      dt, kMinStepsPerPeriod, fmt::join(parts, "; "),
+                      needed <= 2e9 ? fmt::format("; use time.steps >= {:.0f}", needed) : std::string())};
+}
+
+std::vector<std::string> forced_warnings(const Scene& scene, Model& model) {
+  if (!std::isfinite(model.integrator->stability_limit())) return {};
+  const StabilityReport& st = stability_of(scene, model);
+  const double stable_dt = st.integrator_omega_dt / st.omega_max;
+  if (scene.dt() > stable_dt) return {forced_step_warning(scene, stable_dt)};
+  return {};
+}
+
+const std::vector<std::string>& model_warnings(const Scene& scene, Model& model) {
+  if (model.warnings) return *model.warnings;
+  std::vector<std::string> out = forced_warnings(scene, model);
+  for (std::string& w : resolution_warnings(scene, model)) out.push_back(std::move(w));
+  model.warnings = std::move(out);
+  return *model.warnings;
 }
 
 std::string forced_step_warning(const Scene& scene, double stable_dt) {

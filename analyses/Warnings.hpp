@@ -11,6 +11,12 @@
 //    start from rest its first steps can show many times the stress of the other schemes
 //    (docs/integrators.md);
 //  - a run forced (--force) past the stable step of a conditionally stable scheme.
+// Checked on the built model before the run (resolution_warnings):
+//  - a step that resolves a link's lowest natural frequency with fewer than kMinStepsPerPeriod
+//    (10) steps per period: the link's own vibration, which sets its deflection and stress, is
+//    then not resolved (and the extremes, taken at the computed instants, miss its peaks). The
+//    frequency is the first of the link's diagonal block frozen at up to 9 computed instants over
+//    the run (analyses/FrozenModes, the `info` frequencies), its largest value.
 // Checked after the run (result_warnings):
 //  - a deflection beyond kMaxDeflectionFraction (1 %) of the link's length: the linear,
 //    small-deflection beam theory of the model no longer holds there.
@@ -23,8 +29,24 @@ namespace flexlink {
 
 inline constexpr double kMaxPlausibleLength = 100.0;     // m
 inline constexpr double kMaxDeflectionFraction = 0.01;   // of the link length
+inline constexpr double kMinStepsPerPeriod = 10.0;       // of a link's lowest natural frequency
 
 std::vector<std::string> input_warnings(const Scene& scene);
+
+struct Model;
+// The model is moved through the motion (set_time) and left at its last sample; a run starts it
+// again at t = 0.
+std::vector<std::string> resolution_warnings(const Scene& scene, Model& model);
+
+// The forced-step warning when the scene's scheme is conditionally stable and dt exceeds the stable
+// step of stability_of() (which only a forced run reaches); empty otherwise.
+std::vector<std::string> forced_warnings(const Scene& scene, Model& model);
+
+// Everything checked on the built model before the run: forced_warnings() then
+// resolution_warnings(). Computed once and kept in model.warnings; run_scene lists them in
+// summary.json. The CLI prints the forced step before the run (it explains an explosion) and the
+// others after a successful run, so that a failing run still ends with its one error line.
+const std::vector<std::string>& model_warnings(const Scene& scene, Model& model);
 
 // `forced`: the run was started with --force and dt exceeds the stable step `stable_dt` (s).
 std::string forced_step_warning(const Scene& scene, double stable_dt);

@@ -143,7 +143,7 @@ void print_info(const std::string& scene_file, const Scene& scene, Model& model)
   fmt::print("integrator   {}\n", model.integrator->name());
   model.solver->analyze(model.system->pattern());  // auto decides from the pattern
   fmt::print("solver       {}\n", model.solver->name());
-  const StabilityReport st = stability_report(scene, model);
+  const StabilityReport& st = stability_of(scene, model);  // the walk model_warnings() made, if any
   fmt::print("omega_max    {:.6g} rad/s at t = 0, {:.6g} rad/s over the motion (at t = {:.6g} s, {} samples)\n",
              st.omega_max_start, st.omega_max, st.omega_max_time, st.samples);
   for (const ExplicitBound& b : st.explicit_bounds)
@@ -276,9 +276,12 @@ int main(int argc, char** argv) {
       walk_motion(scene, model);
       // As run: an explicit step above the stable one is refused (unless --force).
       if (*validate && !force) require_stable_step(scene, model);
-      if (!quiet)
+      if (!quiet) {
         for (const std::string& w : input_warnings(scene))
           std::fprintf(stderr, "flexlink: warning: %s\n", printable(w, w.size()).c_str());
+        for (const std::string& w : model_warnings(scene, model))  // as run prints them before its steps
+          std::fprintf(stderr, "flexlink: warning: %s\n", printable(w, w.size()).c_str());
+      }
       if (*validate) {
         if (!quiet) fmt::print("{}: ok ({})\n", scene_file, model.mechanism->describe());
         return 0;
@@ -290,9 +293,10 @@ int main(int argc, char** argv) {
         out_dir.empty() ? std::filesystem::path("out") / scene.name : std::filesystem::path(out_dir);
     Model model = build_model(scene);  // once: the stability check and the run share it
     if (!force) require_stable_step(scene, model);
-    // Warnings about the input come before the run: a scene in millimetres that then explodes
-    // shows why next to the error.
-    const std::vector<std::string> before = input_warnings(scene);
+    // Warnings about the input and a forced step come before the run: a scene in millimetres, or a
+    // forced step, that then explodes shows why next to the error; the others after it.
+    std::vector<std::string> before = input_warnings(scene);
+    for (const std::string& w : forced_warnings(scene, model)) before.push_back(w);
     if (!quiet)
       for (const std::string& w : before) std::fprintf(stderr, "flexlink: warning: %s\n", printable(w, w.size()).c_str());
     Progress progress(scene.steps, scene.t_end, !quiet);
@@ -308,13 +312,21 @@ int main(int argc, char** argv) {
     if (!quiet) {
       fmt::print("{}: {} steps of {:.6g} s, {} DOFs, {}, solver {}, {:.3f} s\n", scene_file, r.steps, r.dt, r.dofs,
                  r.integrator, r.solver, r.wall_seconds);
+      auto extremes = [](const ExtremeSet& x, const LinkExtremes& l) {
+        return fmt::format("max |v| = {:.6e} m at point {} (t = {:.6g} s){}", x.max_deflection, x.max_deflection_point,
+                           x.max_deflection_t,
+                           l.has_stress ? fmt::format(", max |stress| = {:.6e} Pa at point {} (t = {:.6g} s)",
+                                                      x.max_stress, x.max_stress_point, x.max_stress_t)
+                                        : "");
+      };
       for (const auto& l : r.links)
         if (l.rigid)
           fmt::print("  {:<8} rigid\n", l.name);
+        else if (l.has_settled)
+          fmt::print("  {:<8} whole run: {}\n  {:<8} settled:   {}\n", l.name, extremes(l, l), "", extremes(l.settled, l));
         else
-          fmt::print("  {:<8} max |v| = {:.6e} m at point {} (t = {:.6g} s){}\n", l.name, l.max_deflection,
-                     l.max_deflection_point, l.max_deflection_t,
-                     l.has_stress ? fmt::format(", max |stress| = {:.6e} Pa", l.max_stress) : "");
+          fmt::print("  {:<8} {}\n", l.name, extremes(l, l));
+      if (r.extremes_after) fmt::print("  settled: the steps from t = {:.6g} s (output.extremes_after)\n", *r.extremes_after);
       fmt::print("  wrote {}\n", dir.string());
       for (const std::string& w : r.warnings)  // those about the input were printed before the run
         if (std::find(before.begin(), before.end(), w) == before.end())

@@ -47,12 +47,13 @@ SectionProps parse_section(const SceneNode& s) {
 
 // |omega| (rad/s) of a constant-speed drive (mechanism.drive, law constant_speed, omega or
 // omega_rpm), for time given in revolutions; `asker` names the key that needs it.
-double constant_drive_speed(const SceneNode& mechanism, const SceneNode& asker) {
+double constant_drive_speed(const SceneNode& mechanism, const SceneNode& asker,
+                            const char* otherwise = "give time.end and time.steps otherwise") {
   const auto drive = mechanism.is_map() ? mechanism.find("drive") : std::nullopt;
   const bool constant = drive && drive->is_map() && drive->has("law") && drive->at("law").text() == "constant_speed";
   if (!constant)
-    asker.fail("time in revolutions needs a constant-speed drive (mechanism.drive.law: constant_speed); give "
-               "time.end and time.steps otherwise");
+    asker.fail(fmt::format("time in revolutions needs a constant-speed drive (mechanism.drive.law: constant_speed); {}",
+                           otherwise));
   double omega = 0;
   if (drive->has("omega_rpm")) omega = drive->at("omega_rpm").number() * 2 * std::numbers::pi / 60.0;
   else omega = drive->at("omega").number();
@@ -139,7 +140,7 @@ Scene load_scene(const std::string& file, const std::vector<std::string>& overri
 }
 
 Scene load_scene(const SceneNode& root, const std::string& file) {
-  root.allow({"schema", "mechanism", "model", "damping", "time", "integrator", "solver", "output"});
+  root.allow({"schema", "mechanism", "model", "damping", "time", "integrator", "solver", "output", "gravity"});
   const long schema = root.at("schema").integer(1, 1000);
   if (schema != 1) root.at("schema").fail("this flexlink reads schema 1");
 
@@ -178,6 +179,11 @@ Scene load_scene(const SceneNode& root, const std::string& file) {
           "the mass matrix singular (a torque-free, chord-prescribed crank is ill-posed); use "
           "torque_coupling: rigid");
   }
+  if (auto g = root.find("gravity")) {
+    const std::vector<SceneNode> items = g->items();
+    if (items.size() != 2) g->fail("expected [gx, gy] in m/s^2, e.g. [0, -9.81]");
+    s.gravity = {items[0].number(), items[1].number()};
+  }
   if (auto d = root.find("damping")) {
     d->allow({"rayleigh_mass", "rayleigh_stiffness"});
     s.damping.mass = d->non_negative("rayleigh_mass", 0);
@@ -209,7 +215,7 @@ Scene load_scene(const SceneNode& root, const std::string& file) {
     s.solver = sol->choice("type", "auto", {"auto", "banded", "cholmod", "umfpack", "sparse_lu", "dense"});
   }
   if (auto o = root.find("output")) {
-    o->allow({"fields", "every", "links", "points", "report"});  // report: read by output/Report
+    o->allow({"fields", "every", "links", "points", "report", "extremes_after"});  // report: read by output/Report
     s.output.links = o->find("links");
     s.output.points = o->find("points");
     if (auto f = o->find("fields")) {
@@ -223,6 +229,22 @@ Scene load_scene(const SceneNode& root, const std::string& file) {
       }
     }
     s.output.every = o->integer("every", 1, 1, 2000000000L);
+    if (auto after = o->find("extremes_after")) {
+      double t = 0;
+      if (after->is_map()) {
+        after->allow({"revolutions"});
+        const SceneNode revolutions = after->at("revolutions");
+        const double revs = revolutions.non_negative();
+        t = revs * 2 * std::numbers::pi /
+            constant_drive_speed(s.mechanism, revolutions, "give output.extremes_after in seconds otherwise");
+      } else {
+        t = after->non_negative();
+      }
+      if (t >= s.t_end)
+        after->fail(fmt::format("the settled extremes would start at t = {} s, not before the end of the run "
+                                "(t = {} s)", t, s.t_end));
+      s.output.extremes_after = t;
+    }
   }
   return s;
 }

@@ -2,6 +2,7 @@
 // The validated scene: everything a run needs, in SI units, with every key of the YAML file
 // checked. The mechanism's own keys are read by the mechanism's factory (mechanisms/), which uses
 // parse_link() below for the keys every link shares.
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -47,6 +48,9 @@ struct DampingSpec {
 struct OutputSpec {
   bool deflection = true, moment = true, stress = true, reactions = true;
   long every = 1;  // record every k-th step (t = 0 always recorded)
+  // output.extremes_after (s; given in seconds or {revolutions: r} of a constant-speed drive): the
+  // summary reports the extremes of the steps from then on beside those of the whole run.
+  std::optional<double> extremes_after;
   // Column selection, checked against the mechanism by the Recorder: link names, or "link.point"
   // (1-based) columns. Absent: every point of every link.
   std::optional<SceneNode> links, points;
@@ -67,6 +71,9 @@ struct Scene {
   double dt_ = 0;  // set by load_scene()
   std::string solver = "auto";
   OutputSpec output;
+  // Gravitational acceleration (global x, y; m/s^2), `gravity: [gx, gy]`; none by default. The
+  // mechanism carries it into every rigid-body load (Mechanism::set_gravity).
+  std::array<double, 2> gravity{0.0, 0.0};
 };
 
 // Reads and checks everything but the mechanism's and the integrator's own keys.

@@ -135,8 +135,9 @@ void HermiteFeBeam::set_end_frames(double start, double end) {
 
 bool HermiteFeBeam::update(const LinkMotion& motion, const LinkCoupling& coupling) {
   const double c = std::cos(motion.theta), s = std::sin(motion.theta);
-  acc_x_ = motion.origin_acc.x() * c + motion.origin_acc.y() * s;   // R''.e_x
-  acc_y_ = -motion.origin_acc.x() * s + motion.origin_acc.y() * c;  // R''.e_y
+  const Eigen::Vector2d a0 = motion.origin_acc - motion.gravity;  // gravity as a frame acceleration -g
+  acc_x_ = a0.x() * c + a0.y() * s;   // (R'' - g).e_x
+  acc_y_ = -a0.x() * s + a0.y() * c;  // (R'' - g).e_y
   alpha_ = motion.alpha;
   start_moment_ = coupling.start_moment;
   point_force_ = coupling.point_force;

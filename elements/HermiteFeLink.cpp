@@ -121,13 +121,13 @@ bool HermiteFeLink::update(const LinkMotion& motion, const LinkCoupling& couplin
   beam_.set_end_frames(beta[0], beta[1]);
   changed = changed || beta[0] != last_beta_[0] || beta[1] != last_beta_[1];
   last_beta_[0] = beta[0], last_beta_[1] = beta[1];
-  // d'Alembert load of a slider mass on its guide: -m (a_end . e_guide), a_end the end's rigid
+  // d'Alembert load of a slider mass on its guide: -m ((a_end - g) . e_guide), a_end the end's rigid
   // acceleration, R'' at the start and R'' + L (alpha e_y - omega^2 e_x) at the far end.
   const Eigen::Vector2d ex(std::cos(motion.theta), std::sin(motion.theta)), ey(-ex.y(), ex.x());
   for (int w = 0; w < 2; ++w) {
     slide_load_[w] = 0;
     if (slide_dof_[w] < 0) continue;
-    Eigen::Vector2d acc = motion.origin_acc;
+    Eigen::Vector2d acc = motion.origin_acc - motion.gravity;  // and its weight
     if (w == 1) acc += length() * (motion.alpha * ey - motion.omega * motion.omega * ex);
     const double g = guide(w);
     slide_load_[w] = -ends_[w].slide_mass * acc.dot(Eigen::Vector2d(std::cos(g), std::sin(g)));

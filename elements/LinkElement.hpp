@@ -39,6 +39,10 @@ struct LinkMotion {
   double theta = 0, omega = 0, alpha = 0;  // chord angle (rad), its rate and acceleration
   Eigen::Vector2d origin = Eigen::Vector2d::Zero();      // start hinge, global frame (m)
   Eigen::Vector2d origin_acc = Eigen::Vector2d::Zero();  // its acceleration (m/s^2)
+  // The gravitational acceleration (global, m/s^2; scene key `gravity`, default none) the link's
+  // masses carry: every rigid-body load uses origin_acc - gravity in place of origin_acc (d'Alembert:
+  // -m (a - g) = -m a + m g), the elastic loads and the rigid reactions alike.
+  Eigen::Vector2d gravity = Eigen::Vector2d::Zero();
 };
 
 // Rigid-body hinge loads acting on the link (rigid-reaction coupling).

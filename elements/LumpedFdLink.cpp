@@ -42,8 +42,9 @@ LumpedFdGeometry::LumpedFdGeometry(const LinkSpec& spec)
 
 void LumpedFdGeometry::rigid_loads(const LinkMotion& motion, const LinkCoupling& coupling) {
   const double c = std::cos(motion.theta), s = std::sin(motion.theta);
-  const double acc_x = motion.origin_acc.x() * c + motion.origin_acc.y() * s;   // R''.e_x
-  const double acc_y = -motion.origin_acc.x() * s + motion.origin_acc.y() * c;  // R''.e_y
+  const Eigen::Vector2d a0 = motion.origin_acc - motion.gravity;  // gravity as a frame acceleration -g
+  const double acc_x = a0.x() * c + a0.y() * s;   // (R'' - g).e_x
+  const double acc_y = -a0.x() * s + a0.y() * c;  // (R'' - g).e_y
   omega2_ = motion.omega * motion.omega;
   start_moment_ = coupling.start_moment;
   point_force_ = coupling.point_force;

@@ -110,6 +110,11 @@ FourBarKinematics FourBar::kinematics(double th1, double w1, double a1, double t
   return k;
 }
 
+double FourBar::toggle_measure(const DriveValue& d) const {
+  const FourBarKinematics k = kinematics(d.theta, 0.0, 0.0, d.t);
+  return std::sin(k.theta[2] - k.theta[1]);
+}
+
 void FourBar::evaluate(const DriveValue& d, RigidState& out) const {
   begin_state(d, out, 4);
   const double t = d.t;
@@ -119,7 +124,7 @@ void FourBar::evaluate(const DriveValue& d, RigidState& out) const {
   const Eigen::Vector2d origin_acc[3] = {Eigen::Vector2d::Zero(), k.A_acc, Eigen::Vector2d::Zero()};
   InertiaResultant D[3];
   for (int i = 0; i < 3; ++i) {
-    out.motion[i] = {k.theta[i], k.omega[i], k.alpha[i], origins[i], origin_acc[i]};
+    out.motion[i] = {k.theta[i], k.omega[i], k.alpha[i], origins[i], origin_acc[i], gravity()};
     D[i] = inertia_resultant(link(i), out.motion[i]);
   }
   const Eigen::Vector2d e1 = unit(k.theta[0]), e2 = unit(k.theta[1]), e3 = unit(k.theta[2]);

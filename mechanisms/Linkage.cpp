@@ -196,12 +196,14 @@ std::vector<std::string> Linkage::hinge_names() const {
   return out;
 }
 
+double Linkage::toggle_measure(const DriveValue& d) const { return kin_->toggle_measure(kin_->pose(d, d.t)); }
+
 void Linkage::evaluate(const DriveValue& d, RigidState& out) const {
   const LinkageSpec& s = kin_->spec();
   const double t = d.t;
   begin_state(d, out, static_cast<int>(s.joints.size()));
   const LinkagePose pose = kin_->pose(d, t);
-  const LinkageReactions r = kin_->reactions(pose);
+  const LinkageReactions r = kin_->reactions(pose, gravity());
   out.drive_torque = r.drive_torque;
   out.hinge_force = r.joint;
   const LinkageJoint& dj = s.joints[drive_joint_];
@@ -212,6 +214,7 @@ void Linkage::evaluate(const DriveValue& d, RigidState& out) const {
     m.theta = pose.q[3 * bi + 2], m.omega = pose.qd[3 * bi + 2], m.alpha = pose.qdd[3 * bi + 2];
     m.origin = pose.q.segment<2>(3 * bi);
     m.origin_acc = pose.qdd.segment<2>(3 * bi);
+    m.gravity = gravity();
     const Eigen::Vector2d ex(std::cos(m.theta), std::sin(m.theta)), ey(-ex.y(), ex.x());
     LinkCoupling c;
     // Joint forces on the link at its start point.

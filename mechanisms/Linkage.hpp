@@ -34,6 +34,9 @@ class Linkage final : public Mechanism {
   std::vector<std::string> hinge_names() const override;
   using Mechanism::evaluate;
   void evaluate(const DriveValue& drive, RigidState& out) const override;
+  // LinkageKinematics::toggle_measure of the pose at d: the Hadamard-normalised determinant of the
+  // constraint Jacobian, 0 at a toggle or lock-up of any loop.
+  double toggle_measure(const DriveValue& d) const override;
 
   const LinkageKinematics& kinematics() const { return *kin_; }
   int link_body(int element) const { return link_body_[element]; }

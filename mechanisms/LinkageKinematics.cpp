@@ -585,10 +585,12 @@ const Eigen::Vector2d& LinkageKinematics::local_point(int body, const std::strin
   return local_[body][it - pts.begin()];
 }
 
-std::pair<Eigen::Vector2d, double> LinkageKinematics::inertia_load(const LinkagePose& s, int i) const {
+std::pair<Eigen::Vector2d, double> LinkageKinematics::inertia_load(const LinkagePose& s, int i,
+                                                                   const Eigen::Vector2d& gravity) const {
   const LinkageBody& b = spec_.bodies[i];
   const double w = s.qd[3 * i + 2], al = s.qdd[3 * i + 2];
-  const Eigen::Vector2d a0 = s.qdd.segment<2>(3 * i);
+  // The weight m_j g enters as a frame acceleration -g: a_j - g for every mass.
+  const Eigen::Vector2d a0 = s.qdd.segment<2>(3 * i) - gravity;
   const Eigen::Vector2d S = rotate(s.q[3 * i + 2], b.first_moment);
   // sum_j -m_j a_j, a_j = a0 + alpha k x (R p_j) - omega^2 R p_j; moment about the origin.
   const Eigen::Vector2d force = -(b.mass * a0 + al * perp(S) - w * w * S);
@@ -596,10 +598,25 @@ std::pair<Eigen::Vector2d, double> LinkageKinematics::inertia_load(const Linkage
   return {force, moment};
 }
 
-LinkageReactions LinkageKinematics::reactions(const LinkagePose& s) const {
+double LinkageKinematics::toggle_measure(const LinkagePose& s) const {
+  Eigen::MatrixXd J;
+  jacobian(s.q, J);
+  const Eigen::MatrixXd Js = row_scale_.asDiagonal() * J * col_scale_.asDiagonal();
+  // The LU pose() made of the same Js, when there is one.
+  std::shared_ptr<const Eigen::PartialPivLU<Eigen::MatrixXd>> lu = s.factor;
+  if (!lu) lu = std::make_shared<Eigen::PartialPivLU<Eigen::MatrixXd>>(Js);
+  double g = lu->permutationP().determinant();
+  for (int k = 0; k < rows_; ++k) {
+    const double norm = Js.col(k).norm();
+    g *= norm > 0 ? lu->matrixLU()(k, k) / norm : 0.0;
+  }
+  return g;
+}
+
+LinkageReactions LinkageKinematics::reactions(const LinkagePose& s, const Eigen::Vector2d& gravity) const {
   Eigen::VectorXd D(3 * body_count());
   for (int i = 0; i < body_count(); ++i) {
-    const auto [f, m] = inertia_load(s, i);
+    const auto [f, m] = inertia_load(s, i, gravity);
     D.segment<3>(3 * i) << f.x(), f.y(), m;
   }
   LinkageReactions r;

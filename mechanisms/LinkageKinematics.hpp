@@ -97,7 +97,7 @@ struct LinkagePose {
   std::shared_ptr<const Eigen::PartialPivLU<Eigen::MatrixXd>> factor;
 };
 
-// Rigid reactions at one instant (no gravity: the d'Alembert loads of the masses only).
+// Rigid reactions at one instant: the d'Alembert loads of the masses, with their weight under gravity.
 struct LinkageReactions {
   Eigen::VectorXd lambda;              // multipliers, in constraint-row order
   std::vector<Eigen::Vector2d> joint;  // per joint: force on `second` by `first` (global, N);
@@ -125,8 +125,14 @@ class LinkageKinematics {
   // Thread-safe (the continuation cache is guarded).
   LinkagePose pose(const DriveValue& d, double t) const;
 
-  // Joint forces and drive torque that balance the d'Alembert loads of every body's masses.
-  LinkageReactions reactions(const LinkagePose& pose) const;
+  // Joint forces and drive torque that balance the d'Alembert loads of every body's masses and,
+  // with `gravity` (global, m/s^2), their weight.
+  LinkageReactions reactions(const LinkagePose& pose, const Eigen::Vector2d& gravity = Eigen::Vector2d::Zero()) const;
+  // The toggle measure of the pose (Mechanism::toggle_measure): det(Js) / prod_j |Js e_j|, the
+  // determinant of the scaled constraint Jacobian Js = Dr Phi_q Dc (driving row included) over the
+  // product of its column norms (Hadamard's bound), so |g| <= 1; 0 where the joint forces are
+  // unbounded (a toggle or lock-up of any loop), of one sign along an assembly branch.
+  double toggle_measure(const LinkagePose& pose) const;
 
   // Global position, velocity and acceleration of a body's local point p at the pose.
   Eigen::Vector2d point(const LinkagePose& s, int body, const Eigen::Vector2d& p) const;
@@ -134,8 +140,10 @@ class LinkageKinematics {
   Eigen::Vector2d point_acceleration(const LinkagePose& s, int body, const Eigen::Vector2d& p) const;
   // A body's point by name in its own frame (link: start (0,0), end (L,0)).
   const Eigen::Vector2d& local_point(int body, const std::string& point) const;
-  // d'Alembert force (global) and moment about the body's origin of its masses at the pose.
-  std::pair<Eigen::Vector2d, double> inertia_load(const LinkagePose& s, int body) const;
+  // d'Alembert force (global) and moment about the body's origin of its masses at the pose, with
+  // their weight under `gravity`.
+  std::pair<Eigen::Vector2d, double> inertia_load(const LinkagePose& s, int body,
+                                                  const Eigen::Vector2d& gravity = Eigen::Vector2d::Zero()) const;
   // Constraint residual Phi(q, theta) (m and rad).
   Eigen::VectorXd residual(const Eigen::VectorXd& q, double theta) const;
   // The drive angle the scene's drawing shows (the driven link's drawn angle), rad.

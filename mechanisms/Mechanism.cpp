@@ -1,5 +1,7 @@
 #include "mechanisms/Mechanism.hpp"
 
+#include <limits>
+
 #include "core/Error.hpp"
 #include "core/Geometry.hpp"
 
@@ -26,6 +28,8 @@ std::vector<std::string> Mechanism::link_names() const {
   return out;
 }
 
+double Mechanism::toggle_measure(const DriveValue&) const { return std::numeric_limits<double>::quiet_NaN(); }
+
 void check_start(const Mechanism& m, const SceneNode& node) {
   RigidState r;
   try {
@@ -46,10 +50,11 @@ void Mechanism::begin_state(const DriveValue& d, RigidState& out, int hinges) co
 InertiaResultant inertia_resultant(const LinkInertia& link, const LinkMotion& m) {
   const Eigen::Vector2d ex = unit(m.theta), ey(-ex.y(), ex.x());
   const double S1 = link.first_moment, S2 = link.second_moment;
-  // sum_j -m_j a_j with a_j = R'' + x_j (alpha e_y - omega^2 e_x)
-  const Eigen::Vector2d force = -(link.mass * m.origin_acc + S1 * (m.alpha * ey - m.omega * m.omega * ex));
-  // sum_j (x_j e_x) x (-m_j a_j)
-  const double moment = -(S1 * cross(ex, m.origin_acc) + S2 * m.alpha);
+  const Eigen::Vector2d a0 = m.origin_acc - m.gravity;  // the weight m_j g as a frame acceleration -g
+  // sum_j -m_j (a_j - g) with a_j = R'' + x_j (alpha e_y - omega^2 e_x)
+  const Eigen::Vector2d force = -(link.mass * a0 + S1 * (m.alpha * ey - m.omega * m.omega * ex));
+  // sum_j (x_j e_x) x (-m_j (a_j - g))
+  const double moment = -(S1 * cross(ex, a0) + S2 * m.alpha);
   return {force, moment};
 }
 

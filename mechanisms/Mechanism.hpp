@@ -82,6 +82,19 @@ class Mechanism {
   // links are then independent (rigid-reaction coupling only).
   virtual MechanismTopology topology() const { return {}; }
 
+  // A signed, dimensionless toggle measure of the position at the drive value d (only d.theta
+  // matters; d.t for messages): it passes through 0 where the linkage toggles or locks up (the
+  // hinge forces are unbounded), keeps its sign between such positions, and its magnitude is at
+  // most about 1 away from them. analyses/MotionWatch brackets a sign change or a local minimum of
+  // |g| between two computed instants with it. NaN (the default): the mechanism gives none. Throws
+  // the mechanism's KinematicsError where it cannot assemble or is at a toggle, as evaluate() does.
+  virtual double toggle_measure(const DriveValue& d) const;
+
+  // Gravity (global, m/s^2; the scene's `gravity: [gx, gy]`, default none): evaluate() writes it
+  // into every LinkMotion and every rigid reaction carries the weight of the masses with it.
+  void set_gravity(const Eigen::Vector2d& g) { gravity_ = g; }
+  const Eigen::Vector2d& gravity() const { return gravity_; }
+
   int link_count() const { return static_cast<int>(links_.size()); }
   const LinkInertia& link(int k) const { return links_[k]; }
   std::vector<std::string> link_names() const;
@@ -95,10 +108,12 @@ class Mechanism {
 
  private:
   std::vector<LinkInertia> links_;
+  Eigen::Vector2d gravity_ = Eigen::Vector2d::Zero();
 };
 
 // Rigid-body d'Alembert resultant of a link's mass distribution: force (global) and moment about
-// the link's start hinge, from its mass, first and second moments.
+// the link's start hinge, from its mass, first and second moments; with m.gravity, the weight
+// included (the origin's acceleration taken as origin_acc - gravity).
 struct InertiaResultant {
   Eigen::Vector2d force;
   double moment_about_start;

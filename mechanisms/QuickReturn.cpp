@@ -100,13 +100,21 @@ QuickReturnKinematics QuickReturn::kinematics(double th, double w, double a, dou
   return k;
 }
 
+double QuickReturn::toggle_measure(const DriveValue& d) const {
+  const QuickReturnKinematics k = kinematics(d.theta, 0.0, 0.0, d.t);
+  SliderDyadKinematics link;
+  link.phi = k.theta[2];
+  return SliderDyad::toggle_measure(link);
+}
+
 void QuickReturn::evaluate(const DriveValue& dv, RigidState& out) const {
   begin_state(dv, out, 7);
   const double t = dv.t;
   const QuickReturnKinematics k = kinematics(dv.theta, dv.omega, dv.alpha, t);
-  out.motion[0] = {k.theta[0], k.omega[0], k.alpha[0], Eigen::Vector2d(0.0, d_), Eigen::Vector2d::Zero()};
-  out.motion[1] = {k.theta[1], k.omega[1], k.alpha[1], Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
-  out.motion[2] = {k.theta[2], k.omega[2], k.alpha[2], k.C.p, k.C.a};
+  const Eigen::Vector2d& g = gravity();
+  out.motion[0] = {k.theta[0], k.omega[0], k.alpha[0], Eigen::Vector2d(0.0, d_), Eigen::Vector2d::Zero(), g};
+  out.motion[1] = {k.theta[1], k.omega[1], k.alpha[1], Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(), g};
+  out.motion[2] = {k.theta[2], k.omega[2], k.alpha[2], k.C.p, k.C.a, g};
   InertiaResultant D[3];
   for (int i = 0; i < 3; ++i) D[i] = inertia_resultant(link(i), out.motion[i]);
   const Eigen::Vector2d e1 = unit(k.theta[0]), e2 = unit(k.theta[1]), n2(-e2.y(), e2.x());
@@ -114,14 +122,14 @@ void QuickReturn::evaluate(const DriveValue& dv, RigidState& out) const {
   // Link and ram.
   SliderDyadKinematics link;
   link.phi = k.theta[2], link.omega = k.omega[2], link.alpha = k.alpha[2], link.slider = k.D;
-  const SliderDyadReactions r = dyad_.reactions(link, D[2], ram_mass_);
+  const SliderDyadReactions r = dyad_.reactions(link, D[2], ram_mass_, g);
   const Eigen::Vector2d FC = r.pin;  // on the link by the rocker
   // Rocker about O1: (L e2) x (-F_C) + (s e2) x (-P n2) + D.moment = 0, with P n2 the force on the
   // block by the rocker (normal to the slot).
   const double P = (D[1].moment_about_start - rocker_ * cross(e2, FC)) / k.s;
   const Eigen::Vector2d FO1 = FC + P * n2 - D[1].force;  // rocker: F_O1 - F_C - P n2 + D = 0
-  // Block (point mass at A): F_A + P n2 - m_b a_A = 0.
-  const Eigen::Vector2d FA = block_mass_ * k.A.a - P * n2;
+  // Block (point mass at A): F_A + P n2 - m_b (a_A - g) = 0.
+  const Eigen::Vector2d FA = block_mass_ * (k.A.a - g) - P * n2;
   // Crank about O2: T - r e1 x F_A + D.moment = 0; forces F_O2 - F_A + D = 0.
   const Eigen::Vector2d FO2 = FA - D[0].force;
   const double T = r_ * cross(e1, FA) - D[0].moment_about_start;

@@ -57,6 +57,8 @@ class QuickReturn final : public Mechanism {
   }
   using Mechanism::evaluate;
   void evaluate(const DriveValue& drive, RigidState& out) const override;
+  // cos(theta_link): the ram link perpendicular to the ram's guide at 0 (SliderDyad::toggle_measure).
+  double toggle_measure(const DriveValue& d) const override;
 
   QuickReturnKinematics kinematics(double theta1, double omega1, double alpha1, double t) const;
 

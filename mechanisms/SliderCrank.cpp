@@ -60,17 +60,24 @@ SliderCrankKinematics SliderCrank::kinematics(double th, double w, double a, dou
   return k;
 }
 
+double SliderCrank::toggle_measure(const DriveValue& d) const {
+  const SliderCrankKinematics k = kinematics(d.theta, 0.0, 0.0, d.t);
+  SliderDyadKinematics rod;
+  rod.phi = k.theta[1];
+  return SliderDyad::toggle_measure(rod);
+}
+
 void SliderCrank::evaluate(const DriveValue& d, RigidState& out) const {
   begin_state(d, out, 4);
   const double t = d.t;
   const SliderCrankKinematics k = kinematics(d.theta, d.omega, d.alpha, t);
-  out.motion[0] = {k.theta[0], k.omega[0], k.alpha[0], Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
-  out.motion[1] = {k.theta[1], k.omega[1], k.alpha[1], k.A.p, k.A.a};
+  out.motion[0] = {k.theta[0], k.omega[0], k.alpha[0], Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(), gravity()};
+  out.motion[1] = {k.theta[1], k.omega[1], k.alpha[1], k.A.p, k.A.a, gravity()};
   const InertiaResultant D0 = inertia_resultant(link(0), out.motion[0]);
   const InertiaResultant D1 = inertia_resultant(link(1), out.motion[1]);
   SliderDyadKinematics rod;
   rod.phi = k.theta[1], rod.omega = k.omega[1], rod.alpha = k.alpha[1], rod.slider = k.B;
-  const SliderDyadReactions r = dyad_.reactions(rod, D1, slider_mass_);
+  const SliderDyadReactions r = dyad_.reactions(rod, D1, slider_mass_, gravity());
   const Eigen::Vector2d e1 = unit(k.theta[0]), e2 = unit(k.theta[1]);
   const Eigen::Vector2d FA = r.pin;              // on the rod by the crank
   const Eigen::Vector2d FO = FA - D0.force;       // crank: F_O - F_A + D1 = 0

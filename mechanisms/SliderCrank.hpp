@@ -38,6 +38,8 @@ class SliderCrank final : public Mechanism {
   std::vector<std::string> hinge_names() const override { return {"O", "A", "B", "guide"}; }
   using Mechanism::evaluate;
   void evaluate(const DriveValue& drive, RigidState& out) const override;
+  // cos(theta_rod): the rod perpendicular to the guide at 0 (SliderDyad::toggle_measure).
+  double toggle_measure(const DriveValue& d) const override;
 
   // Kinematics at crank angle/speed/acceleration; throws KinematicsError on failure.
   SliderCrankKinematics kinematics(double theta1, double omega1, double alpha1, double t) const;

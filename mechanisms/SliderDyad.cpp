@@ -44,15 +44,16 @@ SliderDyadKinematics SliderDyad::kinematics(const PointMotion& pin, double input
 }
 
 SliderDyadReactions SliderDyad::reactions(const SliderDyadKinematics& k, const InertiaResultant& rod,
-                                          double slider_mass) const {
+                                          double slider_mass, const Eigen::Vector2d& gravity) const {
   const Eigen::Vector2d e(std::cos(k.phi), std::sin(k.phi));
+  const Eigen::Vector2d a = k.slider.a - gravity;  // the slider's weight m_s g with its d'Alembert load
   SliderDyadReactions r;
-  // Slider along the guide: F_B.x - m_s a_B.x = 0.
-  r.slider.x() = slider_mass * k.slider.a.x();
+  // Slider along the guide: F_B.x - m_s (a_B.x - g.x) = 0.
+  r.slider.x() = slider_mass * a.x();
   // Rod about P: (l e) x (-F_B) + D.moment = 0  ->  e.x F_B.y = e.y F_B.x + D.moment / l.
   r.slider.y() = (e.y() * r.slider.x() + rod.moment_about_start / l_) / e.x();
-  // Slider across the guide: F_B.y + N - m_s a_B.y = 0.
-  r.guide = slider_mass * k.slider.a.y() - r.slider.y();
+  // Slider across the guide: F_B.y + N - m_s (a_B.y - g.y) = 0.
+  r.guide = slider_mass * a.y() - r.slider.y();
   // Rod forces: F_P - F_B + D.force = 0.
   r.pin = r.slider - rod.force;
   return r;

@@ -5,6 +5,8 @@
 // is this dyad on a crank pin; the quick-return uses it for its ram.
 #include <Eigen/Core>
 
+#include <cmath>
+
 #include "mechanisms/Mechanism.hpp"
 
 namespace flexlink {
@@ -37,10 +39,15 @@ class SliderDyad {
   // Throws KinematicsError naming the mechanism's input angle (rad) and t when the rod cannot
   // reach the guide or stands perpendicular to it (the slider force is then unbounded).
   SliderDyadKinematics kinematics(const PointMotion& pin, double input_angle, double t) const;
+  // The dyad's toggle measure cos(phi): 0 where the rod stands perpendicular to the guide, of the
+  // branch's sign (side) elsewhere (Mechanism::toggle_measure).
+  static double toggle_measure(const SliderDyadKinematics& k) { return std::cos(k.phi); }
 
   // Rigid reactions from the rod's inertia resultant about P (inertia_resultant of its element,
-  // with the rod's LinkMotion) and the slider's mass: rod about P, rod forces, slider forces.
-  SliderDyadReactions reactions(const SliderDyadKinematics& k, const InertiaResultant& rod, double slider_mass) const;
+  // with the rod's LinkMotion, weight included) and the slider's mass under gravity g: rod about P,
+  // rod forces, slider forces.
+  SliderDyadReactions reactions(const SliderDyadKinematics& k, const InertiaResultant& rod, double slider_mass,
+                                const Eigen::Vector2d& gravity = Eigen::Vector2d::Zero()) const;
 
  private:
   double l_, e_;

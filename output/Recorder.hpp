@@ -42,16 +42,26 @@ class AtomicFile {
   std::size_t bytes_ = 0, lines_ = 0;
 };
 
-// Per-link extreme values seen at the recorded steps (from each element's output mapping).
-struct LinkExtremes {
-  std::string name;
-  bool rigid = false;  // no DOFs: no columns in the CSV files, nothing but the name in the summary
+// The largest |value| of each field a link's summary reports, with where (1-based station) and
+// when it occurs.
+struct ExtremeSet {
   double max_deflection = 0, max_deflection_t = 0;
   int max_deflection_point = 0;  // 1-based
-  bool has_moment = false, has_stress = false;  // computed: moment or stress was asked for
+  double max_moment = 0, max_moment_t = 0;
+  int max_moment_point = 0;
   double max_stress = 0, max_stress_t = 0;
   int max_stress_point = 0;
-  double max_moment = 0;
+};
+
+// Per-link extremes over every computed step (RecordRows::observe), whatever output.every,
+// output.links or output.points write: over the whole run (the ExtremeSet base) and, with
+// output.extremes_after, over the settled part t >= extremes_after (`settled`).
+struct LinkExtremes : ExtremeSet {
+  std::string name;
+  bool rigid = false;  // no DOFs: no columns in the CSV files, nothing but the name in the summary
+  bool has_moment = false, has_stress = false;  // computed: moment or stress was asked for
+  bool has_settled = false;  // output.extremes_after given: `settled` holds the steps from then on
+  ExtremeSet settled;
 };
 
 // The numbers of one recorded step, column by column as the CSV files hold them, and the per-link
@@ -64,8 +74,12 @@ class RecordRows {
   // InputError naming the scene key when they do not fit.
   RecordRows(const Scene& scene, const ElasticModel& model);
   // Computes the rows of the step at rigid.t from the model's global DOF values u (the model's
-  // elements are at rigid.t), and updates the extremes.
+  // elements are at rigid.t). The extremes are observe()'s.
   void compute(const RigidState& rigid, const Vector& u);
+  // Updates the extremes with the step at t from u (the model's elements at t): call it at every
+  // computed step, recorded or not. Computes only the fields the summary reports (deflection, and
+  // moment and stress when asked for) of every link, into buffers kept between calls.
+  void observe(double t, const Vector& u);
 
   const OutputSpec& spec() const { return spec_; }
   // Column names after "t", in file order: deflection.csv and moment.csv share field_columns().
@@ -93,6 +107,9 @@ class RecordRows {
   std::vector<Column> stress_columns_;  // the columns of links that give stress
   std::vector<unsigned> fields_;        // per link: the fields computed at recorded steps
   std::vector<LinkExtremes> extremes_;
+  std::vector<unsigned> extreme_fields_;  // per link: the fields observe() computes
+  double settled_from_ = 0;               // output.extremes_after (s), when given
+  std::vector<StationOutput> extreme_values_;  // per link, observe()'s buffers
   std::vector<StationOutput> values_;  // per link, at the current recorded step
   Eigen::VectorXd local_;
   double t_ = 0;
@@ -105,6 +122,8 @@ class Recorder {
   Recorder(const Scene& scene, const ElasticModel& model, const std::filesystem::path& dir);
   // u: the model's global DOF values at rigid.t (the model's elements are at rigid.t).
   void record(const RigidState& rigid, const Vector& u);
+  // RecordRows::observe: at every computed step.
+  void observe(double t, const Vector& u) { rows_.observe(t, u); }
   void commit();
   const std::vector<LinkExtremes>& extremes() const { return rows_.extremes(); }
   std::vector<std::string> files() const;

@@ -257,6 +257,7 @@ RunSummary run_in_memory(const PyScene& ps, const Scene& scene, bool force, bool
   auto append = [](std::vector<double>& to, const std::vector<double>& row) { to.insert(to.end(), row.begin(), row.end()); };
   long step = 0;
   simulate(scene, model, [&](const State& s, const RigidState& rigid) {
+    rows.observe(rigid.t, s.u);  // the extremes see every computed step, as run's
     if (step % spec.every == 0 || step == scene.steps) {
       rows.compute(rigid, s.u);
       if (record) {
@@ -277,6 +278,7 @@ RunSummary run_in_memory(const PyScene& ps, const Scene& scene, bool force, bool
   r.integrator_steps = model.integrator->statistics().steps;
   r.rejected_steps = model.integrator->statistics().rejected;
   r.links = rows.extremes();
+  r.extremes_after = scene.output.extremes_after;
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
 }
@@ -297,20 +299,33 @@ py::dict summary_dict(const RunSummary& r) {
   d["recorded_steps"] = r.recorded;
   d["factorizations"] = r.factorizations;
   d["wall_seconds"] = r.wall_seconds;
+  if (r.extremes_after) d["extremes_after"] = *r.extremes_after;
   py::dict links;
   for (const LinkExtremes& x : r.links) {
     py::dict l;
     if (x.rigid) {
       l["rigid"] = true;
     } else {
-      l["max_abs_deflection"] = x.max_deflection;
-      l["point"] = x.max_deflection_point;
-      l["t"] = x.max_deflection_t;
-      if (x.has_moment) l["max_abs_moment"] = x.max_moment;
-      if (x.has_stress) {
-        l["max_abs_stress"] = x.max_stress;
-        l["stress_point"] = x.max_stress_point;
-        l["stress_t"] = x.max_stress_t;
+      auto fill = [&x](py::dict& l, const ExtremeSet& e) {
+        l["max_abs_deflection"] = e.max_deflection;
+        l["point"] = e.max_deflection_point;
+        l["t"] = e.max_deflection_t;
+        if (x.has_moment) {
+          l["max_abs_moment"] = e.max_moment;
+          l["moment_point"] = e.max_moment_point;
+          l["moment_t"] = e.max_moment_t;
+        }
+        if (x.has_stress) {
+          l["max_abs_stress"] = e.max_stress;
+          l["stress_point"] = e.max_stress_point;
+          l["stress_t"] = e.max_stress_t;
+        }
+      };
+      fill(l, x);
+      if (x.has_settled) {
+        py::dict settled;
+        fill(settled, x.settled);
+        l["settled"] = settled;
       }
     }
     links[py::str(x.name)] = l;
