@@ -9,6 +9,7 @@
 #include <exception>
 #include <mutex>
 #include <numbers>
+#include <optional>
 #include <thread>
 
 #include "core/Error.hpp"
@@ -38,11 +39,6 @@ Propagator propagator_for(const Scene& scene, const Model& model) {
             return std::make_unique<Newmark>(0.25, 0.5);
           },
           [prototype] { return prototype->clone(); }};
-}
-
-double crank_deg(double theta0, double omega, double t) {
-  double d = std::fmod((theta0 + omega * t) * 180.0 / kPi, 360.0);
-  return d < 0 ? d + 360.0 : d;
 }
 
 // Link k of the model for a diagonal block, by its first DOF; -1 when no link starts there.
@@ -138,7 +134,36 @@ ShootingOptions shooting_options(const Scene& scene, const CycleOptions& o, doub
   return so;
 }
 
+// steady_scene's recording: the Recorder's CSV files in the output directory.
+class FileRecording : public CycleRecording {
+ public:
+  explicit FileRecording(fs::path dir) : dir_(std::move(dir)) {}
+  void start(const Scene& scene, const ElasticModel& model) override {
+    fs::create_directories(dir_);
+    recorder_.emplace(scene, model, dir_);
+  }
+  void record(const RigidState& rigid, const Vector& u) override { recorder_->record(rigid, u); }
+  const std::vector<LinkExtremes>& extremes() const override { return recorder_->extremes(); }
+  Recorder& recorder() { return *recorder_; }
+
+ private:
+  fs::path dir_;
+  std::optional<Recorder> recorder_;
+};
+
 }  // namespace
+
+double crank_deg(double theta0, double omega, double t) {
+  double d = std::fmod((theta0 + omega * t) * 180.0 / kPi, 360.0);
+  return d < 0 ? d + 360.0 : d;
+}
+
+std::string resonance_message(double omega) {
+  return fmt::format(
+      "resonance at omega = {:.6g} rad/s: a Floquet multiplier is 1 to working precision (I - Phi singular), "
+      "so there is no periodic steady state",
+      omega);
+}
 
 double constant_speed(const Scene& scene) {
   const SceneNode drive = scene.mechanism.at("drive");
@@ -198,7 +223,7 @@ ModesTable frozen_cycle(Model& model, double omega, const CycleOptions& o, std::
   return table;
 }
 
-CycleSummary steady_scene(const Scene& scene, const fs::path& out_dir, const CycleOptions& o) {
+CycleSummary steady_cycle(const Scene& scene, const CycleOptions& o, CycleRecording& recording) {
   const auto start = std::chrono::steady_clock::now();
   const double omega = constant_speed(scene);
   Model model = build_model(scene);
@@ -207,43 +232,47 @@ CycleSummary steady_scene(const Scene& scene, const fs::path& out_dir, const Cyc
   const ShootingOptions so = shooting_options(scene, o, omega);
   s.period = so.period;
   s.steps = so.steps;
+  s.theta0 = model.mechanism->drive().at(0.0).theta;
   s.links = link_list(*model.system);
-  fs::create_directories(out_dir);
-  Recorder recorder(scene, *model.system, out_dir);
+  recording.start(scene, *model.system);
   const SteadyState st = shoot(*model.system, propagator_for(scene, model), so, [&](long k, const State& x) {
-    if (k % scene.output.every == 0 || k == so.steps) {
-      recorder.record(model.system->rigid(), x.u);
-    }
+    if (k % scene.output.every == 0 || k == so.steps) recording.record(model.system->rigid(), x.u);
   });
   fill_floquet(*model.system, st, s);
-  const double theta0 = model.mechanism->drive().at(0.0).theta;
-  std::vector<std::string> files;
-  if (st.verdict != Verdict::resonant) {
+  if (st.verdict != Verdict::resonant)
     for (std::size_t k = 0; k < s.links.size(); ++k) {
-      const LinkExtremes& x = recorder.extremes()[k];
+      const LinkExtremes& x = recording.extremes()[k];
       LinkCycle& l = s.links[k];
       l.peak_deflection = x.max_deflection;
       l.peak_deflection_point = x.max_deflection_point;
-      l.peak_deflection_deg = crank_deg(theta0, omega, x.max_deflection_t);
+      l.peak_deflection_deg = crank_deg(s.theta0, omega, x.max_deflection_t);
       l.has_stress = x.has_stress;
       l.peak_stress = x.max_stress;
       l.peak_stress_point = x.max_stress_point;
-      l.peak_stress_deg = crank_deg(theta0, omega, x.max_stress_t);
+      l.peak_stress_deg = crank_deg(s.theta0, omega, x.max_stress_t);
     }
-    recorder.commit();
-    for (const std::string& f : recorder.files()) files.push_back(f);
-  }
   s.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  write_cycle_summary(scene, s, out_dir, "steady", files);
-  if (st.verdict == Verdict::resonant)
-    throw NumericalError(fmt::format(
-        "resonance at omega = {:.6g} rad/s: a Floquet multiplier is 1 to working precision (I - Phi singular), "
-        "so there is no periodic steady state; summary.json has the multipliers' verdict per link, no cycle was written",
-        omega));
   return s;
 }
 
-CycleSummary modes_scene(const Scene& scene, const fs::path& out_dir, const CycleOptions& o) {
+CycleSummary steady_scene(const Scene& scene, const fs::path& out_dir, const CycleOptions& o) {
+  const auto start = std::chrono::steady_clock::now();
+  FileRecording recording(out_dir);
+  CycleSummary s = steady_cycle(scene, o, recording);
+  std::vector<std::string> files;
+  if (s.verdict != to_string(Verdict::resonant)) {
+    recording.recorder().commit();
+    for (const std::string& f : recording.recorder().files()) files.push_back(f);
+  }
+  s.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  write_cycle_summary(scene, s, out_dir, "steady", files);
+  if (s.verdict == to_string(Verdict::resonant))
+    throw NumericalError(resonance_message(s.omega) +
+                         "; summary.json has the multipliers' verdict per link, no cycle was written");
+  return s;
+}
+
+CycleSummary modes_cycle(const Scene& scene, const CycleOptions& o, ModesTable& table) {
   const auto start = std::chrono::steady_clock::now();
   const double omega = constant_speed(scene);
   Model model = build_model(scene);
@@ -251,8 +280,17 @@ CycleSummary modes_scene(const Scene& scene, const fs::path& out_dir, const Cycl
   s.omega = omega;
   s.period = 2 * kPi / omega;
   s.steps = o.angles;
+  s.theta0 = model.mechanism->drive().at(0.0).theta;
   s.links = link_list(*model.system);
-  const ModesTable table = frozen_cycle(model, omega, o, s.links);
+  table = frozen_cycle(model, omega, o, s.links);
+  s.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return s;
+}
+
+CycleSummary modes_scene(const Scene& scene, const fs::path& out_dir, const CycleOptions& o) {
+  const auto start = std::chrono::steady_clock::now();
+  ModesTable table;
+  CycleSummary s = modes_cycle(scene, o, table);
   fs::create_directories(out_dir);
   AtomicFile f(out_dir, "modes.csv");
   auto out = std::back_inserter(f.buffer());
@@ -283,7 +321,7 @@ CycleSummary cycle_at_speed(const Scene& scene, const CycleOptions& o) {
   s.steps = so.steps;
   s.links = link_list(*model.system);
   const ElasticModel& m = *model.system;
-  const double theta0 = model.mechanism->drive().at(0.0).theta;
+  const double theta0 = s.theta0 = model.mechanism->drive().at(0.0).theta;
   Eigen::VectorXd local;
   StationOutput station;
   const SteadyState st = shoot(*model.system, propagator_for(scene, model), so, [&](long, const State& x) {
@@ -343,23 +381,22 @@ std::vector<double> parse_speed_range(const std::string& text) {
   return speeds;
 }
 
-std::vector<CycleSummary> sweep_scene(const std::string& scene_file, const std::vector<std::string>& overrides,
-                                      const fs::path& out_dir, const SweepOptions& o,
-                                      const std::function<void(int, int)>& on_done) {
+int sweep_jobs(int speeds, int jobs) {
+  return std::max(1, std::min(speeds, jobs > 0 ? jobs : static_cast<int>(std::thread::hardware_concurrency())));
+}
+
+std::vector<CycleSummary> sweep_cycles(const std::function<Scene(double)>& scene_at, const SweepOptions& o,
+                                       const std::function<void(int, int)>& on_done) {
   const int n = static_cast<int>(o.speeds.size());
-  const Scene first = load_scene(scene_file, overrides);
-  constant_speed(first);  // refuses another drive law before any work
   std::vector<CycleSummary> results(n);
-  const int jobs = std::max(1, std::min(n, o.jobs > 0 ? o.jobs : static_cast<int>(std::thread::hardware_concurrency())));
+  const int jobs = sweep_jobs(n, o.jobs);
   std::atomic<int> next{0}, done{0};
   std::mutex report;
   std::exception_ptr failure;
   auto work = [&] {
     for (int i = next++; i < n; i = next++) {
       try {
-        std::vector<std::string> ov = overrides;
-        ov.push_back(fmt::format("mechanism.drive.omega={:.17g}", o.speeds[i]));
-        results[i] = cycle_at_speed(load_scene(scene_file, ov), o.cycle);
+        results[i] = cycle_at_speed(scene_at(o.speeds[i]), o.cycle);
         const int d = ++done;
         std::lock_guard<std::mutex> lock(report);
         if (!failure && on_done) on_done(d, n);
@@ -375,6 +412,23 @@ std::vector<CycleSummary> sweep_scene(const std::string& scene_file, const std::
   work();
   for (std::thread& t : pool) t.join();
   if (failure) std::rethrow_exception(failure);
+  return results;
+}
+
+std::vector<CycleSummary> sweep_scene(const std::string& scene_file, const std::vector<std::string>& overrides,
+                                      const fs::path& out_dir, const SweepOptions& o,
+                                      const std::function<void(int, int)>& on_done) {
+  const int n = static_cast<int>(o.speeds.size());
+  const Scene first = load_scene(scene_file, overrides);
+  constant_speed(first);  // refuses another drive law before any work
+  const int jobs = sweep_jobs(n, o.jobs);
+  const std::vector<CycleSummary> results = sweep_cycles(
+      [&](double omega) {
+        std::vector<std::string> ov = overrides;
+        ov.push_back(fmt::format("mechanism.drive.omega={:.17g}", omega));
+        return load_scene(scene_file, ov);
+      },
+      o, on_done);
 
   fs::create_directories(out_dir);
   AtomicFile f(out_dir, "sweep.csv");

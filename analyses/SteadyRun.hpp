@@ -14,6 +14,7 @@
 #include "analyses/Simulation.hpp"
 #include "analyses/SteadyState.hpp"
 #include "core/Scene.hpp"
+#include "output/Recorder.hpp"
 
 namespace flexlink {
 
@@ -42,6 +43,7 @@ struct LinkCycle {
 
 struct CycleSummary {
   double omega = 0, period = 0;  // rad/s, s
+  double theta0 = 0;             // crank angle at t = 0 (rad): crank angle = theta0 + omega t
   long steps = 0;                // per revolution
   double rho = 0, residual = 0;
   std::string verdict;
@@ -58,6 +60,37 @@ struct ModesTable {
   std::vector<std::vector<std::vector<double>>> omega;  // [angle][link][mode]
 };
 ModesTable frozen_cycle(Model& model, double omega, const CycleOptions& options, std::vector<LinkCycle>& links);
+
+// The crank angle theta0 + omega t in degrees, in [0, 360): the angle columns of the summaries.
+double crank_deg(double theta0, double omega, double t);
+
+// Receives the recorded steps of a steady cycle (steady_cycle): the CSV files of `flexlink steady`
+// (output/Recorder) or rows kept in memory (the Python module); both get the same rows.
+class CycleRecording {
+ public:
+  virtual ~CycleRecording() = default;
+  // Once the model is built, before any step: selects the columns (InputError naming the scene
+  // key when output.links/points do not fit the model).
+  virtual void start(const Scene& scene, const ElasticModel& model) = 0;
+  // At every recorded step of the closing revolution (step % output.every == 0 and the last one):
+  // the rigid state and the model's DOF values at rigid.t. May throw to abandon the analysis.
+  virtual void record(const RigidState& rigid, const Vector& u) = 0;
+  // Per link, the extremes over the steps recorded so far (RecordRows::extremes()).
+  virtual const std::vector<LinkExtremes>& extremes() const = 0;
+};
+
+// The steady cycle in memory: shooting, the Floquet verdict per link, the recorded steps handed to
+// `recording`, the peaks from its extremes (crank angles from theta0). A resonant verdict records
+// nothing and leaves the peaks at 0: the caller reports it (resonance_message). wall_seconds covers
+// the model's set-up and both revolutions.
+CycleSummary steady_cycle(const Scene& scene, const CycleOptions& options, CycleRecording& recording);
+
+// The reason there is no steady state at a resonant speed (the first part of steady's error).
+std::string resonance_message(double omega);
+
+// The frozen frequencies of `flexlink modes` in memory: the table (the rows of modes.csv) and the
+// summary with each link's min/max per mode.
+CycleSummary modes_cycle(const Scene& scene, const CycleOptions& options, ModesTable& table);
 
 // `flexlink steady`: writes the cycle's CSV files (one revolution, t from 0 to T: crank angle
 // theta0 + omega t) and summary.json into out_dir. A resonant verdict is an error (NumericalError)
@@ -76,13 +109,23 @@ struct SweepOptions {
   int jobs = 0;                // 0: every core
   CycleOptions cycle;
 };
+// The threads a sweep of `speeds` speeds uses for jobs (0: every core).
+int sweep_jobs(int speeds, int jobs);
+
+// The speeds of a sweep in memory: every speed through cycle_at_speed(scene_at(omega)) on
+// sweep_jobs() threads (scene_at is called from those threads; each speed builds its own model,
+// so the results equal a serial run's). on_done(k, total) after each speed, under a lock (it may
+// throw to abandon the sweep); the first failure is rethrown once every thread has stopped.
+std::vector<CycleSummary> sweep_cycles(const std::function<Scene(double)>& scene_at, const SweepOptions& options,
+                                       const std::function<void(int, int)>& on_done = {});
+
 // Parses FROM:TO:STEP (rad/s) or with an "rpm" suffix on the whole (e.g. 500:3000:25rpm); InputError
 // naming --speed otherwise.
 std::vector<double> parse_speed_range(const std::string& text);
 
-// `flexlink sweep`: every speed through cycle_at_speed on `jobs` threads (results identical to a
-// serial run: each speed builds its own model), sweep.csv and summary.json. on_done(k, total) after
-// each speed (progress; it may throw to abandon the sweep, which then writes nothing).
+// `flexlink sweep`: sweep_cycles over the scene file loaded with `overrides` and the speed, then
+// sweep.csv and summary.json. on_done(k, total) after each speed (progress; it may throw to
+// abandon the sweep, which then writes nothing).
 std::vector<CycleSummary> sweep_scene(const std::string& scene_file, const std::vector<std::string>& overrides,
                                       const std::filesystem::path& out_dir, const SweepOptions& options,
                                       const std::function<void(int, int)>& on_done = {});

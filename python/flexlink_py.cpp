@@ -1,8 +1,10 @@
 // The compiled half of the Python package `flexlink` (docs/python.md): scenes read and checked by
 // the same code as the CLI, a run recorded in memory through output/Recorder's RecordRows (the
-// numbers deflection.csv holds, bit for bit), and the CLI's errors as Python exceptions.
+// numbers deflection.csv holds, bit for bit), the constant-speed analyses through
+// analyses/SteadyRun's in-memory entry points (steady_cycle, modes_cycle, sweep_cycles: the code
+// the CLI's file writers call), and the CLI's errors as Python exceptions.
 //
-// Threads: a run releases the GIL from the moment its scene is read until its arrays are handed
+// Threads: a run (and steady, modes, sweep) releases the GIL from the moment its scene is read until its arrays are handed
 // over, so runs in several Python threads use several cores. A run in the main thread takes the
 // GIL back every 50 ms to let Python handle a pending signal (Ctrl-C raises KeyboardInterrupt
 // there; the run is abandoned after a whole step).
@@ -14,8 +16,10 @@
 #include <cmath>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <fmt/format.h>
@@ -24,6 +28,7 @@
 #include "analyses/MotionWatch.hpp"
 #include "analyses/Simulation.hpp"
 #include "analyses/Stability.hpp"
+#include "analyses/SteadyRun.hpp"
 #include "core/Error.hpp"
 #include "core/Scene.hpp"
 #include "core/SceneReader.hpp"
@@ -147,10 +152,14 @@ class PyScene {
 
   // The checked scene (load_scene's checks; the mechanism's and integrator's keys are checked
   // by build_model()).
-  Scene scene() const {
+  Scene scene() const { return scene_with({}); }
+  // The scene with further overrides after its own (a sweep's speed); touches no Python object.
+  Scene scene_with(const std::vector<std::string>& extra) const {
     YAML::Node root = parse_scene(text_, file_);
     if (!positions_) root = fresh_copy(root);
-    return load_scene(scene_tree(root, file_, overrides_), file_);
+    std::vector<std::string> all = overrides_;
+    all.insert(all.end(), extra.begin(), extra.end());
+    return load_scene(scene_tree(root, file_, all), file_);
   }
 
   // What `flexlink validate` checks before it walks the motion: every key, the built model, the
@@ -201,8 +210,9 @@ class SignalCheck {
     const py::module_ threading = py::module_::import("threading");
     main_ = threading.attr("current_thread")().is(threading.attr("main_thread")());
   }
+  // Called from the thread that made it (other threads, e.g. a sweep's, return at once).
   void operator()() {
-    if (!main_) return;
+    if (!main_ || std::this_thread::get_id() != thread_) return;
     const auto now = std::chrono::steady_clock::now();
     if (now - last_ < std::chrono::milliseconds(50)) return;
     last_ = now;
@@ -212,6 +222,7 @@ class SignalCheck {
 
  private:
   bool main_ = false;
+  std::thread::id thread_ = std::this_thread::get_id();
   std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
 };
 
@@ -219,10 +230,41 @@ class SignalCheck {
 struct RunData {
   long rows = 0;
   std::vector<double> time, deflection, moment, stress, reactions;  // reactions: T, then hinges
+  std::vector<double> crank_deg;  // steady: the crank angle of each row (deg)
   std::vector<std::string> field_columns, stress_columns, reaction_columns;
   bool has_deflection = false, has_moment = false, has_stress = false, has_reactions = false;
   py::dict summary;
 };
+
+// The columns of `rows` into out, and room for `expected` recorded rows (0: rows not kept).
+void start_rows(const RecordRows& rows, long expected, RunData& out) {
+  const OutputSpec& spec = rows.spec();
+  out.field_columns = rows.field_columns();
+  out.stress_columns = rows.stress_columns();
+  out.reaction_columns = rows.reaction_columns();
+  out.has_deflection = spec.deflection, out.has_moment = spec.moment;
+  out.has_stress = spec.stress, out.has_reactions = spec.reactions;
+  if (expected > 0) {
+    // build_model() has checked that a run's recording fits kMaxOutputBytes.
+    const auto n = static_cast<std::size_t>(expected);
+    out.time.reserve(n);
+    out.deflection.reserve(n * rows.deflection().size());
+    out.moment.reserve(n * rows.moment().size());
+    out.stress.reserve(n * rows.stress().size());
+    out.reactions.reserve(n * rows.reactions().size());
+  }
+}
+
+// The rows of the last compute() appended to out.
+void append_rows(const RecordRows& rows, RunData& out) {
+  auto append = [](std::vector<double>& to, const std::vector<double>& row) { to.insert(to.end(), row.begin(), row.end()); };
+  out.time.push_back(rows.t());
+  append(out.deflection, rows.deflection());
+  append(out.moment, rows.moment());
+  append(out.stress, rows.stress());
+  append(out.reactions, rows.reactions());
+  ++out.rows;
+}
 
 RunSummary run_in_memory(const PyScene& ps, const Scene& scene, bool force, bool record, RunData& out,
                          SignalCheck& signals) {
@@ -240,33 +282,12 @@ RunSummary run_in_memory(const PyScene& ps, const Scene& scene, bool force, bool
   r.t_end = scene.t_end;
   r.dt = scene.dt();
   const OutputSpec& spec = rows.spec();
-  out.field_columns = rows.field_columns();
-  out.stress_columns = rows.stress_columns();
-  out.reaction_columns = rows.reaction_columns();
-  out.has_deflection = spec.deflection, out.has_moment = spec.moment;
-  out.has_stress = spec.stress, out.has_reactions = spec.reactions;
-  if (record) {
-    // build_model() has checked that the recording fits kMaxOutputBytes.
-    const auto expected = static_cast<std::size_t>(scene.steps / spec.every + 2);
-    out.time.reserve(expected);
-    out.deflection.reserve(expected * rows.deflection().size());
-    out.moment.reserve(expected * rows.moment().size());
-    out.stress.reserve(expected * rows.stress().size());
-    out.reactions.reserve(expected * rows.reactions().size());
-  }
-  auto append = [](std::vector<double>& to, const std::vector<double>& row) { to.insert(to.end(), row.begin(), row.end()); };
+  start_rows(rows, record ? scene.steps / spec.every + 2 : 0, out);
   long step = 0;
   simulate(scene, model, [&](const State& s, const RigidState& rigid) {
     if (step % spec.every == 0 || step == scene.steps) {
       rows.compute(rigid, s.u);
-      if (record) {
-        out.time.push_back(rows.t());
-        append(out.deflection, rows.deflection());
-        append(out.moment, rows.moment());
-        append(out.stress, rows.stress());
-        append(out.reactions, rows.reactions());
-        ++out.rows;
-      }
+      if (record) append_rows(rows, out);
       ++r.recorded;
     }
     signals();
@@ -344,6 +365,207 @@ std::shared_ptr<RunData> run(const PyScene& ps, bool force, bool record) {
   }
   data->summary = summary_dict(r);
   return data;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The constant-speed analyses (analyses/SteadyRun, docs/analyses.md).
+
+// steady_cycle's recorded steps kept in memory: the same RecordRows the CLI's Recorder writes.
+class MemoryRecording : public CycleRecording {
+ public:
+  MemoryRecording(RunData& out, bool keep, const CycleOptions& options, SignalCheck& signals)
+      : out_(out), keep_(keep), options_(options), signals_(signals) {}
+  void start(const Scene& scene, const ElasticModel& model) override {
+    rows_.emplace(scene, model);
+    start_rows(*rows_, keep_ ? steps_per_revolution(scene, options_) / rows_->spec().every + 2 : 0, out_);
+  }
+  void record(const RigidState& rigid, const Vector& u) override {
+    rows_->compute(rigid, u);
+    if (keep_) append_rows(*rows_, out_);
+    signals_();
+  }
+  const std::vector<LinkExtremes>& extremes() const override { return rows_->extremes(); }
+
+ private:
+  RunData& out_;
+  bool keep_;
+  CycleOptions options_;
+  SignalCheck& signals_;
+  std::optional<RecordRows> rows_;
+};
+
+// summary.json of `flexlink steady` or `modes` as a dict (same keys, no "files").
+py::dict cycle_summary_dict(const std::string& scene_file, const CycleSummary& s, const std::string& analysis) {
+  constexpr double kPi = 3.14159265358979323846;
+  py::dict d;
+  d["analysis"] = analysis;
+  d["scene"] = scene_file;
+  d["omega"] = s.omega;
+  d["rpm"] = s.omega * 30 / kPi;
+  d["period"] = s.period;
+  d["steps_per_revolution"] = s.steps;
+  if (analysis == "steady") {
+    d["rho"] = s.rho;
+    d["verdict"] = s.verdict;
+    d["residual"] = s.residual;
+    d["replicated_copies"] = s.copies;
+    d["krylov_revolutions"] = s.krylov_iterations;
+  }
+  d["wall_seconds"] = s.wall_seconds;
+  py::dict links;
+  for (const LinkCycle& l : s.links) {
+    py::dict x;
+    if (l.rigid) {
+      x["rigid"] = true;
+    } else {
+      if (analysis == "steady") {
+        x["max_abs_deflection"] = l.peak_deflection;
+        x["point"] = l.peak_deflection_point;
+        x["crank_deg"] = l.peak_deflection_deg;
+        if (l.has_stress) {
+          x["max_abs_stress"] = l.peak_stress;
+          x["stress_point"] = l.peak_stress_point;
+          x["stress_crank_deg"] = l.peak_stress_deg;
+        }
+        x["rho"] = l.rho;
+        x["verdict"] = l.verdict;
+      }
+      if (!l.omega_min.empty()) {
+        x["omega_min"] = l.omega_min;
+        x["omega_max"] = l.omega_max;
+      }
+    }
+    links[py::str(l.name)] = x;
+  }
+  d["links"] = links;
+  return d;
+}
+
+CycleOptions cycle_options(long steps_per_rev, int modes, int angles) {
+  CycleOptions o;
+  o.steps_per_revolution = steps_per_rev;
+  o.modes = modes;
+  o.angles = angles;
+  return o;
+}
+
+// `flexlink steady` in memory: the cycle's rows (record) and summary.json's keys. A resonant speed
+// gives no rows and summary["error"] = the reason (the CLI's message without its file part).
+std::shared_ptr<RunData> steady(const PyScene& ps, long steps_per_rev, bool record) {
+  auto data = std::make_shared<RunData>();
+  SignalCheck signals;
+  const Scene scene = ps.scene();
+  CycleSummary s;
+  try {
+    py::gil_scoped_release release;
+    const CycleOptions options = cycle_options(steps_per_rev, 3, 72);
+    MemoryRecording recording(*data, record, options, signals);
+    s = steady_cycle(scene, options, recording);
+    for (const double t : data->time) data->crank_deg.push_back(crank_deg(s.theta0, s.omega, t));
+  } catch (const PythonSignal&) {
+    throw py::error_already_set();
+  }
+  data->summary = cycle_summary_dict(ps.file(), s, "steady");
+  if (s.verdict == "resonant") data->summary["error"] = resonance_message(s.omega);
+  return data;
+}
+
+// A table of doubles (row-major, rows x names) as a numpy array it owns; NaN marks a missing value.
+py::array_t<double> table(const std::vector<double>& values, std::size_t columns) {
+  const auto rows = static_cast<py::ssize_t>(columns ? values.size() / columns : 0);
+  py::array_t<double> a({rows, static_cast<py::ssize_t>(columns)});
+  std::copy(values.begin(), values.end(), a.mutable_data());
+  return a;
+}
+
+// `flexlink modes` in memory: modes.csv's columns and rows (NaN where the CSV has an empty field)
+// and summary.json's keys.
+py::dict modes(const PyScene& ps, int modes, int angles) {
+  const Scene scene = ps.scene();
+  CycleSummary s;
+  ModesTable t;
+  {
+    py::gil_scoped_release release;
+    s = modes_cycle(scene, cycle_options(0, modes, angles), t);
+  }
+  std::vector<std::string> names{"crank_deg", "t"};
+  for (const LinkCycle& l : s.links)
+    for (std::size_t i = 0; i < l.omega_min.size(); ++i) names.push_back(fmt::format("{}.omega{}", l.name, i + 1));
+  std::vector<double> values;
+  for (std::size_t j = 0; j < t.t.size(); ++j) {
+    values.push_back(t.theta_deg[j]);
+    values.push_back(t.t[j]);
+    for (std::size_t k = 0; k < s.links.size(); ++k)
+      for (std::size_t i = 0; i < s.links[k].omega_min.size(); ++i)
+        values.push_back(i < t.omega[j][k].size() ? t.omega[j][k][i] : NAN);
+  }
+  py::dict d;
+  d["columns"] = names;
+  d["values"] = table(values, names.size());
+  d["summary"] = cycle_summary_dict(ps.file(), s, "modes");
+  return d;
+}
+
+// `flexlink sweep` in memory: sweep.csv's numeric columns (NaN where the CSV has an empty field),
+// its verdict column apart, and the threads used. Ctrl-C in the main thread stops the sweep after
+// the speeds under way.
+py::dict sweep(const PyScene& ps, const std::vector<double>& speeds, int jobs, long steps_per_rev, int modes, int angles) {
+  constexpr double kPi = 3.14159265358979323846;
+  if (speeds.empty()) throw py::value_error("speeds must be a non-empty list of crank speeds (rad/s)");
+  SignalCheck signals;
+  const Scene first = ps.scene();
+  SweepOptions o;
+  o.speeds = speeds;
+  o.jobs = jobs;
+  o.cycle = cycle_options(steps_per_rev, modes, angles);
+  std::vector<CycleSummary> results;
+  try {
+    py::gil_scoped_release release;
+    constant_speed(first);  // refuses another drive law before any work
+    results = sweep_cycles(
+        [&ps](double omega) { return ps.scene_with({fmt::format("mechanism.drive.omega={:.17g}", omega)}); }, o,
+        [&signals](int, int) { signals(); });
+  } catch (const PythonSignal&) {
+    throw py::error_already_set();
+  }
+  // The columns of sweep.csv (analyses/SteadyRun.cpp, sweep_scene), verdict apart.
+  std::vector<std::string> names{"omega", "rpm", "rho"};
+  const std::vector<LinkCycle>& links = results.front().links;
+  for (const LinkCycle& l : links) {
+    if (l.rigid) continue;
+    names.push_back(l.name + ".max_abs_deflection");
+    names.push_back(l.name + ".deflection_crank_deg");
+    if (l.has_stress) names.push_back(l.name + ".max_abs_stress"), names.push_back(l.name + ".stress_crank_deg");
+    names.push_back(l.name + ".rho");
+    for (std::size_t i = 0; i < l.omega_min.size(); ++i)
+      names.push_back(fmt::format("{}.omega{}_min", l.name, i + 1)), names.push_back(fmt::format("{}.omega{}_max", l.name, i + 1));
+  }
+  std::vector<double> values;
+  std::vector<std::string> verdicts;
+  for (const CycleSummary& r : results) {
+    values.push_back(r.omega);
+    values.push_back(r.omega * 30 / kPi);
+    values.push_back(r.rho);
+    verdicts.push_back(r.verdict);
+    for (std::size_t k = 0; k < r.links.size(); ++k) {
+      const LinkCycle& l = r.links[k];
+      if (l.rigid) continue;
+      values.push_back(l.peak_deflection);
+      values.push_back(l.peak_deflection_deg);
+      if (l.has_stress) values.push_back(l.peak_stress), values.push_back(l.peak_stress_deg);
+      values.push_back(l.rho);
+      for (std::size_t i = 0; i < links[k].omega_min.size(); ++i) {
+        values.push_back(i < l.omega_min.size() ? l.omega_min[i] : NAN);
+        values.push_back(i < l.omega_max.size() ? l.omega_max[i] : NAN);
+      }
+    }
+  }
+  py::dict d;
+  d["columns"] = names;
+  d["values"] = table(values, names.size());
+  d["verdict"] = verdicts;
+  d["jobs"] = sweep_jobs(static_cast<int>(speeds.size()), jobs);
+  return d;
 }
 
 // `flexlink validate`: the checks of load(), then the whole rigid motion at every step (and between
@@ -445,6 +667,7 @@ PYBIND11_MODULE(_flexlink, m) {
         const RunData& d = self.cast<const RunData&>();
         py::dict a;
         a["time"] = view(self, d.time, d.rows, 1, false);
+        if (!d.crank_deg.empty()) a["crank_deg"] = view(self, d.crank_deg, d.rows, 1, false);
         if (d.has_deflection) a["deflection"] = view(self, d.deflection, d.rows, static_cast<long>(d.field_columns.size()), true);
         if (d.has_moment) a["moment"] = view(self, d.moment, d.rows, static_cast<long>(d.field_columns.size()), true);
         if (d.has_stress) a["stress"] = view(self, d.stress, d.rows, static_cast<long>(d.stress_columns.size()), true);
@@ -454,4 +677,9 @@ PYBIND11_MODULE(_flexlink, m) {
       });
 
   m.def("run", &run, py::arg("scene"), py::arg("force") = false, py::arg("record") = true);
+  m.def("steady", &steady, py::arg("scene"), py::arg("steps_per_rev") = 0, py::arg("record") = true);
+  m.def("modes", &modes, py::arg("scene"), py::arg("modes") = 3, py::arg("angles") = 72);
+  m.def("sweep", &sweep, py::arg("scene"), py::arg("speeds"), py::arg("jobs") = 0, py::arg("steps_per_rev") = 0,
+        py::arg("modes") = 3, py::arg("angles") = 72);
+  m.def("speed_range", &parse_speed_range, py::arg("text"));
 }

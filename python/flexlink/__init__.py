@@ -6,6 +6,7 @@
     result = flexlink.run(scene)               # numpy arrays, the numbers of the CLI's CSV files
     result.deflection[:, 0], result.to_pandas("stress")
     frame = flexlink.study(scene, grid={"mechanism.drive.alpha": [0.5, 0.85, 1.2]})
+    # at constant speed (drive: {law: constant_speed}): flexlink.steady, modes, sweep
 
 Scenes are read and checked by the same code as the CLI; bad input raises SceneError with the
 CLI's message (file:line:col where there is a file). docs/python.md describes the whole API.
@@ -13,13 +14,15 @@ CLI's message (file:line:col where there is a file). docs/python.md describes th
 from __future__ import annotations
 
 from collections.abc import Mapping
+import math
+import numbers
 import os
 
 from . import _flexlink
 from ._flexlink import Error, KinematicsError, NumericalError, SceneError, __version__
 
-__all__ = ["Error", "SceneError", "KinematicsError", "NumericalError", "Scene", "Result", "load", "run",
-           "study", "steady", "modes", "sweep", "__version__"]
+__all__ = ["Error", "SceneError", "KinematicsError", "NumericalError", "Scene", "Result", "SteadyResult", "load",
+           "run", "study", "steady", "modes", "sweep", "rpm", "speed_range", "__version__"]
 
 
 class Scene:
@@ -167,23 +170,189 @@ def run(scene: Scene, force: bool = False) -> Result:
     return Result(_flexlink.run(scene._core, force, True))
 
 
-def _not_here(analysis: str):
-    raise NotImplementedError(f"flexlink.{analysis}: the {analysis} analysis is not part of this flexlink build")
+# ---------------------------------------------------------------------------------------------
+# The constant-speed analyses (docs/analyses.md): the scene's drive must be {law: constant_speed}.
+
+def _count(name: str, value, low: int, high: int | None = None) -> int:
+    """An option that is a whole number in [low, high]; TypeError/ValueError naming the option."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        raise TypeError(f"{name} must be a whole number, not {value!r}")
+    value = int(value)
+    if value < low or (high is not None and value > high):
+        bound = f"from {low} to {high}" if high is not None else f"at least {low}"
+        raise ValueError(f"{name} must be {bound}, found {value}")
+    return value
 
 
-def steady(scene: Scene, *args, **kwargs):
-    """The periodic steady state and its Floquet multipliers (not in this build yet)."""
-    _not_here("steady")
+def _steps_per_rev(value) -> int:
+    return 0 if value is None else _count("steps_per_rev", value, 1)
 
 
-def modes(scene: Scene, *args, **kwargs):
-    """Frozen-configuration natural frequencies (not in this build yet)."""
-    _not_here("modes")
+def _scene_core(scene, what: str):
+    if not isinstance(scene, Scene):
+        raise TypeError(f"flexlink.{what} takes a flexlink.Scene, not a {type(scene).__name__}")
+    return scene._core
 
 
-def sweep(scene: Scene, *args, **kwargs):
-    """A speed sweep of the steady state (not in this build yet)."""
-    _not_here("sweep")
+class SteadyResult(Result):
+    """The periodic steady cycle at the scene's constant crank speed (`flexlink steady`), one
+    revolution recorded in memory: the rows the CLI writes to steady's CSV files, as numpy arrays.
+
+    The arrays and columns are a Result's (time from 0 to the period T; deflection, moment, stress,
+    reactions, torque as the scene's output keys select), plus crank_deg (n,): the crank angle of
+    each row, theta0 + omega t in degrees in [0, 360). summary holds steady's summary.json keys; rho
+    (the largest Floquet multiplier's modulus), verdict and residual are its top-level ones, links
+    its per-link peaks, and peaks() the same as a DataFrame.
+    """
+
+    __slots__ = ("crank_deg",)
+
+    def __init__(self, data: _flexlink.RunData):
+        super().__init__(data)
+        self.crank_deg = data.arrays.get("crank_deg")
+
+    @property
+    def rho(self) -> float:
+        return self.summary["rho"]
+
+    @property
+    def verdict(self) -> str:
+        return self.summary["verdict"]
+
+    @property
+    def residual(self) -> float:
+        return self.summary["residual"]
+
+    @property
+    def links(self) -> dict:
+        return self.summary["links"]
+
+    def peaks(self):
+        """One row per elastic link: max_abs_deflection (m) at point (station) and crank_deg,
+        max_abs_stress (Pa) at stress_point and stress_crank_deg (when stress is recorded), the
+        link's rho and verdict; as in summary.json."""
+        import pandas as pd
+
+        rows = {name: x for name, x in self.links.items() if not x.get("rigid")}
+        return pd.DataFrame.from_dict(rows, orient="index").rename_axis("link")
+
+    def __repr__(self) -> str:
+        return (f"<flexlink.SteadyResult {self.summary['scene']}: omega {self.summary['omega']:.6g} rad/s, "
+                f"{len(self.time)} rows, rho {self.rho:.6g} ({self.verdict})>")
+
+
+def steady(scene: Scene, steps_per_rev: int | None = None) -> SteadyResult:
+    """The periodic steady state at the scene's constant crank speed, like `flexlink steady`: the
+    one-revolution cycle by shooting and its Floquet verdict (docs/analyses.md).
+
+    steps_per_rev: time steps per revolution (default: the scene's dt, rounded to a whole number per
+    revolution, at least 16), like --steps-per-rev. A scene whose drive is not constant_speed raises
+    SceneError naming drive.law. A resonant speed (no periodic solution) raises NumericalError; the
+    exception's `summary` attribute holds the multipliers' verdict per link. The GIL is released
+    during the analysis."""
+    data = _flexlink.steady(_scene_core(scene, "steady"), _steps_per_rev(steps_per_rev), True)
+    if "error" in data.summary:
+        error = NumericalError(data.summary["error"])
+        error.summary = data.summary
+        raise error
+    return SteadyResult(data)
+
+
+def _frame(columns, values, fixed: int, extra=None):
+    """A DataFrame of a CSV's numeric table: the first `fixed` columns float64 (never missing), the
+    others nullable Float64, missing (pd.NA) where the CSV has an empty field; extra = (position,
+    name, list) inserts a text column."""
+    import pandas as pd
+
+    data = {}
+    for j, name in enumerate(columns):
+        column = values[:, j]
+        data[name] = column.copy() if j < fixed else pd.array(column, dtype="Float64")
+    frame = pd.DataFrame(data)
+    if extra is not None:
+        at, name, texts = extra
+        frame.insert(at, name, pd.array(texts, dtype="string"))
+    return frame
+
+
+def modes(scene: Scene, modes: int = 3, angles: int = 72):
+    """Natural frequencies of every elastic link frozen at `angles` crank angles over one
+    revolution, like `flexlink modes` (docs/analyses.md): a DataFrame equal to modes.csv (crank_deg,
+    t, then "<link>.omega<i>" in rad/s; nullable Float64, missing where the CSV has an empty field).
+
+    frame.attrs["limits"]: a DataFrame indexed by those columns with omega_min and omega_max over
+    the revolution (summary.json's per-link lists); frame.attrs["summary"]: summary.json's keys.
+    modes: frequencies per link (1 to 1000); angles: 1 to 100000. The GIL is released."""
+    import pandas as pd
+
+    core = _scene_core(scene, "modes")
+    d = _flexlink.modes(core, _count("modes", modes, 1, 1000), _count("angles", angles, 1, 100000))
+    frame = _frame(d["columns"], d["values"], 2)
+    summary = d["summary"]
+    limits = {}
+    for link, x in summary["links"].items():
+        for i, (lo, hi) in enumerate(zip(x.get("omega_min", []), x.get("omega_max", []))):
+            limits[f"{link}.omega{i + 1}"] = {"omega_min": lo, "omega_max": hi}
+    frame.attrs["limits"] = pd.DataFrame.from_dict(limits, orient="index", columns=["omega_min", "omega_max"])
+    frame.attrs["summary"] = summary
+    return frame
+
+
+def rpm(speeds):
+    """Crank speeds in rpm as rad/s (pi/30 per rpm, the factor the CLI's "...rpm" ranges use): a
+    float for a number, a numpy array for a list or array."""
+    import numpy as np
+
+    factor = math.pi / 30
+    if isinstance(speeds, numbers.Real) and not isinstance(speeds, bool):
+        return factor * float(speeds)
+    return factor * np.asarray(speeds, dtype=np.float64)
+
+
+def speed_range(text: str):
+    """The speeds of the CLI's --speed FROM:TO:STEP (rad/s) or FROM:TO:STEPrpm, as a numpy array
+    (the very doubles `flexlink sweep --speed` uses); SceneError naming --speed for a bad range."""
+    import numpy as np
+
+    return np.array(_flexlink.speed_range(str(text)), dtype=np.float64)
+
+
+def sweep(scene: Scene, speeds, jobs: int | None = None, steps_per_rev: int | None = None, modes: int = 3,
+          angles: int = 72):
+    """Steady state, Floquet verdict and frozen frequencies at every speed, like `flexlink sweep`:
+    a DataFrame equal to sweep.csv, one row per speed in the order given (omega, rpm, rho, verdict,
+    then per elastic link its peaks, the crank angles of the peaks, rho and the frequency bands).
+
+    speeds: crank speeds in rad/s (a list or 1-D array of positive numbers; rpm() converts,
+    speed_range() takes the CLI's FROM:TO:STEP text). jobs: threads (default: every core; the
+    frame does not depend on it). steps_per_rev, modes, angles as for steady() and modes().
+    Peaks at a resonant speed are missing (pd.NA). The GIL is released; Ctrl-C is seen between speeds."""
+    import numpy as np
+
+    core = _scene_core(scene, "sweep")
+    if isinstance(speeds, (str, bytes)):
+        raise TypeError("speeds must be a list or array of crank speeds in rad/s (speed_range() reads "
+                        "the CLI's FROM:TO:STEP text)")
+    try:
+        values = np.asarray(speeds, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise TypeError(f"speeds must be a list or array of numbers (rad/s), not {speeds!r}") from None
+    if values.ndim == 0:
+        values = values.reshape(1)
+    if values.ndim != 1 or values.size == 0:
+        raise ValueError(f"speeds must be a non-empty 1-D list of crank speeds, found shape {values.shape}")
+    if values.size > 100000:
+        raise ValueError(f"speeds has {values.size} values (at most 100000)")
+    bad = ~(np.isfinite(values) & (values > 0))
+    if bad.any():
+        i = int(np.argmax(bad))
+        raise ValueError(f"speeds[{i}] = {values[i]!r}: every crank speed must be a positive finite number (rad/s)")
+    jobs = 0 if jobs is None else _count("jobs", jobs, 0)
+    d = _flexlink.sweep(core, values.tolist(), jobs, _steps_per_rev(steps_per_rev),
+                        _count("modes", modes, 1, 1000), _count("angles", angles, 1, 100000))
+    frame = _frame(d["columns"], d["values"], 2, (3, "verdict", d["verdict"]))
+    frame.attrs["jobs"] = d["jobs"]
+    return frame
 
 
 from .study import study  # noqa: E402  (study uses Scene and run)

@@ -38,7 +38,27 @@ def _result_columns(summary_links: Mapping) -> dict:
     return out
 
 
-def run_cases(scene_core: _flexlink.Scene, keys: Sequence[str], cases: Sequence[tuple[int, tuple]]) -> list[dict]:
+def _steady_columns(summary: Mapping) -> dict:
+    """A steady case's row: per elastic link its peaks and rho, then rho and the verdict; at a
+    resonant speed (no periodic solution) the verdict and multipliers only, and the reason as error."""
+    out = {}
+    resonant = "error" in summary
+    for link, x in summary["links"].items():
+        if x.get("rigid"):
+            continue
+        if not resonant:
+            if "max_abs_stress" in x:
+                out[f"{link}.max_abs_stress"] = x["max_abs_stress"]
+            out[f"{link}.max_abs_deflection"] = x["max_abs_deflection"]
+        out[f"{link}.rho"] = x["rho"]
+    out["rho"] = summary["rho"]
+    out["verdict"] = summary["verdict"]
+    out["error"] = summary.get("error")
+    return out
+
+
+def run_cases(scene_core: _flexlink.Scene, keys: Sequence[str], cases: Sequence[tuple[int, tuple]],
+              analysis: str = "run", steps_per_rev: int = 0) -> list[dict]:
     """Runs cases (index, values) of a study in this process; one dict per case. Workers call this."""
     rows = []
     for index, values in cases:
@@ -47,9 +67,12 @@ def run_cases(scene_core: _flexlink.Scene, keys: Sequence[str], cases: Sequence[
         try:
             scene = scene_core.copy()
             scene.set_overrides([_flexlink.Scene.override_text(k, v) for k, v in zip(keys, values)])
-            data = _flexlink.run(scene, False, False)
-            row.update(_result_columns(data.summary["links"]))
-            row["error"] = None
+            if analysis == "steady":
+                row.update(_steady_columns(_flexlink.steady(scene, steps_per_rev, False).summary))
+            else:
+                data = _flexlink.run(scene, False, False)
+                row.update(_result_columns(data.summary["links"]))
+                row["error"] = None
         except _flexlink.Error as e:
             row["error"] = str(e)
         except Exception as e:  # a bad grid value (TypeError), out of memory, ...: the case's own failure
@@ -92,21 +115,26 @@ def _end_pool(pool: cf.ProcessPoolExecutor) -> None:
 
 
 def study(scene, grid: Mapping[str, Sequence], analysis: str = "run", executor=None, *,
-          chunksize: int | None = None, workers: int | None = None):
+          chunksize: int | None = None, workers: int | None = None, steps_per_rev: int | None = None):
     """Runs every combination of the grid's values and returns one pandas DataFrame.
 
     scene     a flexlink.Scene (not changed)
     grid      {"key.path": [values...]}: keys as --set takes them, values set like Scene.set
-    analysis  "run" (a transient run per case); "steady" (steady state and its multipliers)
+    analysis  "run" (a transient run per case); "steady" (the periodic steady state at the case's
+              constant crank speed and its Floquet multipliers, like flexlink.steady)
     executor  None: local processes, `workers` of them (default: one per core); a
               concurrent.futures.Executor; or a Dask distributed.Client
     chunksize cases per task (default: about four tasks per worker, at most 64 cases a task)
+    steps_per_rev  "steady" only: time steps per revolution (default: the scene's dt, rounded)
 
     Columns: the grid keys (one per key, in grid order), then per elastic link
     "<link>.max_abs_stress" (Pa, when stress is recorded) and "<link>.max_abs_deflection" (m), the
     peaks over the recorded steps as in summary.json; "seconds" (the case's wall time) and
     "error" (the message of a case that failed, else missing). Rows follow the grid's product order.
     Result columns are pandas' nullable Float64: a failed case has missing values, never NaN.
+    "steady" adds "<link>.rho" per elastic link and "rho", "verdict" (text) after the link columns;
+    its peaks are over the steady revolution (steady's summary.json). A resonant case keeps its
+    rho and verdict, has no peaks, and its error says why.
     """
     from . import Scene  # the package's Scene wrapper
 
@@ -114,9 +142,10 @@ def study(scene, grid: Mapping[str, Sequence], analysis: str = "run", executor=N
         raise TypeError(f"study takes a flexlink.Scene, not a {type(scene).__name__}")
     if analysis not in ANALYSES:
         raise ValueError(f"analysis must be one of {', '.join(ANALYSES)}, not {analysis!r}")
-    if analysis == "steady":
-        raise NotImplementedError("flexlink.study(analysis='steady'): the steady analysis is not part of this "
-                                  "flexlink build")
+    if steps_per_rev is not None and analysis != "steady":
+        raise ValueError("steps_per_rev is an option of analysis='steady'")
+    from . import _steps_per_rev
+    spr = _steps_per_rev(steps_per_rev)
     if not isinstance(grid, Mapping) or not grid:
         raise ValueError("grid must be a non-empty mapping of scene keys to lists of values")
     keys = [str(k) for k in grid]
@@ -145,13 +174,13 @@ def study(scene, grid: Mapping[str, Sequence], analysis: str = "run", executor=N
     rows: list[dict] = []
     if executor is None and n_workers == 1:
         for chunk in chunks:
-            rows.extend(run_cases(core, keys, chunk))
+            rows.extend(run_cases(core, keys, chunk, analysis, spr))
     elif executor is None:
         context = multiprocessing.get_context("forkserver")
         pool = cf.ProcessPoolExecutor(max_workers=min(n_workers, len(chunks)), mp_context=context,
                                       initializer=_ignore_sigint)
         try:
-            futures = [pool.submit(run_cases, core, keys, chunk) for chunk in chunks]
+            futures = [pool.submit(run_cases, core, keys, chunk, analysis, spr) for chunk in chunks]
             for f in cf.as_completed(futures):
                 rows.extend(f.result())
         except BaseException:
@@ -161,7 +190,7 @@ def study(scene, grid: Mapping[str, Sequence], analysis: str = "run", executor=N
     elif _is_dask_client(executor):
         import distributed
 
-        futures = [executor.submit(run_cases, core, keys, chunk, pure=False) for chunk in chunks]
+        futures = [executor.submit(run_cases, core, keys, chunk, analysis, spr, pure=False) for chunk in chunks]
         try:
             for f in distributed.as_completed(futures):
                 rows.extend(f.result())
@@ -169,7 +198,7 @@ def study(scene, grid: Mapping[str, Sequence], analysis: str = "run", executor=N
             executor.cancel(futures)
             raise
     else:
-        futures = [executor.submit(run_cases, core, keys, chunk) for chunk in chunks]
+        futures = [executor.submit(run_cases, core, keys, chunk, analysis, spr) for chunk in chunks]
         try:
             for f in cf.as_completed(futures):
                 rows.extend(f.result())
@@ -193,7 +222,9 @@ def _frame(keys, axes, cases, rows):
     for j, k in enumerate(keys):
         data[k] = [values[j] for _, values in cases]
     for c in result_columns:
-        data[c] = pd.array([by_case[i].get(c) for i, _ in cases], dtype="Float64")
+        values = [by_case[i].get(c) for i, _ in cases]
+        text = c == "verdict"  # the steady verdict
+        data[c] = pd.array(values, dtype="string" if text else "Float64")
     data["seconds"] = [by_case[i]["seconds"] for i, _ in cases]
     data["error"] = pd.array([by_case[i]["error"] for i, _ in cases], dtype="string")
     return pd.DataFrame(data)

@@ -122,13 +122,6 @@ def test_numpy_values_and_copies():
     assert str(e.value) == "--set time.end: 'time.end': must be positive, found '-1'"
 
 
-def test_not_yet_built_analyses_say_so():
-    scene = flexlink.load(SEED)
-    for name in ("steady", "modes", "sweep"):
-        with pytest.raises(NotImplementedError, match=f"the {name} analysis"):
-            getattr(flexlink, name)(scene)
-
-
 def test_run_refuses_an_unstable_explicit_step_unless_forced(cli, tmp_path):
     scene = flexlink.load(SEED).set("integrator", {"type": "central_difference"})
     with pytest.raises(flexlink.SceneError) as e:
