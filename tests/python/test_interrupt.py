@@ -1,4 +1,5 @@
-"""Ctrl-C during a study: KeyboardInterrupt in the caller, and no process of the study left behind.
+"""Ctrl-C during a study: KeyboardInterrupt in the caller, and no process of the study left behind;
+Ctrl-C stops a run after a step and a sweep after the speeds under way.
 
 The study runs in a child Python in its own session; SIGINT goes to the whole process group, as a
 terminal's Ctrl-C does. Every descendant seen while the cases run must be gone afterwards."""
@@ -79,3 +80,34 @@ def test_keyboard_interrupt_stops_a_run():
     out, _ = p.communicate(timeout=30)
     assert out.startswith("interrupted"), out
     assert time.monotonic() - sent < 5  # 50 million steps would take far longer
+
+
+SWEEP_SCRIPT = f"""
+import time, flexlink
+scene = flexlink.load({str(SEED)!r}).update({{
+    "mechanism.drive": {{"law": "constant_speed", "theta0_deg": 30, "omega": 20}},
+    "damping.rayleigh_mass": 30, "damping.rayleigh_stiffness": 1e-5}})
+print("start", flush=True)
+start = time.monotonic()
+try:
+    flexlink.sweep(scene, flexlink.speed_range("10:2000:1"), jobs=2, steps_per_rev=400, angles=36)
+    print("finished", flush=True)
+except KeyboardInterrupt:
+    print(f"interrupted {{time.monotonic() - start:.3f}}", flush=True)
+"""
+
+
+def test_keyboard_interrupt_stops_a_sweep_between_speeds():
+    p = subprocess.Popen([sys.executable, "-c", SWEEP_SCRIPT], stdout=subprocess.PIPE, text=True,
+                         start_new_session=True, env=os.environ.copy())
+    try:
+        assert p.stdout.readline().strip() == "start"
+        time.sleep(1.0)  # inside the sweep's threads, GIL released
+        os.kill(p.pid, signal.SIGINT)
+        out, _ = p.communicate(timeout=60)
+    finally:
+        if p.poll() is None:  # the sweep did not stop: end it, do not leave it running
+            p.kill()
+            p.wait()
+    assert out.startswith("interrupted"), out
+    assert p.returncode == 0
