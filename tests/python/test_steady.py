@@ -4,6 +4,7 @@ import json
 import math
 import subprocess
 import threading
+import time
 
 import numpy as np
 import pandas as pd
@@ -197,3 +198,24 @@ def test_steady_in_two_threads_equals_serial():
         for field in ("time", "crank_deg", "deflection", "stress", "reactions"):
             assert same_bits(getattr(s, field), getattr(t, field)), field
         assert s.summary["links"] == t.summary["links"]
+
+
+def test_the_gil_is_released_during_the_analyses():
+    """While an analysis runs in another thread, this thread keeps running Python: its longest wait
+    is a small part of the analysis' time (holding the GIL, it would be all of it)."""
+    scene = damped_seed()
+    calls = [("steady", lambda: flexlink.steady(scene, steps_per_rev=4000)),
+             ("modes", lambda: flexlink.modes(scene, angles=400)),
+             ("sweep", lambda: flexlink.sweep(scene, [10.0, 15.0, 20.0, 25.0], jobs=1, steps_per_rev=400))]
+    for name, call in calls:
+        t = threading.Thread(target=call)
+        start = last = time.perf_counter()
+        worst, ticks = 0.0, 0
+        t.start()
+        while t.is_alive():
+            sum(range(1000))
+            now = time.perf_counter()
+            worst, last, ticks = max(worst, now - last), now, ticks + 1
+        t.join()
+        took = time.perf_counter() - start
+        assert ticks > 10 and worst < 0.5 * took, (name, took, worst, ticks)
