@@ -5,12 +5,13 @@ shell loop over the CLI (serial, and `xargs -P` with one process per core), each
 two runs in two threads against the same two runs one after the other.
 
     PYTHONPATH=build/python /usr/bin/python3 bench/python_study.py [--build build] [--cases 64]
-        [--steps 30,3000] [--repeats 3]
+        [--steps 30,3000] [--repeats 3] [--threads-only]
 
 Every configuration runs the same cases, interleaved in each repeat; medians over the repeats.
 One-time costs (starting the process pool, starting the Dask cluster) are reported apart: the
 study rows include starting the pool (a study pays it once per call); "warm" rows reuse a pool or
-cluster that is already running. Prints Markdown tables.
+cluster that is already running. Prints Markdown tables. --threads-only: only the thread
+measurements (runs, steady analyses, a sweep's jobs), with the load average.
 """
 import argparse
 import concurrent.futures as cf
@@ -54,6 +55,55 @@ def timed(fn):
     return time.perf_counter() - start, value
 
 
+def pair(fn, scenes, repeats):
+    """fn over the scenes one after the other and in one thread each, interleaved; medians of the
+    wall times and of the process's CPU times."""
+    wall_s, wall_t, cpu_s, cpu_t = [], [], [], []
+    for _ in range(repeats):
+        c = time.process_time()
+        wall_s.append(timed(lambda: [fn(s) for s in scenes])[0])
+        cpu_s.append(time.process_time() - c)
+        ts = [threading.Thread(target=fn, args=(s,)) for s in scenes]
+        c, start = time.process_time(), time.perf_counter()
+        for t in ts:
+            t.start()
+        for t in ts:
+            t.join()
+        wall_t.append(time.perf_counter() - start)
+        cpu_t.append(time.process_time() - c)
+    return [statistics.median(x) for x in (wall_s, wall_t, cpu_s, cpu_t)]
+
+
+def threads(repeats):
+    """Two runs (and two steady analyses, a sweep on 1 and 2 threads) at once against one after the
+    other: the GIL is released during the C++ work. Prints the load average: on a loaded machine a
+    ratio above 1 can be two scheduler shares rather than two cores."""
+    print(f"Load average before the thread measurements: {' '.join(f'{x:.2f}' for x in os.getloadavg())}\n")
+    print("| two of | serial wall (s) | threads wall (s) | serial / threads | CPU serial (s) | CPU threads (s) |")
+    print("|---|---|---|---|---|---|")
+    a = flexlink.load(SEED).update({"time.steps": 200000, "output.every": 100})
+    b = flexlink.load(SEED).update({"time.steps": 200000, "output.every": 100, "mechanism.drive.alpha": 1.5})
+    s, t, cs, ct = pair(flexlink.run, [a, b], repeats)
+    print(f"| run, 200000 steps | {s:.3f} | {t:.3f} | {s / t:.2f} | {cs:.3f} | {ct:.3f} |")
+    damped = {"mechanism.drive": {"law": "constant_speed", "theta0_deg": 30, "omega": 20},
+              "damping.rayleigh_mass": 30, "damping.rayleigh_stiffness": 1e-5}
+    c = flexlink.load(SEED).update(damped)
+    d = flexlink.load(SEED).update(damped).set("mechanism.drive.omega", 30.0)
+    s, t, cs, ct = pair(lambda sc: flexlink.steady(sc, steps_per_rev=20000), [c, d], repeats)
+    print(f"| steady, 20000 steps/rev | {s:.3f} | {t:.3f} | {s / t:.2f} | {cs:.3f} | {ct:.3f} |")
+
+    def sweep(jobs):
+        return timed(lambda: flexlink.sweep(c, flexlink.speed_range("10:40:2"), jobs=jobs, steps_per_rev=400,
+                                            angles=36))[0]
+    one, two = [], []
+    for _ in range(repeats):
+        one.append(sweep(1))
+        two.append(sweep(2))
+    s, t = statistics.median(one), statistics.median(two)
+    print(f"\nsweep of 16 speeds: jobs=1 {s:.3f} s, jobs=2 {t:.3f} s, ratio {s / t:.2f}")
+    print(f"Load average after: {' '.join(f'{x:.2f}' for x in os.getloadavg())}\n")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--build", default=str(ROOT / "build"))
@@ -61,7 +111,11 @@ def main():
     ap.add_argument("--steps", default="30,3000")
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--no-dask", action="store_true")
+    ap.add_argument("--threads-only", action="store_true", help="only the thread measurements")
     args = ap.parse_args()
+    if args.threads_only:
+        threads(max(3, args.repeats))
+        return
     cli = str(Path(args.build) / "flexlink")
     workers = len(os.sched_getaffinity(0))
     values = alphas(args.cases)
@@ -127,24 +181,7 @@ def main():
                       f"{1e3 * (d - w) / args.cases:.3f} ms")
         print()
 
-    # Threads: two runs at once against the two one after the other.
-    a = flexlink.load(SEED).update({"time.steps": 200000, "output.every": 100})
-    b = flexlink.load(SEED).update({"time.steps": 200000, "output.every": 100, "mechanism.drive.alpha": 1.5})
-    serial, threaded = [], []
-    for _ in range(max(3, args.repeats)):
-        serial.append(timed(lambda: (flexlink.run(a), flexlink.run(b)))[0])
-        ts = [threading.Thread(target=flexlink.run, args=(s,)) for s in (a, b)]
-        start = time.perf_counter()
-        for t in ts:
-            t.start()
-        for t in ts:
-            t.join()
-        threaded.append(time.perf_counter() - start)
-    s, t = statistics.median(serial), statistics.median(threaded)
-    print("### Two runs of 200000 steps in two threads\n")
-    print("| | median wall (s) |\n|---|---|")
-    print(f"| serial (one after the other) | {s:.3f} |\n| two threads | {t:.3f} |")
-    print(f"\nserial / threads = {s / t:.2f}\n")
+    threads(max(3, args.repeats))
     print(f"One-time costs: process pool start {pool_start:.3f} s"
           + (f", Dask LocalCluster start {cluster_start:.3f} s" if cluster_start else ""))
     pool.shutdown()
