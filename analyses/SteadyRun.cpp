@@ -32,11 +32,36 @@ std::string num(double x) { return std::isfinite(x) ? fmt::format("{}", x == 0 ?
 // A CSV field in the same text: empty for a value that is not finite.
 std::string csv(double x) { return std::isfinite(x) ? fmt::format("{}", x == 0 ? 0.0 : x) : ""; }
 
-Propagator propagator_for(const Scene& scene, const Model& model) {
+// The scene's scheme with a call before every step (CycleOptions::between_steps): the steps and
+// their statistics are the scheme's own.
+class WatchedIntegrator final : public Integrator {
+ public:
+  WatchedIntegrator(std::unique_ptr<Integrator> inner, std::function<void()> before)
+      : inner_(std::move(inner)), before_(std::move(before)) {}
+  std::string name() const override { return inner_->name(); }
+  void start(SecondOrderSystem& sys, LinearSolver& solver, State& s, bool consistent) override {
+    inner_->start(sys, solver, s, consistent);
+    stats_ = inner_->statistics();
+  }
+  void step(SecondOrderSystem& sys, LinearSolver& solver, double dt, State& s) override {
+    before_();
+    inner_->step(sys, solver, dt, s);
+    stats_ = inner_->statistics();
+  }
+  double stability_limit() const override { return inner_->stability_limit(); }
+
+ private:
+  std::unique_ptr<Integrator> inner_;
+  std::function<void()> before_;
+};
+
+Propagator propagator_for(const Scene& scene, const Model& model, const CycleOptions& o) {
   const LinearSolver* prototype = model.solver.get();
-  return {[&scene]() -> std::unique_ptr<Integrator> {
-            if (scene.integrator) return integrators().make(*scene.integrator);
-            return std::make_unique<Newmark>(0.25, 0.5);
+  return {[&scene, before = o.between_steps]() -> std::unique_ptr<Integrator> {
+            std::unique_ptr<Integrator> scheme =
+                scene.integrator ? integrators().make(*scene.integrator) : std::make_unique<Newmark>(0.25, 0.5);
+            if (!before) return scheme;
+            return std::make_unique<WatchedIntegrator>(std::move(scheme), before);
           },
           [prototype] { return prototype->clone(); }};
 }
@@ -235,7 +260,7 @@ CycleSummary steady_cycle(const Scene& scene, const CycleOptions& o, CycleRecord
   s.theta0 = model.mechanism->drive().at(0.0).theta;
   s.links = link_list(*model.system);
   recording.start(scene, *model.system);
-  const SteadyState st = shoot(*model.system, propagator_for(scene, model), so, [&](long k, const State& x) {
+  const SteadyState st = shoot(*model.system, propagator_for(scene, model, o), so, [&](long k, const State& x) {
     if (k % scene.output.every == 0 || k == so.steps) recording.record(model.system->rigid(), x.u);
   });
   fill_floquet(*model.system, st, s);
@@ -324,7 +349,7 @@ CycleSummary cycle_at_speed(const Scene& scene, const CycleOptions& o) {
   const double theta0 = s.theta0 = model.mechanism->drive().at(0.0).theta;
   Eigen::VectorXd local;
   StationOutput station;
-  const SteadyState st = shoot(*model.system, propagator_for(scene, model), so, [&](long, const State& x) {
+  const SteadyState st = shoot(*model.system, propagator_for(scene, model, o), so, [&](long, const State& x) {
     for (int k = 0; k < m.element_count(); ++k) {
       LinkCycle& l = s.links[k];
       if (l.rigid) continue;

@@ -22,6 +22,9 @@ struct CycleOptions {
   long steps_per_revolution = 0;  // 0: the scene's dt, rounded to a whole number per revolution
   int modes = 3;                  // frequencies per link
   int angles = 72;                // frozen instants per revolution for the frequencies
+  // Called before every time step of the steady and sweep analyses, in both revolutions (the
+  // replicated one too); it may throw to abandon the analysis (the Python module's Ctrl-C).
+  std::function<void()> between_steps;
 };
 
 // The crank speed of a constant_speed scene (rad/s); InputError naming drive.law otherwise.

@@ -4,10 +4,11 @@
 // analyses/SteadyRun's in-memory entry points (steady_cycle, modes_cycle, sweep_cycles: the code
 // the CLI's file writers call), and the CLI's errors as Python exceptions.
 //
-// Threads: a run (and steady, modes, sweep) releases the GIL from the moment its scene is read until its arrays are handed
-// over, so runs in several Python threads use several cores. A run in the main thread takes the
-// GIL back every 50 ms to let Python handle a pending signal (Ctrl-C raises KeyboardInterrupt
-// there; the run is abandoned after a whole step).
+// Threads: a run (and steady, modes, sweep) releases the GIL from the moment its scene is read
+// until its arrays are handed over, so runs in several Python threads use several cores. A run in
+// the main thread takes the GIL back every 50 ms to let Python handle a pending signal (Ctrl-C
+// raises KeyboardInterrupt there; the run is abandoned after a whole step; steady and sweep look
+// between their steps through CycleOptions::between_steps).
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -245,7 +246,7 @@ void start_rows(const RecordRows& rows, long expected, RunData& out) {
   out.has_deflection = spec.deflection, out.has_moment = spec.moment;
   out.has_stress = spec.stress, out.has_reactions = spec.reactions;
   if (expected > 0) {
-    // build_model() has checked that a run's recording fits kMaxOutputBytes.
+    // A run's recording: build_model() has checked that it fits kMaxOutputBytes.
     const auto n = static_cast<std::size_t>(expected);
     out.time.reserve(n);
     out.deflection.reserve(n * rows.deflection().size());
@@ -349,7 +350,7 @@ py::object view(const py::object& owner, const std::vector<double>& data, long r
   else
     a = py::array_t<double>({rows}, {static_cast<long>(sizeof(double))}, data.data(), owner);
   a.attr("setflags")(py::arg("write") = false);
-  return std::move(a);
+  return a;
 }
 
 std::shared_ptr<RunData> run(const PyScene& ps, bool force, bool record) {
@@ -373,16 +374,18 @@ std::shared_ptr<RunData> run(const PyScene& ps, bool force, bool record) {
 // steady_cycle's recorded steps kept in memory: the same RecordRows the CLI's Recorder writes.
 class MemoryRecording : public CycleRecording {
  public:
-  MemoryRecording(RunData& out, bool keep, const CycleOptions& options, SignalCheck& signals)
-      : out_(out), keep_(keep), options_(options), signals_(signals) {}
+  MemoryRecording(RunData& out, bool keep, const CycleOptions& options)
+      : out_(out), keep_(keep), options_(options) {}
   void start(const Scene& scene, const ElasticModel& model) override {
     rows_.emplace(scene, model);
-    start_rows(*rows_, keep_ ? steps_per_revolution(scene, options_) / rows_->spec().every + 2 : 0, out_);
+    // Room for the revolution's rows, up to 65536 of them at once (more grow as they come: no
+    // scene check bounds steps_per_rev, so no early allocation of its whole size).
+    const long rows = steps_per_revolution(scene, options_) / rows_->spec().every + 2;
+    start_rows(*rows_, keep_ ? std::min(rows, 65536L) : 0, out_);
   }
   void record(const RigidState& rigid, const Vector& u) override {
     rows_->compute(rigid, u);
     if (keep_) append_rows(*rows_, out_);
-    signals_();
   }
   const std::vector<LinkExtremes>& extremes() const override { return rows_->extremes(); }
 
@@ -390,7 +393,6 @@ class MemoryRecording : public CycleRecording {
   RunData& out_;
   bool keep_;
   CycleOptions options_;
-  SignalCheck& signals_;
   std::optional<RecordRows> rows_;
 };
 
@@ -458,8 +460,9 @@ std::shared_ptr<RunData> steady(const PyScene& ps, long steps_per_rev, bool reco
   CycleSummary s;
   try {
     py::gil_scoped_release release;
-    const CycleOptions options = cycle_options(steps_per_rev, 3, 72);
-    MemoryRecording recording(*data, record, options, signals);
+    CycleOptions options = cycle_options(steps_per_rev, 3, 72);
+    options.between_steps = [&signals] { signals(); };
+    MemoryRecording recording(*data, record, options);
     s = steady_cycle(scene, options, recording);
     for (const double t : data->time) data->crank_deg.push_back(crank_deg(s.theta0, s.omega, t));
   } catch (const PythonSignal&) {
@@ -508,7 +511,7 @@ py::dict modes(const PyScene& ps, int modes, int angles) {
 
 // `flexlink sweep` in memory: sweep.csv's numeric columns (NaN where the CSV has an empty field),
 // its verdict column apart, and the threads used. Ctrl-C in the main thread stops the sweep after
-// the speeds under way.
+// a whole step of the calling thread's speed (the other threads finish theirs).
 py::dict sweep(const PyScene& ps, const std::vector<double>& speeds, int jobs, long steps_per_rev, int modes, int angles) {
   constexpr double kPi = 3.14159265358979323846;
   if (speeds.empty()) throw py::value_error("speeds must be a non-empty list of crank speeds (rad/s)");
@@ -518,6 +521,7 @@ py::dict sweep(const PyScene& ps, const std::vector<double>& speeds, int jobs, l
   o.speeds = speeds;
   o.jobs = jobs;
   o.cycle = cycle_options(steps_per_rev, modes, angles);
+  o.cycle.between_steps = [&signals] { signals(); };  // only the calling thread looks
   std::vector<CycleSummary> results;
   try {
     py::gil_scoped_release release;

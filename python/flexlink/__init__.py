@@ -249,7 +249,7 @@ def steady(scene: Scene, steps_per_rev: int | None = None) -> SteadyResult:
     revolution, at least 16), like --steps-per-rev. A scene whose drive is not constant_speed raises
     SceneError naming drive.law. A resonant speed (no periodic solution) raises NumericalError; the
     exception's `summary` attribute holds the multipliers' verdict per link. The GIL is released
-    during the analysis."""
+    during the analysis; Ctrl-C raises KeyboardInterrupt after a whole step."""
     data = _flexlink.steady(_scene_core(scene, "steady"), _steps_per_rev(steps_per_rev), True)
     if "error" in data.summary:
         error = NumericalError(data.summary["error"])
@@ -326,7 +326,8 @@ def sweep(scene: Scene, speeds, jobs: int | None = None, steps_per_rev: int | No
     speeds: crank speeds in rad/s (a list or 1-D array of positive numbers; rpm() converts,
     speed_range() takes the CLI's FROM:TO:STEP text). jobs: threads (default: every core; the
     frame does not depend on it). steps_per_rev, modes, angles as for steady() and modes().
-    Peaks at a resonant speed are missing (pd.NA). The GIL is released; Ctrl-C is seen between speeds."""
+    Peaks at a resonant speed are missing (pd.NA). The GIL is released; Ctrl-C raises
+    KeyboardInterrupt after a whole step."""
     import numpy as np
 
     core = _scene_core(scene, "sweep")

@@ -1,5 +1,5 @@
 """Ctrl-C during a study: KeyboardInterrupt in the caller, and no process of the study left behind;
-Ctrl-C stops a run after a step and a sweep after the speeds under way.
+Ctrl-C stops a run, a steady analysis (either revolution) and a sweep, each after a whole step.
 
 The study runs in a child Python in its own session; SIGINT goes to the whole process group, as a
 terminal's Ctrl-C does. Every descendant seen while the cases run must be gone afterwards."""
@@ -97,7 +97,7 @@ except KeyboardInterrupt:
 """
 
 
-def test_keyboard_interrupt_stops_a_sweep_between_speeds():
+def test_keyboard_interrupt_stops_a_sweep():
     p = subprocess.Popen([sys.executable, "-c", SWEEP_SCRIPT], stdout=subprocess.PIPE, text=True,
                          start_new_session=True, env=os.environ.copy())
     try:
@@ -107,6 +107,37 @@ def test_keyboard_interrupt_stops_a_sweep_between_speeds():
         out, _ = p.communicate(timeout=60)
     finally:
         if p.poll() is None:  # the sweep did not stop: end it, do not leave it running
+            p.kill()
+            p.wait()
+    assert out.startswith("interrupted"), out
+    assert p.returncode == 0
+
+
+STEADY_SCRIPT = f"""
+import time, flexlink
+scene = flexlink.load({str(SEED)!r}).update({{
+    "mechanism.drive": {{"law": "constant_speed", "theta0_deg": 30, "omega": 20}},
+    "damping.rayleigh_mass": 30, "damping.rayleigh_stiffness": 1e-5, "output.every": 100000}})
+print("start", flush=True)
+start = time.monotonic()
+try:
+    flexlink.steady(scene, steps_per_rev=5000000)  # minutes: the replicated revolution alone
+    print("finished", flush=True)
+except KeyboardInterrupt:
+    print(f"interrupted {{time.monotonic() - start:.3f}}", flush=True)
+"""
+
+
+def test_keyboard_interrupt_stops_steady_in_its_replicated_revolution():
+    p = subprocess.Popen([sys.executable, "-c", STEADY_SCRIPT], stdout=subprocess.PIPE, text=True,
+                         start_new_session=True, env=os.environ.copy())
+    try:
+        assert p.stdout.readline().strip() == "start"
+        time.sleep(1.0)  # inside the replicated revolution, GIL released
+        os.kill(p.pid, signal.SIGINT)
+        out, _ = p.communicate(timeout=60)
+    finally:
+        if p.poll() is None:
             p.kill()
             p.wait()
     assert out.startswith("interrupted"), out
