@@ -3,6 +3,10 @@
     frame = flexlink.study(scene, grid={"mechanism.drive.omega": [50, 100, 150],
                                         "mechanism.links.coupler.mass_points": [9, 13]})
 
+    frame = flexlink.study(scene, grid={"mechanism.drive.omega": [50, 100, 150]}, analysis="steady")
+
+analysis="run" runs each case to its end (flexlink.run); "steady" computes each case's periodic
+steady state at its constant crank speed and its Floquet multipliers (flexlink.steady).
 Cases run in local processes (executor=None: one per core), in any concurrent.futures executor,
 or on a Dask cluster (a distributed.Client). Each case starts from the same scene with its values
 set like --set, so its numbers do not depend on where or in which order it ran; only the
