@@ -9,6 +9,7 @@
 #include <exception>
 #include <mutex>
 #include <numbers>
+#include <optional>
 #include <thread>
 
 #include "core/Error.hpp"
@@ -31,18 +32,38 @@ std::string num(double x) { return std::isfinite(x) ? fmt::format("{}", x == 0 ?
 // A CSV field in the same text: empty for a value that is not finite.
 std::string csv(double x) { return std::isfinite(x) ? fmt::format("{}", x == 0 ? 0.0 : x) : ""; }
 
-Propagator propagator_for(const Scene& scene, const Model& model) {
+// The scene's scheme with a call before every step (CycleOptions::between_steps): the steps and
+// their statistics are the scheme's own.
+class WatchedIntegrator final : public Integrator {
+ public:
+  WatchedIntegrator(std::unique_ptr<Integrator> inner, std::function<void()> before)
+      : inner_(std::move(inner)), before_(std::move(before)) {}
+  std::string name() const override { return inner_->name(); }
+  void start(SecondOrderSystem& sys, LinearSolver& solver, State& s, bool consistent) override {
+    inner_->start(sys, solver, s, consistent);
+    stats_ = inner_->statistics();
+  }
+  void step(SecondOrderSystem& sys, LinearSolver& solver, double dt, State& s) override {
+    before_();
+    inner_->step(sys, solver, dt, s);
+    stats_ = inner_->statistics();
+  }
+  double stability_limit() const override { return inner_->stability_limit(); }
+
+ private:
+  std::unique_ptr<Integrator> inner_;
+  std::function<void()> before_;
+};
+
+Propagator propagator_for(const Scene& scene, const Model& model, const CycleOptions& o) {
   const LinearSolver* prototype = model.solver.get();
-  return {[&scene]() -> std::unique_ptr<Integrator> {
-            if (scene.integrator) return integrators().make(*scene.integrator);
-            return std::make_unique<Newmark>(0.25, 0.5);
+  return {[&scene, before = o.between_steps]() -> std::unique_ptr<Integrator> {
+            std::unique_ptr<Integrator> scheme =
+                scene.integrator ? integrators().make(*scene.integrator) : std::make_unique<Newmark>(0.25, 0.5);
+            if (!before) return scheme;
+            return std::make_unique<WatchedIntegrator>(std::move(scheme), before);
           },
           [prototype] { return prototype->clone(); }};
-}
-
-double crank_deg(double theta0, double omega, double t) {
-  double d = std::fmod((theta0 + omega * t) * 180.0 / kPi, 360.0);
-  return d < 0 ? d + 360.0 : d;
 }
 
 // Link k of the model for a diagonal block, by its first DOF; -1 when no link starts there.
@@ -138,7 +159,37 @@ ShootingOptions shooting_options(const Scene& scene, const CycleOptions& o, doub
   return so;
 }
 
+// steady_scene's recording: the Recorder's CSV files in the output directory.
+class FileRecording : public CycleRecording {
+ public:
+  explicit FileRecording(fs::path dir) : dir_(std::move(dir)) {}
+  void start(const Scene& scene, const ElasticModel& model) override {
+    fs::create_directories(dir_);
+    recorder_.emplace(scene, model, dir_);
+  }
+  void record(const RigidState& rigid, const Vector& u) override { recorder_->record(rigid, u); }
+  void observe(double t, const Vector& u) override { recorder_->observe(t, u); }
+  const std::vector<LinkExtremes>& extremes() const override { return recorder_->extremes(); }
+  Recorder& recorder() { return *recorder_; }
+
+ private:
+  fs::path dir_;
+  std::optional<Recorder> recorder_;
+};
+
 }  // namespace
+
+double crank_deg(double theta0, double omega, double t) {
+  double d = std::fmod((theta0 + omega * t) * 180.0 / kPi, 360.0);
+  return d < 0 ? d + 360.0 : d;
+}
+
+std::string resonance_message(double omega) {
+  return fmt::format(
+      "resonance at omega = {:.6g} rad/s: a Floquet multiplier is 1 to working precision (I - Phi singular), "
+      "so there is no periodic steady state",
+      omega);
+}
 
 double constant_speed(const Scene& scene) {
   const SceneNode drive = scene.mechanism.at("drive");
@@ -198,7 +249,7 @@ ModesTable frozen_cycle(Model& model, double omega, const CycleOptions& o, std::
   return table;
 }
 
-CycleSummary steady_scene(const Scene& scene, const fs::path& out_dir, const CycleOptions& o) {
+CycleSummary steady_cycle(const Scene& scene, const CycleOptions& o, CycleRecording& recording) {
   const auto start = std::chrono::steady_clock::now();
   const double omega = constant_speed(scene);
   Model model = build_model(scene);
@@ -207,44 +258,48 @@ CycleSummary steady_scene(const Scene& scene, const fs::path& out_dir, const Cyc
   const ShootingOptions so = shooting_options(scene, o, omega);
   s.period = so.period;
   s.steps = so.steps;
+  s.theta0 = model.mechanism->drive().at(0.0).theta;
   s.links = link_list(*model.system);
-  fs::create_directories(out_dir);
-  Recorder recorder(scene, *model.system, out_dir);
-  const SteadyState st = shoot(*model.system, propagator_for(scene, model), so, [&](long k, const State& x) {
-    recorder.observe(model.system->rigid().t, x.u);  // the cycle's peaks over every computed step
-    if (k % scene.output.every == 0 || k == so.steps) {
-      recorder.record(model.system->rigid(), x.u);
-    }
+  recording.start(scene, *model.system);
+  const SteadyState st = shoot(*model.system, propagator_for(scene, model, o), so, [&](long k, const State& x) {
+    recording.observe(model.system->rigid().t, x.u);  // the cycle's peaks over every computed step
+    if (k % scene.output.every == 0 || k == so.steps) recording.record(model.system->rigid(), x.u);
   });
   fill_floquet(*model.system, st, s);
-  const double theta0 = model.mechanism->drive().at(0.0).theta;
-  std::vector<std::string> files;
-  if (st.verdict != Verdict::resonant) {
+  if (st.verdict != Verdict::resonant)
     for (std::size_t k = 0; k < s.links.size(); ++k) {
-      const LinkExtremes& x = recorder.extremes()[k];
+      const LinkExtremes& x = recording.extremes()[k];
       LinkCycle& l = s.links[k];
       l.peak_deflection = x.max_deflection;
       l.peak_deflection_point = x.max_deflection_point;
-      l.peak_deflection_deg = crank_deg(theta0, omega, x.max_deflection_t);
+      l.peak_deflection_deg = crank_deg(s.theta0, omega, x.max_deflection_t);
       l.has_stress = x.has_stress;
       l.peak_stress = x.max_stress;
       l.peak_stress_point = x.max_stress_point;
-      l.peak_stress_deg = crank_deg(theta0, omega, x.max_stress_t);
+      l.peak_stress_deg = crank_deg(s.theta0, omega, x.max_stress_t);
     }
-    recorder.commit();
-    for (const std::string& f : recorder.files()) files.push_back(f);
-  }
   s.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  write_cycle_summary(scene, s, out_dir, "steady", files);
-  if (st.verdict == Verdict::resonant)
-    throw NumericalError(fmt::format(
-        "resonance at omega = {:.6g} rad/s: a Floquet multiplier is 1 to working precision (I - Phi singular), "
-        "so there is no periodic steady state; summary.json has the multipliers' verdict per link, no cycle was written",
-        omega));
   return s;
 }
 
-CycleSummary modes_scene(const Scene& scene, const fs::path& out_dir, const CycleOptions& o) {
+CycleSummary steady_scene(const Scene& scene, const fs::path& out_dir, const CycleOptions& o) {
+  const auto start = std::chrono::steady_clock::now();
+  FileRecording recording(out_dir);
+  CycleSummary s = steady_cycle(scene, o, recording);
+  std::vector<std::string> files;
+  if (s.verdict != to_string(Verdict::resonant)) {
+    recording.recorder().commit();
+    for (const std::string& f : recording.recorder().files()) files.push_back(f);
+  }
+  s.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  write_cycle_summary(scene, s, out_dir, "steady", files);
+  if (s.verdict == to_string(Verdict::resonant))
+    throw NumericalError(resonance_message(s.omega) +
+                         "; summary.json has the multipliers' verdict per link, no cycle was written");
+  return s;
+}
+
+CycleSummary modes_cycle(const Scene& scene, const CycleOptions& o, ModesTable& table) {
   const auto start = std::chrono::steady_clock::now();
   const double omega = constant_speed(scene);
   Model model = build_model(scene);
@@ -252,8 +307,17 @@ CycleSummary modes_scene(const Scene& scene, const fs::path& out_dir, const Cycl
   s.omega = omega;
   s.period = 2 * kPi / omega;
   s.steps = o.angles;
+  s.theta0 = model.mechanism->drive().at(0.0).theta;
   s.links = link_list(*model.system);
-  const ModesTable table = frozen_cycle(model, omega, o, s.links);
+  table = frozen_cycle(model, omega, o, s.links);
+  s.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return s;
+}
+
+CycleSummary modes_scene(const Scene& scene, const fs::path& out_dir, const CycleOptions& o) {
+  const auto start = std::chrono::steady_clock::now();
+  ModesTable table;
+  CycleSummary s = modes_cycle(scene, o, table);
   fs::create_directories(out_dir);
   AtomicFile f(out_dir, "modes.csv");
   auto out = std::back_inserter(f.buffer());
@@ -284,10 +348,10 @@ CycleSummary cycle_at_speed(const Scene& scene, const CycleOptions& o) {
   s.steps = so.steps;
   s.links = link_list(*model.system);
   const ElasticModel& m = *model.system;
-  const double theta0 = model.mechanism->drive().at(0.0).theta;
+  const double theta0 = s.theta0 = model.mechanism->drive().at(0.0).theta;
   Eigen::VectorXd local;
   StationOutput station;
-  const SteadyState st = shoot(*model.system, propagator_for(scene, model), so, [&](long, const State& x) {
+  const SteadyState st = shoot(*model.system, propagator_for(scene, model, o), so, [&](long, const State& x) {
     for (int k = 0; k < m.element_count(); ++k) {
       LinkCycle& l = s.links[k];
       if (l.rigid) continue;
@@ -344,23 +408,22 @@ std::vector<double> parse_speed_range(const std::string& text) {
   return speeds;
 }
 
-std::vector<CycleSummary> sweep_scene(const std::string& scene_file, const std::vector<std::string>& overrides,
-                                      const fs::path& out_dir, const SweepOptions& o,
-                                      const std::function<void(int, int)>& on_done) {
+int sweep_jobs(int speeds, int jobs) {
+  return std::max(1, std::min(speeds, jobs > 0 ? jobs : static_cast<int>(std::thread::hardware_concurrency())));
+}
+
+std::vector<CycleSummary> sweep_cycles(const std::function<Scene(double)>& scene_at, const SweepOptions& o,
+                                       const std::function<void(int, int)>& on_done) {
   const int n = static_cast<int>(o.speeds.size());
-  const Scene first = load_scene(scene_file, overrides);
-  constant_speed(first);  // refuses another drive law before any work
   std::vector<CycleSummary> results(n);
-  const int jobs = std::max(1, std::min(n, o.jobs > 0 ? o.jobs : static_cast<int>(std::thread::hardware_concurrency())));
+  const int jobs = sweep_jobs(n, o.jobs);
   std::atomic<int> next{0}, done{0};
   std::mutex report;
   std::exception_ptr failure;
   auto work = [&] {
     for (int i = next++; i < n; i = next++) {
       try {
-        std::vector<std::string> ov = overrides;
-        ov.push_back(fmt::format("mechanism.drive.omega={:.17g}", o.speeds[i]));
-        results[i] = cycle_at_speed(load_scene(scene_file, ov), o.cycle);
+        results[i] = cycle_at_speed(scene_at(o.speeds[i]), o.cycle);
         const int d = ++done;
         std::lock_guard<std::mutex> lock(report);
         if (!failure && on_done) on_done(d, n);
@@ -376,6 +439,23 @@ std::vector<CycleSummary> sweep_scene(const std::string& scene_file, const std::
   work();
   for (std::thread& t : pool) t.join();
   if (failure) std::rethrow_exception(failure);
+  return results;
+}
+
+std::vector<CycleSummary> sweep_scene(const std::string& scene_file, const std::vector<std::string>& overrides,
+                                      const fs::path& out_dir, const SweepOptions& o,
+                                      const std::function<void(int, int)>& on_done) {
+  const int n = static_cast<int>(o.speeds.size());
+  const Scene first = load_scene(scene_file, overrides);
+  constant_speed(first);  // refuses another drive law before any work
+  const int jobs = sweep_jobs(n, o.jobs);
+  const std::vector<CycleSummary> results = sweep_cycles(
+      [&](double omega) {
+        std::vector<std::string> ov = overrides;
+        ov.push_back(fmt::format("mechanism.drive.omega={:.17g}", omega));
+        return load_scene(scene_file, ov);
+      },
+      o, on_done);
 
   fs::create_directories(out_dir);
   AtomicFile f(out_dir, "sweep.csv");
