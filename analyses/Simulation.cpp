@@ -60,8 +60,11 @@ Model build_model(const Scene& scene) {
   const double rows = std::floor(static_cast<double>(scene.steps) / static_cast<double>(scene.output.every)) + 2;
   double per_field = 0;  // output stations of all links
   for (int k = 0; k < m.system->element_count(); ++k) per_field += m.system->element(k).station_count();
-  const double columns = per_field * ((scene.output.deflection ? 1 : 0) + (scene.output.moment ? 1 : 0) +
-                                      (scene.output.stress ? 1 : 0)) +
+  const OutputSpec& o = scene.output;
+  const MechanismTopology top = m.mechanism->topology();
+  const double columns = per_field * ((o.deflection ? 1 : 0) + (o.moment ? 1 : 0) + (o.stress ? 1 : 0) + (o.slope ? 1 : 0) +
+                                      (o.axial ? 1 : 0) + (o.axial_stress ? 1 : 0) + (o.combined ? 2 : 0)) +
+                         (o.hinges ? 2.0 * static_cast<double>(top.revolute.size() + top.slides.size()) : 0) +
                          (scene.output.reactions ? 2.0 * static_cast<double>(m.mechanism->hinge_names().size()) + 1 : 0);
   const double bytes = rows * (columns + 1) * 24.0;
   if (bytes > kMaxOutputBytes) {

@@ -213,13 +213,20 @@ Scene load_scene(const SceneNode& root, const std::string& file) {
     s.output.links = o->find("links");
     s.output.points = o->find("points");
     if (auto f = o->find("fields")) {
+      s.output.fields = f;
       s.output.deflection = s.output.moment = s.output.stress = s.output.reactions = false;
       for (const SceneNode& item : f->items()) {
-        const std::string field = item.choice({"deflection", "moment", "stress", "reactions"});
+        const std::string field = item.choice({"deflection", "moment", "stress", "reactions", "slope", "axial",
+                                               "axial_stress", "combined", "hinges"});
         if (field == "deflection") s.output.deflection = true;
         if (field == "moment") s.output.moment = true;
         if (field == "stress") s.output.stress = true;
         if (field == "reactions") s.output.reactions = true;
+        if (field == "slope") s.output.slope = true;
+        if (field == "axial") s.output.axial = true;
+        if (field == "axial_stress") s.output.axial_stress = true;
+        if (field == "combined") s.output.combined = true;
+        if (field == "hinges") s.output.hinges = true;
       }
     }
     s.output.every = o->integer("every", 1, 1, 2000000000L);

@@ -46,6 +46,10 @@ struct DampingSpec {
 
 struct OutputSpec {
   bool deflection = true, moment = true, stress = true, reactions = true;
+  // Written only when output.fields names them: slope, axial force, axial stress, the combined
+  // extreme-fibre stresses (two files) and the elastic hinge displacements (hermite_fe).
+  bool slope = false, axial = false, axial_stress = false, combined = false, hinges = false;
+  std::optional<SceneNode> fields;  // the output.fields node, when given (for errors)
   long every = 1;  // record every k-th step (t = 0 always recorded)
   // Column selection, checked against the mechanism by the Recorder: link names, or "link.point"
   // (1-based) columns. Absent: every point of every link.

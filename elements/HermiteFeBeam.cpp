@@ -143,6 +143,16 @@ bool HermiteFeBeam::update(const LinkMotion& motion, const LinkCoupling& couplin
   point_station_ = std::clamp(coupling.point_station, 0.0, L_);
   omega_load2_ = motion.omega * motion.omega;
   bool changed = std::exchange(first_update_, false);
+  if (support_k_ > 0) {  // the support at the block's station carries its force (no point load)
+    point_force_ = 0;
+    const int e = std::min(static_cast<int>(point_station_ / h_), ne_ - 1);
+    const Eigen::Vector4d n = hermite((point_station_ - x_[e]) / h_, h_);
+    Vector6 c = Vector6::Zero();
+    for (int i = 0; i < 4; ++i) c[kBend[i]] = n[i];
+    changed = changed || e != support_element_ || c != support_c_;
+    support_element_ = e;
+    support_c_ = c;
+  }
   // Tension of the rigid motion: T(x) = -Q_O - int_0^x d_x, d_x = -rho A (R''.e_x - omega^2 x).
   const double omega2 = geometric_ ? motion.omega * motion.omega : 0.0;
   const double t0 = geometric_ ? -coupling.axial_start : 0.0;
@@ -174,6 +184,7 @@ HermiteFeBeam::Matrix6 HermiteFeBeam::end_transform(int e) const {
 HermiteFeBeam::Matrix6 HermiteFeBeam::element_matrix(int e, double cM, double cC, double cK) const {
   Matrix6 h = (cM + cC * damp_a_) * me_ + (cC * damp_b_ + cK) * ke_;
   if (cK != 0) h += cK * element_varying_stiffness(e);
+  if (cK != 0 && e == support_element_) h += (cK * support_k_) * support_c_ * support_c_.transpose();
   if ((e == 0 && beta_start_ != 0) || (e == ne_ - 1 && beta_end_ != 0)) {
     const Matrix6 q = end_transform(e);
     return q.transpose() * h * q;
@@ -217,6 +228,12 @@ void HermiteFeBeam::load(Eigen::Ref<Eigen::VectorXd> f) const {
   // To the end nodes' DOF frames: f_dof = R(beta)^T f_chord.
   f.segment<2>(u_dof(0)) = turn(beta_start_).transpose() * f.segment<2>(u_dof(0)).eval();
   f.segment<2>(u_dof(ne_)) = turn(beta_end_).transpose() * f.segment<2>(u_dof(ne_)).eval();
+}
+
+double HermiteFeBeam::support_force(Eigen::Ref<const Eigen::VectorXd> q) const {
+  if (support_element_ < 0) return 0;
+  const Eigen::VectorXd c = to_chord_frame(q);
+  return -support_k_ * support_c_.dot(c.segment<6>(3 * support_element_));
 }
 
 Eigen::VectorXd HermiteFeBeam::to_chord_frame(Eigen::Ref<const Eigen::VectorXd> q) const {

@@ -74,6 +74,14 @@ class HermiteFeBeam {
   const Eigen::VectorXd& node_stations() const { return x_; }
 
   void set_damping(double a, double b) { damp_a_ = a, damp_b_ = b; }
+  // A transverse support of the given stiffness (N/m, a penalty) that moves with the coupling's
+  // point_station (a block held by its other member, sliding in the link's slot): it adds
+  // k c c^T to K, c the Hermite shape functions at the station, and replaces the point force (the
+  // block's rigid bearing force is then its reaction). 0 = none (the point force acts).
+  void set_moving_support(double stiffness) { support_k_ = stiffness; }
+  bool has_moving_support() const { return support_k_ > 0; }
+  // The support's force on the beam at its station (N, chord y) for the DOF values q: -k v(s).
+  double support_force(Eigen::Ref<const Eigen::VectorXd> q) const;
   void set_geometric_stiffness(bool on) { geometric_ = on; }
   // Angles (rad) from the chord to the frames of the start and far node translations; 0 = chord.
   void set_end_frames(double start, double end);
@@ -138,6 +146,9 @@ class HermiteFeBeam {
   double omega_load2_ = 0;                         // omega^2 of the centrifugal load
   double acc_x_ = 0, acc_y_ = 0, alpha_ = 0;
   double start_moment_ = 0, point_force_ = 0, point_station_ = 0;
+  double support_k_ = 0;       // moving support's stiffness, 0 = none
+  int support_element_ = -1;   // element holding the station at the last update(), -1 = none yet
+  Vector6 support_c_ = Vector6::Zero();  // its constraint vector in the chord frame
 
   std::vector<std::pair<int, int>> pattern_;
   // Per element: index into values() of each of its 36 entries (column-major in the element).

@@ -44,6 +44,11 @@ void HermiteFeLink::set_lumped_mass(bool lumped) {
   build_reduction();
 }
 
+void HermiteFeLink::set_slot_support(bool on) {
+  const double L = beam_.length();
+  beam_.set_moving_support(on ? kSupportFactor * 48 * beam_.EI() / (L * L * L) : 0.0);
+}
+
 void HermiteFeLink::set_ends(const HermiteFeEnd& start, const HermiteFeEnd& end) {
   ends_[0] = start;
   ends_[1] = end;
@@ -166,7 +171,7 @@ void HermiteFeLink::load(Eigen::Ref<Eigen::VectorXd> f) const {
 }
 
 unsigned HermiteFeLink::output_fields() const {
-  return kDeflection | kSlope | kMoment | kAxialForce | (stress_factor_ > 0 ? kStress : 0u);
+  return kDeflection | kSlope | kMoment | kAxialForce | kAxialStress | (stress_factor_ > 0 ? kStress | kCombinedStress : 0u);
 }
 
 void HermiteFeLink::output(Eigen::Ref<const Eigen::VectorXd> dofs, unsigned fields, StationOutput& out) const {
@@ -176,8 +181,25 @@ void HermiteFeLink::output(Eigen::Ref<const Eigen::VectorXd> dofs, unsigned fiel
   if (fields & kSlope) out.slope = n.slope;
   if (fields & kMoment) out.moment = n.moment;
   if (fields & kAxialForce) out.axial_force = n.axial;
-  // The fibre at y = -c (lumped_fd's): bending M c / I plus the axial N / A.
-  if ((fields & kStress) && stress_factor_ > 0) out.stress = n.moment * stress_factor_ + n.axial / area_;
+  // Bending alone, M c / I as lumped_fd's (so the two models' stress columns compare); the axial
+  // part N / A is its own field, and both together are the combined extreme-fibre stresses.
+  if ((fields & kStress) && stress_factor_ > 0) out.stress = n.moment * stress_factor_;
+  if (fields & kAxialStress) out.axial_stress = n.axial / area_;
+  if ((fields & kCombinedStress) && stress_factor_ > 0) combined_stress(n.moment, n.axial, area_, stress_factor_, out);
+}
+
+bool HermiteFeLink::hinge_displacement(Eigen::Ref<const Eigen::VectorXd> dofs, int which, Eigen::Vector2d& out) const {
+  const HermiteFeEnd& e = ends_[which];
+  if (e.translation == HermiteFeEnd::Translation::fixed) return false;
+  const int node = which == 0 ? 0 : beam_.nodes() - 1;
+  const Eigen::VectorXd full = expand(dofs);
+  if (e.translation == HermiteFeEnd::Translation::shared) {  // the global frame (beta = -theta)
+    out = full.segment<2>(HermiteFeBeam::u_dof(node));
+    return true;
+  }
+  const double g = guide(which);  // slide: the one translation along the guide
+  out = full[HermiteFeBeam::u_dof(node)] * Eigen::Vector2d(std::cos(g), std::sin(g));
+  return true;
 }
 
 void HermiteFeLink::moment(Eigen::Ref<const Eigen::VectorXd> v, Eigen::Ref<Eigen::VectorXd> out) const {

@@ -42,6 +42,14 @@ class HermiteFeLink final : public LinkElement {
 
   // Consistent (false, the default) or HRZ-lumped mass; before set_ends(), like it.
   void set_lumped_mass(bool lumped);
+  // A block slides in this link's slot, held by its other member: a transverse support moving with
+  // the block's station (HermiteFeBeam::set_moving_support) of stiffness kSupportFactor times the
+  // pinned-pinned link's mid-span stiffness 48 EI / L^3, instead of the block's point force.
+  // After set_lumped_mass(), like set_ends().
+  static constexpr double kSupportFactor = 1e6;
+  void set_slot_support(bool on);
+  // The support's transverse force on the link (N, chord y) for the local DOF values (0 without).
+  double slot_force(Eigen::Ref<const Eigen::VectorXd> dofs) const { return beam_.support_force(expand(dofs)); }
   // End conditions at the start (0) and far (1) hinge; see the contract above.
   void set_ends(const HermiteFeEnd& start, const HermiteFeEnd& end);
   const HermiteFeEnd& end(int which) const { return ends_[which]; }
@@ -63,6 +71,9 @@ class HermiteFeLink final : public LinkElement {
   const Eigen::VectorXd& stations() const override { return beam_.node_stations(); }
   unsigned output_fields() const override;
   void output(Eigen::Ref<const Eigen::VectorXd> dofs, unsigned fields, StationOutput& out) const override;
+  // Shared ends: the global-frame translation; slide ends: the translation along the guide, turned
+  // to the global frame (the guide of the last update()); held ends: false.
+  bool hinge_displacement(Eigen::Ref<const Eigen::VectorXd> dofs, int which, Eigen::Vector2d& out) const override;
   void set_damping(double a, double b) override;
   bool is_symmetric() const override { return true; }
   bool mass_is_diagonal() const override { return beam_.properties().lumped_mass; }

@@ -10,8 +10,9 @@
 // global DOFs through its DofMap (shared hinge DOFs allowed) and hands the element its local values.
 // Output mapping: the element turns its local DOF values (and its current rigid coupling, set by
 // update()) into values at named stations along the chord: output_fields() says which of
-// deflection, slope, bending moment, axial force and stress it provides; output() computes them.
-// Recorder, report, state checks and summary use only this mapping.
+// deflection, slope, bending moment, axial force, bending stress, axial stress and the combined
+// extreme-fibre stresses it provides; output() computes them. Recorder, report, state checks and
+// summary use only this mapping (docs/yaml.md lists the files).
 #include <Eigen/Core>
 
 #include <string>
@@ -27,12 +28,25 @@ enum OutputField : unsigned {
   kMoment = 4u,       // N m, bending moment, seed sign convention
   kAxialForce = 8u,   // N, chord-x force in the link, tension positive
   kStress = 16u,      // Pa, outer-fibre bending stress |M| c / I with the sign of M
+  kAxialStress = 32u,     // Pa, N / A, tension positive (needs the section's area)
+  kCombinedStress = 64u,  // Pa, extreme-fibre stresses of bending and axial force together:
+                          // stress_max = N/A + |M| c/I, stress_min = N/A - |M| c/I (needs c and A)
 };
 
-// Values at an element's stations (station_count() each); only the requested fields are written.
+// Values at an element's stations (station_count() each); only the requested fields are written
+// (kCombinedStress writes stress_max and stress_min).
 struct StationOutput {
-  Eigen::VectorXd deflection, slope, moment, axial_force, stress;
+  Eigen::VectorXd deflection, slope, moment, axial_force, stress, axial_stress, stress_max, stress_min;
 };
+
+// Extreme-fibre stresses from the moment, the axial force and the section: out.stress_max/min =
+// N/A +- |M| c/I (the fibre on the tension side of the bending, and the one on its compression side).
+inline void combined_stress(const Eigen::VectorXd& moment, const Eigen::VectorXd& axial, double area,
+                            double stress_per_moment, StationOutput& out) {
+  const Eigen::ArrayXd axial_part = axial.array() / area, bending = moment.array().abs() * stress_per_moment;
+  out.stress_max = (axial_part + bending).matrix();
+  out.stress_min = (axial_part - bending).matrix();
+}
 
 // Rigid motion of a link's chord frame at one instant.
 struct LinkMotion {
@@ -75,6 +89,14 @@ class LinkElement {
   // Writes the requested `fields` (a subset of output_fields()) at every station from the local DOF
   // values `dofs` (size dofs()) and the rigid state of the last update(). Resizes what it writes.
   virtual void output(Eigen::Ref<const Eigen::VectorXd> dofs, unsigned fields, StationOutput& out) const = 0;
+  // Elastic displacement (m, global frame) of the link's start (which = 0) or far (1) hinge from the
+  // local DOF values `dofs`, when that hinge's translation is a DOF of the element (a finite-element
+  // link's shared or sliding hinge): writes it and returns true. Returns false, and leaves `out`,
+  // when the hinge is held (every link pinned in its own chord frame, the default).
+  virtual bool hinge_displacement(Eigen::Ref<const Eigen::VectorXd> dofs, int which, Eigen::Vector2d& out) const {
+    (void)dofs, (void)which, (void)out;
+    return false;
+  }
 
   // Rayleigh damping C = a M + b K_e, with K_e the constant elastic stiffness. Set once.
   virtual void set_damping(double a, double b) = 0;

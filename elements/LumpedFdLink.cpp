@@ -8,18 +8,37 @@ namespace flexlink {
 
 // ---------------------------------------------------------------- output mapping
 
-unsigned lumped_output_fields(double stress_per_moment) {
-  return kDeflection | kMoment | (stress_per_moment > 0 ? kStress : 0u);
+unsigned LumpedFdGeometry::output_fields_of() const {
+  const bool c = stress_factor_ > 0, a = area_ > 0;
+  return kDeflection | kSlope | kMoment | kAxialForce | (c ? kStress : 0u) | (a ? kAxialStress : 0u) |
+         (c && a ? kCombinedStress : 0u);
 }
 
-void lumped_output(const LinkElement& e, Eigen::Ref<const Eigen::VectorXd> v, unsigned fields,
-                   double stress_per_moment, StationOutput& out) {
+void LumpedFdGeometry::output_of(const LinkElement& e, Eigen::Ref<const Eigen::VectorXd> v, unsigned fields,
+                                 StationOutput& out) const {
+  fields &= output_fields_of();
   if (fields & kDeflection) out.deflection = v;
-  if (fields & (kMoment | kStress)) {
-    out.moment.resize(v.size());
+  if (fields & kSlope) {
+    out.slope.resize(n_);
+    for (int p = 0; p < n_; ++p) {  // neighbours x_{p-1}, x_{p+1}, or the hinges (v = 0)
+      const double hl = h(p + 1), hr = h(p + 2);
+      const double left = p > 0 ? v[p - 1] : 0.0, right = p + 1 < n_ ? v[p + 1] : 0.0;
+      out.slope[p] = (hl * hl * (right - v[p]) + hr * hr * (v[p] - left)) / (hl * hr * (hl + hr));
+    }
+  }
+  const bool need_moment = fields & (kMoment | kStress | kCombinedStress);
+  if (need_moment) {
+    out.moment.resize(n_);
     e.moment(v, out.moment);
   }
-  if ((fields & kStress) && stress_per_moment > 0) out.stress = out.moment * stress_per_moment;
+  const bool need_axial = fields & (kAxialForce | kAxialStress | kCombinedStress);
+  if (need_axial) {
+    out.axial_force.resize(n_);
+    for (int p = 0; p < n_; ++p) out.axial_force[p] = -0.5 * (axial_[p] + axial_[p + 1]);
+  }
+  if (fields & kStress) out.stress = out.moment * stress_factor_;
+  if (fields & kAxialStress) out.axial_stress = out.axial_force / area_;
+  if (fields & kCombinedStress) combined_stress(out.moment, out.axial_force, area_, stress_factor_, out);
 }
 
 // ---------------------------------------------------------------- shared grid and rigid loads
@@ -33,11 +52,13 @@ LumpedFdGeometry::LumpedFdGeometry(const LinkSpec& spec)
       point_mass_(spec.mass / spec.mass_points),
       EI_(spec.E * spec.I),
       stress_factor_(spec.fibre_distance / spec.I),
+      area_(spec.area),
       x_(spec.mass_points),
       ay_(spec.mass_points),
       axial_(spec.mass_points + 1),
       dx_(spec.mass_points) {
   for (int p = 0; p < n_; ++p) x_[p] = (2 * p + 1) * half_spacing_;
+  axial_.setZero();  // the output mapping may run before the first update()
 }
 
 void LumpedFdGeometry::rigid_loads(const LinkMotion& motion, const LinkCoupling& coupling) {

@@ -46,9 +46,19 @@ class LumpedFdGeometry {
   };
   PointShare point_share() const;
 
+  // The output mapping both forms share (docs/yaml.md, "Output"): stations = mass points = DOFs.
+  // deflection: the DOF value; slope: the three-point derivative of the grid's deflection (hinges
+  // v = 0) on the non-uniform grid, second order; moment: e.moment(); stress: moment c/I; axial
+  // force: the tension of the rigid motion -(N_p + N_{p+1})/2 at mass point p, the mean of the two
+  // segments' (the link has no axial DOF: rigid loads only); axial stress N/A and the combined
+  // stresses need the section's area.
+  unsigned output_fields_of() const;
+  void output_of(const LinkElement& e, Eigen::Ref<const Eigen::VectorXd> v, unsigned fields, StationOutput& out) const;
+
   std::string name_;
   int n_;
   double length_, mass_, half_spacing_, point_mass_, EI_, stress_factor_;
+  double area_ = 0;          // m^2, 0 = not given (no axial stress)
   Eigen::VectorXd x_;        // stations (m)
   Eigen::VectorXd ay_;       // rigid transverse acceleration at the stations (m/s^2)
   Eigen::VectorXd axial_;    // N_0..N_N (N), see above
@@ -61,12 +71,6 @@ class LumpedFdGeometry {
   bool first_update_ = true;
 };
 
-// The output mapping both forms share: stations = mass points = DOFs; deflection is the DOF value,
-// the moment comes from e.moment(), the stress is moment * c/I (only when c is known).
-unsigned lumped_output_fields(double stress_per_moment);
-void lumped_output(const LinkElement& e, Eigen::Ref<const Eigen::VectorXd> v, unsigned fields,
-                   double stress_per_moment, StationOutput& out);
-
 class LumpedFdLink final : public LinkElement, private LumpedFdGeometry {
  public:
   explicit LumpedFdLink(const LinkSpec& spec);
@@ -78,9 +82,9 @@ class LumpedFdLink final : public LinkElement, private LumpedFdGeometry {
   double first_moment() const override;
   double second_moment() const override;
   const Eigen::VectorXd& stations() const override { return x_; }
-  unsigned output_fields() const override { return lumped_output_fields(stress_factor_); }
+  unsigned output_fields() const override { return output_fields_of(); }
   void output(Eigen::Ref<const Eigen::VectorXd> v, unsigned fields, StationOutput& out) const override {
-    lumped_output(*this, v, fields, stress_factor_, out);
+    output_of(*this, v, fields, out);
   }
   double stress_per_moment() const override { return stress_factor_; }
   void set_damping(double a, double b) override { damp_a_ = a, damp_b_ = b; }
@@ -116,9 +120,9 @@ class LumpedFdMomentLink final : public LinkElement, private LumpedFdGeometry {
   double first_moment() const override;
   double second_moment() const override;
   const Eigen::VectorXd& stations() const override { return x_; }
-  unsigned output_fields() const override { return lumped_output_fields(stress_factor_); }
+  unsigned output_fields() const override { return output_fields_of(); }
   void output(Eigen::Ref<const Eigen::VectorXd> v, unsigned fields, StationOutput& out) const override {
-    lumped_output(*this, v, fields, stress_factor_, out);
+    output_of(*this, v, fields, out);
   }
   double stress_per_moment() const override { return stress_factor_; }
   void set_damping(double a, double b) override { damp_a_ = a, damp_b_ = b; }

@@ -43,6 +43,7 @@ class FourBar final : public Mechanism {
     MechanismTopology t;
     t.ground = {{0, 0}, {2, 0}};
     t.revolute = {{{0, 1}, {1, 0}}, {{1, 1}, {2, 1}}};
+    t.revolute_names = {"A", "B"};
     return t;
   }
   using Mechanism::evaluate;

@@ -146,13 +146,17 @@ MechanismParts read_linkage(const SceneNode& node, const std::string& form) {
   MechanismParts parts;
   for (const LinkSpec& l : scene.links) parts.elements.push_back(make_link_element(l, form));
   auto drive = make_drive_law(node.at("drive"));
+  std::unique_ptr<Linkage> linkage;
   try {
-    parts.mechanism = std::make_unique<Linkage>(std::move(scene.spec), link_inertias(parts.elements), std::move(drive));
+    linkage = std::make_unique<Linkage>(std::move(scene.spec), link_inertias(parts.elements), std::move(drive));
   } catch (const LinkageSpecError& e) {
     item_node(node, e.item()).fail(e.what());
   } catch (const KinematicsError& e) {
     node.fail(e.what());
   }
+  if (form == "hermite_fe")
+    for (const auto& [item, message] : linkage->finite_element_problems()) item_node(node, item).fail(message);
+  parts.mechanism = std::move(linkage);
   check_start(*parts.mechanism, node);
   return parts;
 }
@@ -243,6 +247,116 @@ void Linkage::evaluate(const DriveValue& d, RigidState& out) const {
     }
     out.coupling[k] = c;
   }
+}
+
+namespace {
+
+// A block's guide: the ground prismatic joint it slides on (-1: none), or a link's slot (-2).
+int block_guide(const LinkageSpec& s, const std::string& block) {
+  int guide = -1;
+  for (std::size_t j = 0; j < s.joints.size(); ++j) {
+    const LinkageJoint& jt = s.joints[j];
+    if (jt.kind != LinkageJointKind::prismatic || jt.second != block) continue;
+    guide = jt.first == "ground" ? static_cast<int>(j) : -2;
+  }
+  return guide;
+}
+
+const LinkageBody* body_named(const LinkageSpec& s, const std::string& name) {
+  for (const LinkageBody& b : s.bodies)
+    if (b.name == name) return &b;
+  return nullptr;  // the ground
+}
+
+}  // namespace
+
+MechanismTopology Linkage::topology() const {
+  const LinkageSpec& s = kin_->spec();
+  std::map<std::string, int> element;  // link body name -> element index
+  for (int k = 0; k < link_count(); ++k) element[s.bodies[link_body_[k]].name] = k;
+  auto end_at = [&](int k, const std::string& point) {
+    return LinkEnd{k, s.bodies[link_body_[k]].points[0] == point ? 0 : 1};
+  };
+  std::map<std::string, Eigen::Vector2d> at;
+  for (const LinkagePoint& p : s.points) at[p.name] = p.at;
+  MechanismTopology t;
+  t.driven_link = -1;
+  for (const LinkageJoint& jt : s.joints) {
+    if (jt.kind != LinkageJointKind::revolute) continue;
+    const auto a = element.find(jt.first), b = element.find(jt.second);
+    const bool la = a != element.end(), lb = b != element.end();
+    if (la && lb) {
+      t.revolute.push_back({end_at(a->second, jt.point), end_at(b->second, jt.point)});
+      t.revolute_names.push_back(jt.name);
+    } else if (la || lb) {
+      const int k = la ? a->second : b->second;
+      const std::string& other = la ? jt.second : jt.first;
+      const LinkageBody* ob = body_named(s, other);
+      if (!ob) {
+        t.ground.push_back(end_at(k, jt.point));
+        if (jt.name == s.driven_joint && end_at(k, jt.point).end == 0) t.driven_link = k;
+      } else if (ob->kind == LinkageBodyKind::block) {
+        const int g = block_guide(s, other);
+        if (g >= 0) {
+          const LinkageJoint& guide = s.joints[g];
+          const Eigen::Vector2d d = at[guide.guide_to] - at[guide.guide_from];
+          t.slides.push_back({end_at(k, jt.point), std::atan2(d.y(), d.x()), ob->mass, jt.name});
+        }
+      }
+    }
+  }
+  return t;
+}
+
+std::vector<int> Linkage::slotted_links() const {
+  const LinkageSpec& s = kin_->spec();
+  std::vector<int> out;
+  for (const LinkageJoint& jt : s.joints)
+    if (jt.kind == LinkageJointKind::prismatic)
+      for (int k = 0; k < link_count(); ++k)
+        if (s.bodies[link_body_[k]].name == jt.first) out.push_back(k);
+  return out;
+}
+
+std::vector<std::pair<std::string, std::string>> Linkage::finite_element_problems() const {
+  const LinkageSpec& s = kin_->spec();
+  std::vector<std::pair<std::string, std::string>> out;
+  auto flexible_link = [&](const std::string& name) {
+    const LinkageBody* b = body_named(s, name);
+    return b && b->kind == LinkageBodyKind::link && b->flexible;
+  };
+  for (const LinkageJoint& jt : s.joints) {
+    if (jt.name != s.driven_joint || jt.kind != LinkageJointKind::revolute) continue;
+    for (const std::string* m : {&jt.first, &jt.second}) {
+      if (!flexible_link(*m)) continue;
+      const std::string& other = m == &jt.first ? jt.second : jt.first;
+      if (other != "ground" || body_named(s, *m)->points[0] != jt.point)
+        out.push_back({"joints." + jt.name,
+                       fmt::format("element hermite_fe: the driven joint on the flexible link '{}' must be its ground "
+                                   "pivot and its first point (the crank's root, clamped or pinned to the shaft)",
+                                   *m)});
+    }
+  }
+  for (const LinkageBody& b : s.bodies) {
+    if (b.kind != LinkageBodyKind::block) continue;
+    std::vector<std::string> links;
+    for (const LinkageJoint& jt : s.joints)
+      if (jt.kind == LinkageJointKind::revolute && (jt.first == b.name || jt.second == b.name))
+        if (const std::string& o = jt.first == b.name ? jt.second : jt.first; flexible_link(o)) links.push_back(o);
+    if (links.empty()) continue;
+    const int g = block_guide(s, b.name);
+    if (g >= 0 && links.size() > 1)
+      out.push_back({"blocks." + b.name,
+                     fmt::format("element hermite_fe: the block '{}' on a ground guide joins {} flexible links; a "
+                                 "sliding hinge is modelled on one link end only",
+                                 b.name, links.size())});
+    if (g == -1)
+      out.push_back({"blocks." + b.name,
+                     fmt::format("element hermite_fe: the block '{}' joins the flexible link '{}' without a guide; "
+                                 "a point mass on a link's end is not modelled by the finite-element links",
+                                 b.name, links[0])});
+  }
+  return out;
 }
 
 }  // namespace flexlink

@@ -13,6 +13,7 @@
 // by its guide).
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/Scene.hpp"
@@ -34,6 +35,20 @@ class Linkage final : public Mechanism {
   std::vector<std::string> hinge_names() const override;
   using Mechanism::evaluate;
   void evaluate(const DriveValue& drive, RigidState& out) const override;
+  // The joints between link elements, for finite-element links (model/HingeCoupling.hpp): a
+  // revolute joint between two links is a shared hinge, one between a link and the ground a ground
+  // pivot; a link pinned to a block that slides on a ground guide slides with the block's mass
+  // along the guide; a link pinned to a rigid body, or to a block sliding on a link (the slot's
+  // point load), is held. The driven link is the link whose start is the driven joint on the
+  // ground (-1 when the driven joint is not of that kind). Names: the joints' names.
+  MechanismTopology topology() const override;
+  // What the finite-element links cannot represent in this linkage, as (scene item, message),
+  // empty when nothing: the driven joint on a flexible link elsewhere than at its start on the
+  // ground, a block that joins two or more links on a ground guide, or that joins a link without
+  // any guide (a free point mass on a link's end).
+  std::vector<std::pair<std::string, std::string>> finite_element_problems() const;
+  // The links with a block sliding in them (prismatic joints whose guide is a link), in link order.
+  std::vector<int> slotted_links() const;
 
   const LinkageKinematics& kinematics() const { return *kin_; }
   int link_body(int element) const { return link_body_[element]; }

@@ -52,11 +52,13 @@ struct LinkEnd {
 };
 struct MechanismTopology {
   std::vector<std::pair<LinkEnd, LinkEnd>> revolute;  // pins between two links
+  std::vector<std::string> revolute_names;            // their hinge names (hinges.csv), or empty
   std::vector<LinkEnd> ground;                        // pins to the ground
   struct Slide {
     LinkEnd at;
     double guide_angle = 0;  // global angle of the straight, frictionless guide (rad)
     double mass = 0;         // the slider's mass (kg)
+    std::string name;        // the hinge's name (hinges.csv), or empty
   };
   std::vector<Slide> slides;  // ends on a slider
   int driven_link = 0;        // its start hinge is the driven shaft

@@ -47,12 +47,14 @@ class QuickReturn final : public Mechanism {
   std::vector<std::string> hinge_names() const override { return {"O2", "A", "block", "O1", "C", "D", "guide"}; }
   // O2: crank start (driven); O1: rocker start; C: rocker end - link start; D: link end on the ram,
   // guide along +x. The block in the slot is no joint here: it stays the rocker's point load, and
-  // the crank's tip A is held in its chord frame (the slot's moving station is not a node).
+  // the crank's tip A is held in its chord frame (the slot's moving station is not a node; the
+  // moving support of HermiteFeLink::set_slot_support is not used, docs/model.md says why).
   MechanismTopology topology() const override {
     MechanismTopology t;
     t.ground = {{0, 0}, {1, 0}};
     t.revolute = {{{1, 1}, {2, 0}}};
-    t.slides = {{{2, 1}, 0.0, ram_mass_}};
+    t.revolute_names = {"C"};
+    t.slides = {{{2, 1}, 0.0, ram_mass_, "D"}};
     return t;
   }
   using Mechanism::evaluate;

@@ -52,7 +52,8 @@ class SliderCrank final : public Mechanism {
     MechanismTopology t;
     t.ground = {{0, 0}};
     t.revolute = {{{0, 1}, {1, 0}}};
-    t.slides = {{{1, 1}, 0.0, slider_mass_}};
+    t.revolute_names = {"A"};
+    t.slides = {{{1, 1}, 0.0, slider_mass_, "B"}};
     return t;
   }
 

@@ -2,10 +2,13 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <array>
 
 #include "core/Error.hpp"
 #include "elements/HermiteFeLink.hpp"
+#include "mechanisms/Linkage.hpp"
+#include "mechanisms/QuickReturn.hpp"
 
 namespace flexlink {
 
@@ -13,6 +16,12 @@ bool has_finite_element_links(const std::vector<std::unique_ptr<LinkElement>>& e
   for (const auto& e : elements)
     if (dynamic_cast<const HermiteFeLink*>(e.get())) return true;
   return false;
+}
+
+std::vector<int> slotted_links(const Mechanism& mechanism) {
+  if (dynamic_cast<const QuickReturn*>(&mechanism)) return {1};  // its rocker (link 1)
+  if (const auto* linkage = dynamic_cast<const Linkage*>(&mechanism)) return linkage->slotted_links();
+  return {};
 }
 
 DofMap couple_hinges(std::vector<std::unique_ptr<LinkElement>>& elements, const MechanismTopology& topology,
@@ -63,6 +72,7 @@ DofMap couple_hinges(std::vector<std::unique_ptr<LinkElement>>& elements, const 
     if (auto* e = dynamic_cast<HermiteFeLink*>(elements[k].get())) {
       e->set_lumped_mass(options.lumped_mass);
       e->set_ends(ends[k][0], ends[k][1]);
+      e->set_slot_support(std::find(options.slots.begin(), options.slots.end(), k) != options.slots.end());
     }
   DofMap map;
   for (const auto& e : elements) map.add_element(e->dofs());

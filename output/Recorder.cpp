@@ -118,6 +118,7 @@ RecordRows::RecordRows(const Scene& scene, const ElasticModel& model) : model_(m
     extremes_[k].has_stress = moment_link[k] && spec_.stress && (has & kStress);
     fields_[k] = (has & kDeflection) | (extremes_[k].has_moment ? kMoment : 0u) | (extremes_[k].has_stress ? kStress : 0u);
   }
+  select_extra_columns(scene);
   if (spec_.deflection) deflection_.resize(columns_.size());
   if (spec_.moment) moment_.resize(columns_.size());
   if (spec_.stress) stress_.resize(stress_columns_.size());
@@ -127,6 +128,65 @@ RecordRows::RecordRows(const Scene& scene, const ElasticModel& model) : model_(m
 std::vector<std::string> RecordRows::names(const std::vector<Column>& columns) const {
   std::vector<std::string> out;
   for (const Column& c : columns) out.push_back(fmt::format("{}.{}", model_.element(c.link).name(), c.station + 1));
+  return out;
+}
+
+void RecordRows::select_extra_columns(const Scene& scene) {
+  const OutputSpec& o = scene.output;
+  const bool asked[kExtraRows] = {o.slope, o.axial, o.axial_stress, o.combined, o.combined};
+  const unsigned field[kExtraRows] = {kSlope, kAxialForce, kAxialStress, kCombinedStress, kCombinedStress};
+  const char* key[kExtraRows] = {"slope", "axial", "axial_stress", "combined", "combined"};
+  const char* needs[kExtraRows] = {"", "", " (it needs the section's area)", " (it needs the section's area and fibre distance)", ""};
+  auto fail = [&](const std::string& msg) {
+    if (o.fields) o.fields->fail(msg);
+    throw InputError(scene.file, msg);
+  };
+  for (int x = 0; x < kExtraRows; ++x) {
+    ExtraRow& r = extra_[x];
+    r.field = field[x];
+    if (!asked[x]) continue;
+    for (const Column& c : columns_)
+      if (model_.element(c.link).output_fields() & r.field) r.columns.push_back(c);
+    if (r.columns.empty() && x != kStressMinRow)
+      fail(fmt::format("output.fields asks for {}, but no selected link gives it{}", key[x], needs[x]));
+    r.row.resize(r.columns.size());
+    for (const Column& c : r.columns) fields_[c.link] |= r.field;
+  }
+  if (!o.hinges) return;
+  // Every joint of the topology whose translation is a DOF of one of its links (probed with zero DOFs).
+  const MechanismTopology top = model_.mechanism().topology();
+  auto carries = [&](const LinkEnd& at) {
+    const LinkElement& e = model_.element(at.link);
+    Eigen::Vector2d d;
+    return e.dofs() > 0 && e.hinge_displacement(Eigen::VectorXd::Zero(e.dofs()), at.end, d);
+  };
+  auto fallback = [&](const LinkEnd& at) { return model_.element(at.link).name() + (at.end == 0 ? ".start" : ".end"); };
+  for (std::size_t j = 0; j < top.revolute.size(); ++j) {
+    const auto& [a, b] = top.revolute[j];
+    const std::string name = j < top.revolute_names.size() ? top.revolute_names[j] : fallback(a);
+    if (carries(a)) hinge_columns_.push_back({name, a.link, a.end});
+    else if (carries(b)) hinge_columns_.push_back({name, b.link, b.end});
+  }
+  for (const auto& sl : top.slides)
+    if (carries(sl.at)) hinge_columns_.push_back({sl.name.empty() ? fallback(sl.at) : sl.name, sl.at.link, sl.at.end});
+  if (hinge_columns_.empty())
+    fail("output.fields asks for hinges, but no hinge of this model moves elastically (only element: hermite_fe "
+         "links share or slide their hinge translations; lumped_fd links are pinned in their chord frames)");
+  hinges_.resize(2 * hinge_columns_.size());
+}
+
+const char* RecordRows::extra_file(int which) {
+  static const char* files[kExtraRows] = {"slope.csv", "axial.csv", "axial_stress.csv", "stress_max.csv", "stress_min.csv"};
+  return files[which];
+}
+
+bool RecordRows::extra_asked(int which) const { return !extra_[which].row.empty() || !extra_[which].columns.empty(); }
+
+std::vector<std::string> RecordRows::extra_columns(int which) const { return names(extra_[which].columns); }
+
+std::vector<std::string> RecordRows::hinge_columns() const {
+  std::vector<std::string> out;
+  for (const HingeColumn& h : hinge_columns_) out.push_back(h.name + ".x"), out.push_back(h.name + ".y");
   return out;
 }
 
@@ -169,6 +229,20 @@ void RecordRows::compute(const RigidState& rigid, const Vector& u) {
   for (std::size_t i = 0; i < moment_.size(); ++i) moment_[i] = z(values_[columns_[i].link].moment[columns_[i].station]);
   for (std::size_t i = 0; i < stress_.size(); ++i)
     stress_[i] = z(values_[stress_columns_[i].link].stress[stress_columns_[i].station]);
+  for (int x = 0; x < kExtraRows; ++x) {
+    ExtraRow& r = extra_[x];
+    for (std::size_t i = 0; i < r.row.size(); ++i) {
+      const StationOutput& v = values_[r.columns[i].link];
+      const Eigen::VectorXd& f = x == kSlopeRow ? v.slope : x == kAxialRow ? v.axial_force
+                                 : x == kAxialStressRow ? v.axial_stress : x == kStressMaxRow ? v.stress_max : v.stress_min;
+      r.row[i] = z(f[r.columns[i].station]);
+    }
+  }
+  for (std::size_t h = 0; h < hinge_columns_.size(); ++h) {
+    model_.local_values(hinge_columns_[h].link, u, local_);
+    model_.element(hinge_columns_[h].link).hinge_displacement(local_, hinge_columns_[h].end, hinge_);
+    hinges_[2 * h] = z(hinge_.x()), hinges_[2 * h + 1] = z(hinge_.y());
+  }
   if (!reactions_.empty()) {
     reactions_[0] = z(rigid.drive_torque);
     std::size_t i = 1;
@@ -188,6 +262,9 @@ Recorder::Recorder(const Scene& scene, const ElasticModel& model, const fs::path
   if (spec.moment) moment_ = open("moment.csv", rows_.field_columns());
   if (spec.stress) stress_ = open("stress.csv", rows_.stress_columns());
   if (spec.reactions) reactions_ = open("reactions.csv", rows_.reaction_columns());
+  for (int x = 0; x < RecordRows::kExtraRows; ++x)
+    if (rows_.extra_asked(x)) extra_[x] = open(RecordRows::extra_file(x), rows_.extra_columns(x));
+  if (spec.hinges) hinges_ = open("hinges.csv", rows_.hinge_columns());
 }
 
 void Recorder::record(const RigidState& rigid, const Vector& u) {
@@ -204,6 +281,8 @@ void Recorder::record(const RigidState& rigid, const Vector& u) {
   row(moment_, rows_.moment());
   row(stress_, rows_.stress());
   row(reactions_, rows_.reactions());
+  for (int x = 0; x < RecordRows::kExtraRows; ++x) row(extra_[x], rows_.extra(x));
+  row(hinges_, rows_.hinges());
 }
 
 void RecordRows::select_columns(const OutputSpec& spec) {

@@ -72,6 +72,18 @@ class RecordRows {
   std::vector<std::string> field_columns() const;
   std::vector<std::string> stress_columns() const;
   std::vector<std::string> reaction_columns() const;  // "T", then "<hinge>.x", "<hinge>.y"
+  // The per-station fields beyond deflection, moment and stress (output.fields slope, axial,
+  // axial_stress, combined: two files), each over the selected links that provide it.
+  enum Extra { kSlopeRow, kAxialRow, kAxialStressRow, kStressMaxRow, kStressMinRow, kExtraRows };
+  static const char* extra_file(int which);  // "slope.csv", ...
+  bool extra_asked(int which) const;
+  std::vector<std::string> extra_columns(int which) const;
+  const std::vector<double>& extra(int which) const { return extra_[which].row; }
+  // Elastic hinge displacements (output.fields hinges): "<hinge>.x", "<hinge>.y" (m, global frame)
+  // of every joint whose translation is a DOF of a link element (hermite_fe's shared and sliding
+  // hinges; held hinges have none).
+  std::vector<std::string> hinge_columns() const;
+  const std::vector<double>& hinges() const { return hinges_; }
   // The rows of the last compute() (empty for a field not asked for).
   double t() const { return t_; }
   const std::vector<double>& deflection() const { return deflection_; }
@@ -85,6 +97,7 @@ class RecordRows {
     int link, station;
   };
   void select_columns(const OutputSpec& spec);
+  void select_extra_columns(const Scene& scene);  // after select_columns() and fields_
   std::vector<std::string> names(const std::vector<Column>& columns) const;
 
   const ElasticModel& model_;
@@ -97,6 +110,19 @@ class RecordRows {
   Eigen::VectorXd local_;
   double t_ = 0;
   std::vector<double> deflection_, moment_, stress_, reactions_;
+  struct ExtraRow {
+    unsigned field = 0;            // the element field behind it
+    std::vector<Column> columns;   // the selected links' stations that provide it
+    std::vector<double> row;       // empty when not asked for
+  };
+  ExtraRow extra_[kExtraRows];
+  struct HingeColumn {
+    std::string name;
+    int link, end;  // the link element whose end carries the hinge's translation DOFs
+  };
+  std::vector<HingeColumn> hinge_columns_;
+  std::vector<double> hinges_;
+  Eigen::Vector2d hinge_;
 };
 
 // Writes the fields the scene asks for at each recorded step (the rows of RecordRows).
@@ -114,6 +140,8 @@ class Recorder {
   RecordRows rows_;
   std::vector<std::unique_ptr<AtomicFile>> files_;
   AtomicFile *deflection_ = nullptr, *moment_ = nullptr, *stress_ = nullptr, *reactions_ = nullptr;
+  AtomicFile* extra_[RecordRows::kExtraRows] = {};
+  AtomicFile* hinges_ = nullptr;
 };
 
 }  // namespace flexlink

@@ -13,6 +13,7 @@
 #include "core/Error.hpp"
 #include "mechanisms/FourBar.hpp"
 #include "mechanisms/Linkage.hpp"
+#include "model/ElasticModel.hpp"
 
 namespace flexlink {
 namespace {
@@ -73,6 +74,71 @@ TEST(Linkage, SeedFourBarEqualsTheDedicatedClass) {
     const Trace a = run(load_scene(FLEXLINK_SOURCE_DIR "/input/vesal_fourbar.yaml", {steps}));
     const Trace b = run(load_scene(FLEXLINK_SOURCE_DIR "/input/linkage_vesal_fourbar.yaml", {steps}));
     expect_same_run(a, b, 1e-10, steps);
+  }
+}
+
+// hermite_fe links: a linkage shares its links' hinge translations exactly as the dedicated four-bar
+// does (the same topology, the same DOF numbering), with the crank's root pinned or clamped.
+TEST(Linkage, SeedFourBarWithFiniteElementLinksEqualsTheDedicatedClass) {
+  for (const char* root : {"model.crank_root=pinned", "model.crank_root=clamped"}) {
+    const Scene sa = load_scene(FLEXLINK_SOURCE_DIR "/input/vesal_fourbar_fe.yaml", {root, "time.steps=600"});
+    const Scene sb = load_scene(FLEXLINK_SOURCE_DIR "/input/linkage_vesal_fourbar_fe.yaml", {root, "time.steps=600"});
+    {
+      const Model ma = build_model(sa), mb = build_model(sb);
+      const auto& ea = dynamic_cast<const ElasticModel&>(*ma.system);
+      const auto& eb = dynamic_cast<const ElasticModel&>(*mb.system);
+      ASSERT_EQ(ea.size(), eb.size()) << root;
+      int separate = 0;
+      for (int k = 0; k < ea.element_count(); ++k) {
+        EXPECT_EQ(ea.dof_map().indices(k), eb.dof_map().indices(k)) << root << " link " << k;
+        separate += ea.element(k).dofs();
+      }
+      // A and B share their translations: 2 global DOFs fewer at each (pinned crank: 1 at A).
+      EXPECT_EQ(separate - ea.size(), std::string(root).ends_with("pinned") ? 3 : 4) << root;
+      const MechanismTopology ta = ea.mechanism().topology(), tb = eb.mechanism().topology();
+      EXPECT_EQ(tb.driven_link, 0);
+      EXPECT_EQ(tb.revolute_names, ta.revolute_names);
+      ASSERT_EQ(tb.ground.size(), 2u);
+      EXPECT_EQ(tb.ground[0].link, 0);
+      EXPECT_EQ(tb.ground[0].end, 0);
+      EXPECT_EQ(tb.ground[1].link, 2);
+      EXPECT_EQ(tb.ground[1].end, 0);
+    }
+    expect_same_run(run(sa), run(sb), 1e-10, root);
+  }
+}
+
+// The slider end of a hermite_fe rod: a block on a ground guide slides with the block's mass, as
+// the dedicated slider-crank's slider does.
+TEST(Linkage, EllenbroekSliderCrankWithFiniteElementLinksEqualsTheDedicatedClass) {
+  const Trace a = run(load_scene(FLEXLINK_SOURCE_DIR "/input/slider_crank_ellenbroek_fe.yaml", {"time.steps=540"}));
+  const Trace b = run(load_scene(FLEXLINK_SOURCE_DIR "/input/linkage_slider_crank_ellenbroek.yaml",
+                                 {"time.steps=540", "model={element: hermite_fe, initial_acceleration: consistent}",
+                                  "mechanism.links.rod={points: [A, B], length: 0.3, elements: 8}"}));
+  expect_same_run(a, b, 1e-10, "ellenbroek hermite_fe");
+}
+
+// A crank listed from its tip (the driven joint at its far point) is refused at its entry: the
+// finite-element crank's root is the driven shaft.
+TEST(Linkage, FiniteElementLinksNeedTheDrivenJointAtTheCranksRoot) {
+  const testkit::TempFile reversed = testkit::write_temp(
+      "schema: 1\nmechanism:\n  type: linkage\n  material: {E: 200.0e9, density: 7800}\n"
+      "  section: {I: 2.0e-10, area: 5.0265e-5}\n"
+      "  points: {O1: [0, 0], O2: [0.7, 0], A: [0.26, 0.15], B: [0.96, 0.54]}\n"
+      "  links:\n    crank: {points: [A, O1], length: 0.3, elements: 2}\n"
+      "    coupler: {points: [A, B], length: 0.8, elements: 2}\n    rocker: {points: [O2, B], length: 0.6, elements: 2}\n"
+      "  joints:\n    O1: {type: revolute, links: [ground, crank]}\n    A: {type: revolute, links: [crank, coupler]}\n"
+      "    B: {type: revolute, links: [coupler, rocker]}\n    O2: {type: revolute, links: [ground, rocker]}\n"
+      "  driven_joint: O1\n  drive: {theta0_deg: 210, omega0: 0.1, alpha: 0.85}\n"
+      "model: {element: hermite_fe}\ntime: {end: 0.1, steps: 10}\n",
+      "fe_reversed_crank");
+  try {
+    build_model(load_scene(reversed.string()));
+    FAIL() << "expected an error";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_TRUE(std::regex_search(what, std::regex(R"(fe_reversed_crank[^:]*\.yaml:1[0-9]:\d+)"))) << what;
+    EXPECT_NE(what.find("flexible link 'crank'"), std::string::npos) << what;
   }
 }
 
