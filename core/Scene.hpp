@@ -47,6 +47,10 @@ struct DampingSpec {
 
 struct OutputSpec {
   bool deflection = true, moment = true, stress = true, reactions = true;
+  // Written only when output.fields names them: slope, axial force, axial stress, the combined
+  // extreme-fibre stresses (two files) and the elastic hinge displacements (hermite_fe).
+  bool slope = false, axial = false, axial_stress = false, combined = false, hinges = false;
+  std::optional<SceneNode> fields;  // the output.fields node, when given (for errors)
   long every = 1;  // record every k-th step (t = 0 always recorded)
   // output.extremes_after (s; given in seconds or {revolutions: r} of a constant-speed drive): the
   // summary reports the extremes of the steps from then on beside those of the whole run.
