@@ -15,6 +15,7 @@
 #include "output/JsonText.hpp"
 #include "integrators/IntegratorRegistry.hpp"
 #include "integrators/Newmark.hpp"
+#include "output/OutputDirectory.hpp"
 #include "output/Recorder.hpp"
 
 namespace flexlink {
@@ -85,8 +86,38 @@ void fill_floquet(const ElasticModel& m, const SteadyState& st, CycleSummary& s)
   }
 }
 
+struct FileEntry {
+  std::string name;
+  std::size_t bytes = 0;
+  long rows = -1;  // data rows of a CSV file; -1: not a table
+};
+
+// "files": every other file of the set with its bytes (and rows), as run's summary lists them.
+void write_file_list(fmt::memory_buffer& b, const std::vector<FileEntry>& files) {
+  auto out = std::back_inserter(b);
+  fmt::format_to(out, "  \"files\": [");
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    fmt::format_to(out, "{}\n    {{\"name\": \"{}\", \"bytes\": {}", i ? "," : "", json_escape(files[i].name),
+                   files[i].bytes);
+    if (files[i].rows >= 0) fmt::format_to(out, ", \"rows\": {}", files[i].rows);
+    fmt::format_to(out, "}}");
+  }
+  fmt::format_to(out, "{}]\n}}\n", files.empty() ? "" : "\n  ");
+}
+
+// Publishes the staged set (summary.json last) and returns the paths as they are in out_dir.
+std::vector<std::string> publish(OutputDirectory& dir, const std::vector<FileEntry>& files) {
+  std::vector<std::string> names;
+  for (const FileEntry& f : files) names.push_back(f.name);
+  dir.publish(names, "summary.json");
+  std::vector<std::string> paths;
+  for (const std::string& n : names) paths.push_back((dir.path() / n).string());
+  paths.push_back((dir.path() / "summary.json").string());
+  return paths;
+}
+
 void write_cycle_summary(const Scene& scene, const CycleSummary& s, const fs::path& dir, const std::string& analysis,
-                         const std::vector<std::string>& files) {
+                         const std::vector<FileEntry>& files) {
   AtomicFile f(dir, "summary.json");
   auto out = std::back_inserter(f.buffer());
   fmt::format_to(out, "{{\n  \"analysis\": \"{}\",\n  \"scene\": \"{}\",\n", analysis, json_escape(scene.file));
@@ -124,10 +155,29 @@ void write_cycle_summary(const Scene& scene, const CycleSummary& s, const fs::pa
     }
     fmt::format_to(out, "}}");
   }
-  fmt::format_to(out, "\n  }},\n  \"files\": [");
-  for (std::size_t i = 0; i < files.size(); ++i) fmt::format_to(out, "{}\"{}\"", i ? ", " : "", json_escape(files[i]));
-  fmt::format_to(out, "]\n}}\n");
+  fmt::format_to(out, "\n  }},\n");
+  write_file_list(f.buffer(), files);
   f.commit();
+}
+
+// Name of a diagonal block for the report: its link, or the links that share it.
+std::string block_name(const ElasticModel& m, const DiagonalBlock& b) {
+  const int k = link_of_block(m, b);
+  if (k >= 0) return m.element(k).name();
+  std::string names;
+  for (int j = 0; j < m.element_count(); ++j)
+    if (m.element(j).dofs() > 0 && m.offset(j) >= b.offset && m.offset(j) < b.offset + b.size)
+      names += (names.empty() ? "" : "+") + m.element(j).name();
+  return names.empty() ? fmt::format("DOFs {}..{}", b.offset + 1, b.offset + b.size) : names;
+}
+
+ReportLines cycle_lines(const Scene& scene, const Model& model, const CycleSummary& s) {
+  ReportLines lines{{"scene", scene.file},
+                    {"mechanism", model.mechanism->describe()},
+                    {"crank speed", fmt::format("{:.6g} rad/s ({:.6g} rpm), period {:.6g} s", s.omega,
+                                                s.omega * 30 / kPi, s.period)},
+                    {"DOFs", std::to_string(model.system->size())}};
+  return lines;
 }
 
 ShootingOptions shooting_options(const Scene& scene, const CycleOptions& o, double omega) {
@@ -208,16 +258,48 @@ CycleSummary steady_scene(const Scene& scene, const fs::path& out_dir, const Cyc
   s.period = so.period;
   s.steps = so.steps;
   s.links = link_list(*model.system);
-  fs::create_directories(out_dir);
-  Recorder recorder(scene, *model.system, out_dir);
+  // Everything is staged and published as one set at the end (output/OutputDirectory), as run does.
+  OutputDirectory dir(out_dir);
+  Recorder recorder(scene, *model.system, dir.staging());
+  const ElasticModel& m = *model.system;
+  const double theta0 = model.mechanism->drive().at(0.0).theta;
+  // For the report: per elastic link, the largest |value| over its stations at every recorded step.
+  std::vector<CycleCurves> curves;
+  std::vector<int> curve_of(m.element_count(), -1);
+  if (o.report)
+    for (int k = 0; k < m.element_count(); ++k)
+      if (m.element(k).dofs() > 0) {
+        curve_of[k] = static_cast<int>(curves.size());
+        curves.push_back({.name = m.element(k).name(), .crank_deg = {}, .deflection = {}, .moment = {}, .stress = {},
+                          .deflection_point = {}, .moment_point = {}, .stress_point = {}});
+      }
+  Eigen::VectorXd local;
+  StationOutput station;
+  auto envelope = [](const Eigen::VectorXd& v, std::vector<double>& value, std::vector<int>& point) {
+    if (v.size() == 0) return;
+    Eigen::Index i = 0;
+    value.push_back(v.cwiseAbs().maxCoeff(&i));
+    point.push_back(static_cast<int>(i) + 1);
+  };
+  long recorded = 0;
   const SteadyState st = shoot(*model.system, propagator_for(scene, model), so, [&](long k, const State& x) {
-    if (k % scene.output.every == 0 || k == so.steps) {
-      recorder.record(model.system->rigid(), x.u);
+    if (k % scene.output.every != 0 && k != so.steps) return;
+    recorder.record(model.system->rigid(), x.u);
+    ++recorded;
+    for (int e = 0; e < m.element_count(); ++e) {
+      if (curve_of[e] < 0) continue;
+      CycleCurves& c = curves[curve_of[e]];
+      const unsigned fields = m.element(e).output_fields() & (kDeflection | kMoment | kStress);
+      m.local_values(e, x.u, local);
+      m.element(e).output(local, fields, station);
+      c.crank_deg.push_back(crank_deg(theta0, omega, x.t));
+      if (fields & kDeflection) envelope(station.deflection, c.deflection, c.deflection_point);
+      if (fields & kMoment) envelope(station.moment, c.moment, c.moment_point);
+      if (fields & kStress) envelope(station.stress, c.stress, c.stress_point);
     }
   });
-  fill_floquet(*model.system, st, s);
-  const double theta0 = model.mechanism->drive().at(0.0).theta;
-  std::vector<std::string> files;
+  fill_floquet(m, st, s);
+  std::vector<FileEntry> files;
   if (st.verdict != Verdict::resonant) {
     for (std::size_t k = 0; k < s.links.size(); ++k) {
       const LinkExtremes& x = recorder.extremes()[k];
@@ -231,10 +313,34 @@ CycleSummary steady_scene(const Scene& scene, const fs::path& out_dir, const Cyc
       l.peak_stress_deg = crank_deg(theta0, omega, x.max_stress_t);
     }
     recorder.commit();
-    for (const std::string& f : recorder.files()) files.push_back(f);
+    for (const std::string& path : recorder.files())
+      files.push_back({fs::path(path).filename().string(), static_cast<std::size_t>(fs::file_size(path)), recorded});
+  }
+  if (o.report) {
+    SteadyReport rep;
+    rep.scene_name = scene.name;
+    rep.summary = cycle_lines(scene, model, s);
+    rep.summary.emplace_back("steps per revolution", fmt::format("{} ({} recorded)", s.steps, recorded));
+    rep.summary.emplace_back("Floquet", fmt::format("rho = {:.8g}, {}; closing residual {:.2e}", s.rho, s.verdict, s.residual));
+    for (const LinkCycle& l : s.links)
+      if (!l.rigid && st.verdict != Verdict::resonant)
+        rep.summary.emplace_back(
+            l.name, fmt::format("max |v| = {:.4e} m at point {} ({:.1f} deg){}", l.peak_deflection, l.peak_deflection_point,
+                                l.peak_deflection_deg,
+                                l.has_stress ? fmt::format(", max |stress| = {:.4g} MPa at point {} ({:.1f} deg)",
+                                                           l.peak_stress * 1e-6, l.peak_stress_point, l.peak_stress_deg)
+                                             : ""));
+    rep.verdict = s.verdict;
+    rep.rho = s.rho;
+    if (st.verdict != Verdict::resonant) rep.links = std::move(curves);
+    for (const BlockFloquet& b : st.blocks)
+      rep.blocks.push_back({.name = block_name(m, b.block), .rho = b.rho, .verdict = to_string(b.verdict),
+                            .ritz = b.krylov, .multipliers = b.multipliers});
+    files.push_back({"report.html", write_steady_report(dir.staging(), rep), -1});
   }
   s.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  write_cycle_summary(scene, s, out_dir, "steady", files);
+  write_cycle_summary(scene, s, dir.staging(), "steady", files);
+  s.files = publish(dir, files);
   if (st.verdict == Verdict::resonant)
     throw NumericalError(fmt::format(
         "resonance at omega = {:.6g} rad/s: a Floquet multiplier is 1 to working precision (I - Phi singular), "
@@ -252,24 +358,50 @@ CycleSummary modes_scene(const Scene& scene, const fs::path& out_dir, const Cycl
   s.period = 2 * kPi / omega;
   s.steps = o.angles;
   s.links = link_list(*model.system);
+  OutputDirectory dir(out_dir);
   const ModesTable table = frozen_cycle(model, omega, o, s.links);
-  fs::create_directories(out_dir);
-  AtomicFile f(out_dir, "modes.csv");
-  auto out = std::back_inserter(f.buffer());
-  fmt::format_to(out, "crank_deg,t");
-  for (const LinkCycle& l : s.links)
-    for (std::size_t i = 0; i < l.omega_min.size(); ++i) fmt::format_to(out, ",{}.omega{}", l.name, i + 1);
-  fmt::format_to(out, "\n");
-  for (std::size_t j = 0; j < table.t.size(); ++j) {
-    fmt::format_to(out, "{},{}", csv(table.theta_deg[j]), csv(table.t[j]));
-    for (std::size_t k = 0; k < s.links.size(); ++k)
-      for (std::size_t i = 0; i < s.links[k].omega_min.size(); ++i)
-        fmt::format_to(out, ",{}", csv(i < table.omega[j][k].size() ? table.omega[j][k][i] : NAN));
+  std::vector<FileEntry> files;
+  {
+    AtomicFile f(dir.staging(), "modes.csv");
+    auto out = std::back_inserter(f.buffer());
+    fmt::format_to(out, "crank_deg,t");
+    for (const LinkCycle& l : s.links)
+      for (std::size_t i = 0; i < l.omega_min.size(); ++i) fmt::format_to(out, ",{}.omega{}", l.name, i + 1);
     fmt::format_to(out, "\n");
+    for (std::size_t j = 0; j < table.t.size(); ++j) {
+      fmt::format_to(out, "{},{}", csv(table.theta_deg[j]), csv(table.t[j]));
+      for (std::size_t k = 0; k < s.links.size(); ++k)
+        for (std::size_t i = 0; i < s.links[k].omega_min.size(); ++i)
+          fmt::format_to(out, ",{}", csv(i < table.omega[j][k].size() ? table.omega[j][k][i] : NAN));
+      fmt::format_to(out, "\n");
+    }
+    f.commit();
+    files.push_back({"modes.csv", f.bytes(), static_cast<long>(table.t.size())});
   }
-  f.commit();
+  if (o.report) {
+    ModesReport rep;
+    rep.scene_name = scene.name;
+    rep.summary = cycle_lines(scene, model, s);
+    rep.summary.emplace_back("frozen instants", std::to_string(o.angles));
+    rep.crank_deg = table.theta_deg;
+    for (std::size_t k = 0; k < s.links.size(); ++k) {
+      const LinkCycle& l = s.links[k];
+      if (l.rigid || l.omega_min.empty()) continue;
+      ModesReport::Link rl{.name = l.name, .omega = {}};
+      for (std::size_t i = 0; i < l.omega_min.size(); ++i) {
+        std::vector<double> w;
+        for (std::size_t j = 0; j < table.t.size(); ++j) w.push_back(i < table.omega[j][k].size() ? table.omega[j][k][i] : NAN);
+        rl.omega.push_back(std::move(w));
+      }
+      rep.summary.emplace_back(l.name, fmt::format("omega1 {:.6g} .. {:.6g} rad/s over the revolution", l.omega_min[0],
+                                                   l.omega_max[0]));
+      rep.links.push_back(std::move(rl));
+    }
+    files.push_back({"report.html", write_modes_report(dir.staging(), rep), -1});
+  }
   s.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  write_cycle_summary(scene, s, out_dir, "modes", {(out_dir / "modes.csv").string()});
+  write_cycle_summary(scene, s, dir.staging(), "modes", files);
+  s.files = publish(dir, files);
   return s;
 }
 
@@ -343,12 +475,67 @@ std::vector<double> parse_speed_range(const std::string& text) {
   return speeds;
 }
 
+std::vector<CampbellCrossing> campbell_crossings(const std::vector<CycleSummary>& results, int harmonics) {
+  std::vector<CampbellCrossing> out;
+  if (results.empty()) return out;
+  const std::vector<LinkCycle>& links = results.front().links;
+  for (std::size_t l = 0; l < links.size(); ++l) {
+    if (links[l].rigid) continue;
+    std::size_t modes = 0;
+    for (const CycleSummary& r : results) modes = std::max(modes, r.links[l].omega_min.size());
+    for (std::size_t m = 0; m < modes; ++m)
+      for (int k = 1; k <= harmonics; ++k) {
+        auto at = [&](std::size_t i, double& lo, double& hi) {
+          const LinkCycle& c = results[i].links[l];
+          lo = m < c.omega_min.size() ? c.omega_min[m] : NAN;
+          hi = m < c.omega_max.size() ? c.omega_max[m] : NAN;
+          return k * results[i].omega - (lo + hi) / 2;  // NaN when the mode is missing
+        };
+        for (std::size_t i = 0; i < results.size(); ++i) {
+          double lo0, hi0, lo1 = NAN, hi1 = NAN;
+          const double g0 = at(i, lo0, hi0);
+          const double g1 = i + 1 < results.size() ? at(i + 1, lo1, hi1) : NAN;
+          CampbellCrossing c{.link = links[l].name, .mode = static_cast<int>(m) + 1, .k = k, .omega = 0, .frequency = 0,
+                             .band_min = 0, .band_max = 0};
+          if (g0 == 0) {
+            c.omega = results[i].omega, c.band_min = lo0, c.band_max = hi0;
+          } else if (std::isfinite(g0) && std::isfinite(g1) && g1 != 0 && (g0 < 0) != (g1 < 0)) {
+            const double f = g0 / (g0 - g1);
+            c.omega = results[i].omega + f * (results[i + 1].omega - results[i].omega);
+            c.band_min = lo0 + f * (lo1 - lo0), c.band_max = hi0 + f * (hi1 - hi0);
+          } else {
+            continue;
+          }
+          c.frequency = k * c.omega;
+          out.push_back(std::move(c));
+        }
+      }
+  }
+  return out;
+}
+
+std::vector<std::pair<double, double>> unstable_zones(const std::vector<CycleSummary>& results) {
+  std::vector<std::pair<double, double>> zones;
+  bool open = false;
+  for (const CycleSummary& r : results) {
+    const bool bad = r.verdict == to_string(Verdict::unstable) || r.verdict == to_string(Verdict::resonant);
+    if (bad && open) zones.back().second = r.omega;
+    if (bad && !open) zones.emplace_back(r.omega, r.omega);
+    open = bad;
+  }
+  return zones;
+}
+
 std::vector<CycleSummary> sweep_scene(const std::string& scene_file, const std::vector<std::string>& overrides,
                                       const fs::path& out_dir, const SweepOptions& o,
                                       const std::function<void(int, int)>& on_done) {
+  const auto start = std::chrono::steady_clock::now();
   const int n = static_cast<int>(o.speeds.size());
+  if (n == 0) throw InputError("--speed", "no speed to sweep");
   const Scene first = load_scene(scene_file, overrides);
   constant_speed(first);  // refuses another drive law before any work
+  // Locked before the first speed: a second writer is refused at once, not after the sweep.
+  OutputDirectory dir(out_dir);
   std::vector<CycleSummary> results(n);
   const int jobs = std::max(1, std::min(n, o.jobs > 0 ? o.jobs : static_cast<int>(std::thread::hardware_concurrency())));
   std::atomic<int> next{0}, done{0};
@@ -376,40 +563,39 @@ std::vector<CycleSummary> sweep_scene(const std::string& scene_file, const std::
   for (std::thread& t : pool) t.join();
   if (failure) std::rethrow_exception(failure);
 
-  fs::create_directories(out_dir);
-  AtomicFile f(out_dir, "sweep.csv");
-  auto out = std::back_inserter(f.buffer());
-  fmt::format_to(out, "omega,rpm,rho,verdict");
+  std::vector<FileEntry> files;
   const std::vector<LinkCycle>& links = results.front().links;
-  for (const LinkCycle& l : links) {
-    if (l.rigid) continue;
-    fmt::format_to(out, ",{0}.max_abs_deflection,{0}.deflection_crank_deg", l.name);
-    if (l.has_stress) fmt::format_to(out, ",{0}.max_abs_stress,{0}.stress_crank_deg", l.name);
-    fmt::format_to(out, ",{}.rho", l.name);
-    for (std::size_t i = 0; i < l.omega_min.size(); ++i) fmt::format_to(out, ",{0}.omega{1}_min,{0}.omega{1}_max", l.name, i + 1);
-  }
-  fmt::format_to(out, "\n");
-  for (const CycleSummary& r : results) {
-    fmt::format_to(out, "{},{},{},{}", csv(r.omega), csv(r.omega * 30 / kPi), csv(r.rho), r.verdict);
-    for (std::size_t k = 0; k < r.links.size(); ++k) {
-      const LinkCycle& l = r.links[k];
+  {
+    AtomicFile f(dir.staging(), "sweep.csv");
+    auto out = std::back_inserter(f.buffer());
+    fmt::format_to(out, "omega,rpm,rho,verdict");
+    for (const LinkCycle& l : links) {
       if (l.rigid) continue;
-      fmt::format_to(out, ",{},{}", csv(l.peak_deflection), csv(l.peak_deflection_deg));
-      if (l.has_stress) fmt::format_to(out, ",{},{}", csv(l.peak_stress), csv(l.peak_stress_deg));
-      fmt::format_to(out, ",{}", csv(l.rho));
-      for (std::size_t i = 0; i < links[k].omega_min.size(); ++i)
-        fmt::format_to(out, ",{},{}", csv(i < l.omega_min.size() ? l.omega_min[i] : NAN),
-                       csv(i < l.omega_max.size() ? l.omega_max[i] : NAN));
+      fmt::format_to(out, ",{0}.max_abs_deflection,{0}.deflection_crank_deg", l.name);
+      if (l.has_stress) fmt::format_to(out, ",{0}.max_abs_stress,{0}.stress_crank_deg", l.name);
+      fmt::format_to(out, ",{}.rho", l.name);
+      for (std::size_t i = 0; i < l.omega_min.size(); ++i) fmt::format_to(out, ",{0}.omega{1}_min,{0}.omega{1}_max", l.name, i + 1);
     }
     fmt::format_to(out, "\n");
+    for (const CycleSummary& r : results) {
+      fmt::format_to(out, "{},{},{},{}", csv(r.omega), csv(r.omega * 30 / kPi), csv(r.rho), r.verdict);
+      for (std::size_t k = 0; k < r.links.size(); ++k) {
+        const LinkCycle& l = r.links[k];
+        if (l.rigid) continue;
+        fmt::format_to(out, ",{},{}", csv(l.peak_deflection), csv(l.peak_deflection_deg));
+        if (l.has_stress) fmt::format_to(out, ",{},{}", csv(l.peak_stress), csv(l.peak_stress_deg));
+        fmt::format_to(out, ",{}", csv(l.rho));
+        for (std::size_t i = 0; i < links[k].omega_min.size(); ++i)
+          fmt::format_to(out, ",{},{}", csv(i < l.omega_min.size() ? l.omega_min[i] : NAN),
+                         csv(i < l.omega_max.size() ? l.omega_max[i] : NAN));
+      }
+      fmt::format_to(out, "\n");
+    }
+    f.commit();
+    files.push_back({"sweep.csv", f.bytes(), n});
   }
-  f.commit();
-  // summary.json: the speed range and, per link, the worst speed for stress and the unstable speeds.
-  AtomicFile js(out_dir, "summary.json");
-  auto j = std::back_inserter(js.buffer());
-  fmt::format_to(j, "{{\n  \"analysis\": \"sweep\",\n  \"scene\": \"{}\",\n  \"speeds\": {},\n", json_escape(first.file), n);
-  fmt::format_to(j, "  \"omega_from\": {},\n  \"omega_to\": {},\n  \"jobs\": {},\n", num(o.speeds.front()),
-                 num(o.speeds.back()), jobs);
+  const std::vector<CampbellCrossing> crossings = campbell_crossings(results, o.harmonics);
+  const std::vector<std::pair<double, double>> zones = unstable_zones(results);
   int unstable = 0, resonant = 0;
   double rho_max = 0, rho_max_at = 0;
   for (const CycleSummary& r : results) {
@@ -417,8 +603,62 @@ std::vector<CycleSummary> sweep_scene(const std::string& scene_file, const std::
     resonant += r.verdict == "resonant";
     if (r.rho > rho_max) rho_max = r.rho, rho_max_at = r.omega;
   }
+  if (o.cycle.report) {
+    SweepReport rep;
+    rep.scene_name = first.name;
+    rep.summary = {{"scene", first.file},
+                   {"speeds", fmt::format("{} from {:.6g} to {:.6g} rad/s ({:.6g} to {:.6g} rpm)", n, o.speeds.front(),
+                                          o.speeds.back(), o.speeds.front() * 30 / kPi, o.speeds.back() * 30 / kPi)},
+                   {"stability", fmt::format("{} parametrically unstable, {} resonant; max rho = {:.8g} at {:.6g} rad/s",
+                                             unstable, resonant, rho_max, rho_max_at)},
+                   {"Campbell", fmt::format("{} crossings of k omega, k = 1..{}", crossings.size(), o.harmonics)}};
+    for (const CycleSummary& r : results) rep.omega.push_back(r.omega), rep.rho.push_back(r.rho);
+    // Shaded half a speed step beyond the unstable speeds, so a single one shows.
+    const double half = n > 1 ? 0.5 * (o.speeds.back() - o.speeds.front()) / (n - 1) : 0.5;
+    for (const auto& [a, z] : zones)
+      rep.unstable_zones.emplace_back(std::max(o.speeds.front(), a - half), std::min(o.speeds.back(), z + half));
+    for (std::size_t k = 0; k < links.size(); ++k) {
+      if (links[k].rigid) continue;
+      SweepReport::Link l{.name = links[k].name, .has_stress = links[k].has_stress, .peak = {}, .omega_min = {}, .omega_max = {}};
+      l.omega_min.resize(links[k].omega_min.size());
+      l.omega_max.resize(links[k].omega_min.size());
+      for (const CycleSummary& r : results) {
+        l.peak.push_back(l.has_stress ? r.links[k].peak_stress : r.links[k].peak_deflection);
+        for (std::size_t i = 0; i < l.omega_min.size(); ++i) {
+          l.omega_min[i].push_back(i < r.links[k].omega_min.size() ? r.links[k].omega_min[i] : NAN);
+          l.omega_max[i].push_back(i < r.links[k].omega_max.size() ? r.links[k].omega_max[i] : NAN);
+        }
+      }
+      rep.links.push_back(std::move(l));
+    }
+    rep.harmonics = o.harmonics;
+    rep.crossings = crossings;
+    files.push_back({"report.html", write_sweep_report(dir.staging(), rep), -1});
+  }
+  // summary.json: the speed range, the stability chart's zones, the Campbell crossings and, per
+  // link, the worst speed for stress.
+  AtomicFile js(dir.staging(), "summary.json");
+  auto j = std::back_inserter(js.buffer());
+  fmt::format_to(j, "{{\n  \"analysis\": \"sweep\",\n  \"scene\": \"{}\",\n  \"speeds\": {},\n", json_escape(first.file), n);
+  fmt::format_to(j, "  \"omega_from\": {},\n  \"omega_to\": {},\n  \"jobs\": {},\n", num(o.speeds.front()),
+                 num(o.speeds.back()), jobs);
   fmt::format_to(j, "  \"unstable_speeds\": {},\n  \"resonant_speeds\": {},\n  \"rho_max\": {},\n  \"rho_max_omega\": {},\n",
                  unstable, resonant, num(rho_max), num(rho_max_at));
+  fmt::format_to(j, "  \"unstable_zones\": [");
+  for (std::size_t i = 0; i < zones.size(); ++i)
+    fmt::format_to(j, "{}{{\"omega_from\": {}, \"omega_to\": {}}}", i ? ", " : "", num(zones[i].first), num(zones[i].second));
+  fmt::format_to(j, "],\n  \"harmonics\": {},\n  \"crossings\": [", o.harmonics);
+  for (std::size_t i = 0; i < crossings.size(); ++i) {
+    const CampbellCrossing& c = crossings[i];
+    fmt::format_to(j,
+                   "{}\n    {{\"link\": \"{}\", \"mode\": {}, \"k\": {}, \"omega\": {}, \"rpm\": {}, \"frequency\": {}, "
+                   "\"band_min\": {}, \"band_max\": {}}}",
+                   i ? "," : "", json_escape(c.link), c.mode, c.k, num(c.omega), num(c.omega * 30 / kPi), num(c.frequency),
+                   num(c.band_min), num(c.band_max));
+  }
+  fmt::format_to(j, "{}],\n", crossings.empty() ? "" : "\n  ");
+  fmt::format_to(j, "  \"wall_seconds\": {:.6g},\n",
+                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   fmt::format_to(j, "  \"links\": {{");
   bool first_link = true;
   for (std::size_t k = 0; k < links.size(); ++k) {
@@ -432,8 +672,10 @@ std::vector<CycleSummary> sweep_scene(const std::string& scene_file, const std::
                    links[k].has_stress ? "max_abs_stress" : "max_abs_deflection", num(peak), num(at));
     first_link = false;
   }
-  fmt::format_to(j, "\n  }},\n  \"files\": [\"{}\"]\n}}\n", json_escape((out_dir / "sweep.csv").string()));
+  fmt::format_to(j, "\n  }},\n");
+  write_file_list(js.buffer(), files);
   js.commit();
+  publish(dir, files);
   return results;
 }
 

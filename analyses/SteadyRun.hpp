@@ -14,6 +14,7 @@
 #include "analyses/Simulation.hpp"
 #include "analyses/SteadyState.hpp"
 #include "core/Scene.hpp"
+#include "output/AnalysisReport.hpp"
 
 namespace flexlink {
 
@@ -21,6 +22,7 @@ struct CycleOptions {
   long steps_per_revolution = 0;  // 0: the scene's dt, rounded to a whole number per revolution
   int modes = 3;                  // frequencies per link
   int angles = 72;                // frozen instants per revolution for the frequencies
+  bool report = false;            // also write report.html (output/AnalysisReport)
 };
 
 // The crank speed of a constant_speed scene (rad/s); InputError naming drive.law otherwise.
@@ -49,6 +51,7 @@ struct CycleSummary {
   int krylov_iterations = 0;
   std::vector<LinkCycle> links;
   double wall_seconds = 0;
+  std::vector<std::string> files;  // the files written (out_dir/name), summary.json last
 };
 
 // Frequencies of every elastic link at `angles` crank angles over one revolution (theta0 + 360 k/angles):
@@ -59,13 +62,20 @@ struct ModesTable {
 };
 ModesTable frozen_cycle(Model& model, double omega, const CycleOptions& options, std::vector<LinkCycle>& links);
 
+// Every writer below works as `run` does (output/OutputDirectory): out_dir is locked for the run,
+// every file is written into a staging directory and published at the end with summary.json last,
+// listing each file with its bytes (and rows for a table); files of an earlier run that this one
+// does not write are removed then; a failure (or an exception from a callback) leaves the previous
+// set as it was.
+//
 // `flexlink steady`: writes the cycle's CSV files (one revolution, t from 0 to T: crank angle
-// theta0 + omega t) and summary.json into out_dir. A resonant verdict is an error (NumericalError)
-// after summary.json is written without any cycle file; an unstable or neutral one is reported in
-// the summary and by the caller (the periodic solution exists, but a transient does not settle on it).
+// theta0 + omega t), report.html when options.report, and summary.json into out_dir. A resonant
+// verdict is an error (NumericalError) after summary.json (and the report, with the multipliers
+// only) is published without any cycle file; an unstable or neutral one is reported in the summary
+// and by the caller (the periodic solution exists, but a transient does not settle on it).
 CycleSummary steady_scene(const Scene& scene, const std::filesystem::path& out_dir, const CycleOptions& options);
 
-// `flexlink modes`: modes.csv and summary.json.
+// `flexlink modes`: modes.csv, report.html when options.report, and summary.json.
 CycleSummary modes_scene(const Scene& scene, const std::filesystem::path& out_dir, const CycleOptions& options);
 
 // One speed of a sweep, in memory.
@@ -75,14 +85,26 @@ struct SweepOptions {
   std::vector<double> speeds;  // rad/s
   int jobs = 0;                // 0: every core
   CycleOptions cycle;
+  int harmonics = 10;          // K: the crank harmonics k omega, k = 1..K, of the Campbell diagram
 };
 // Parses FROM:TO:STEP (rad/s) or with an "rpm" suffix on the whole (e.g. 500:3000:25rpm); InputError
 // naming --speed otherwise.
 std::vector<double> parse_speed_range(const std::string& text);
 
+// Where a harmonic k omega (k = 1..harmonics) meets the middle of a mode's frequency band
+// (omega_min + omega_max) / 2 between two adjacent speeds of a sweep (linear interpolation), per
+// elastic link and mode, in order of link, mode, k, speed. Only the swept range is searched.
+std::vector<CampbellCrossing> campbell_crossings(const std::vector<CycleSummary>& results, int harmonics);
+
+// The speed ranges (first and last speed, rad/s) of consecutive swept speeds whose verdict is
+// parametrically unstable or resonant.
+std::vector<std::pair<double, double>> unstable_zones(const std::vector<CycleSummary>& results);
+
 // `flexlink sweep`: every speed through cycle_at_speed on `jobs` threads (results identical to a
-// serial run: each speed builds its own model), sweep.csv and summary.json. on_done(k, total) after
-// each speed (progress; it may throw to abandon the sweep, which then writes nothing).
+// serial run: each speed builds its own model), sweep.csv, report.html when options.cycle.report,
+// and summary.json (with the Campbell crossings and the unstable speed ranges). on_done(k, total)
+// after each speed (progress; it may throw to abandon the sweep, which then writes nothing). The
+// output directory is locked before the first speed.
 std::vector<CycleSummary> sweep_scene(const std::string& scene_file, const std::vector<std::string>& overrides,
                                       const std::filesystem::path& out_dir, const SweepOptions& options,
                                       const std::function<void(int, int)>& on_done = {});

@@ -201,6 +201,7 @@ int main(int argc, char** argv) {
                       "time steps per revolution (default: the scene's dt, rounded)")->check(CLI::PositiveNumber);
     sub->add_option("--modes", cycle.modes, "frequencies per link (default 3)")->check(CLI::Range(1, 1000));
     sub->add_option("--angles", cycle.angles, "frozen crank angles per revolution (default 72)")->check(CLI::Range(1, 100000));
+    sub->add_flag("--report", cycle.report, "also write report.html (plots) into the output directory");
   };
   CLI::App* steady = app.add_subcommand("steady", "periodic steady state at the scene's constant speed, Floquet stability");
   add_cycle_args(steady, true);
@@ -210,6 +211,8 @@ int main(int argc, char** argv) {
   add_cycle_args(sweep, true);
   sweep->add_option("--speed", speed_range, "FROM:TO:STEP in rad/s, or FROM:TO:STEPrpm")->required();
   sweep->add_option("--jobs", sweep_options.jobs, "parallel speeds (default: every core)")->check(CLI::NonNegativeNumber);
+  sweep->add_option("--harmonics", sweep_options.harmonics,
+                    "crank harmonics k omega, k = 1..K, of the Campbell diagram (default 10)")->check(CLI::Range(1, 1000));
 
   if (unknown_command(app, argc, argv)) return 2;
   try {
@@ -219,7 +222,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "flexlink: %s (see flexlink --help)\n", printable(e.what(), 400).c_str());
     return 2;
   }
-  if (*run && run->count("--out") && out_dir.empty()) {
+  if ((*run || *steady || *modes || *sweep) && out_dir.empty() &&
+      ((*run && run->count("--out")) || (*steady && steady->count("--out")) || (*modes && modes->count("--out")) ||
+       (*sweep && sweep->count("--out")))) {
     std::fprintf(stderr, "flexlink: --out: the output directory name is empty\n");
     return 2;
   }
@@ -244,7 +249,9 @@ int main(int argc, char** argv) {
         if (!quiet) {
           int unstable = 0;
           for (const auto& r : results) unstable += r.verdict != "stable";
-          fmt::print("{}: {} speeds, {} not stable; wrote {}\n", scene_file, results.size(), unstable, dir.string());
+          const auto crossings = campbell_crossings(results, sweep_options.harmonics);
+          fmt::print("{}: {} speeds, {} not stable, {} Campbell crossings (k = 1..{}); wrote {}\n", scene_file,
+                     results.size(), unstable, crossings.size(), sweep_options.harmonics, dir.string());
         }
         return 0;
       }

@@ -51,7 +51,8 @@ std::vector<std::string> listed_in_summary(const fs::path& summary) {
 
 const std::vector<std::string>& OutputDirectory::known_names() {
   static const std::vector<std::string> names{"deflection.csv", "moment.csv", "stress.csv",
-                                              "reactions.csv",  "report.html", "summary.json"};
+                                              "reactions.csv",  "report.html", "summary.json",
+                                              "modes.csv",      "sweep.csv"};
   return names;
 }
 

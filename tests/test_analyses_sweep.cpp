@@ -2,8 +2,14 @@
 // run's columns; a sweep on several threads equals the serial one; speed ranges parse.
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+#include <yaml-cpp/yaml.h>
+
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "TestSupport.hpp"
@@ -76,6 +82,200 @@ TEST(AnalysesSweep, SpeedRanges) {
   EXPECT_THROW(parse_speed_range("10:x:1"), InputError);
   EXPECT_THROW(parse_speed_range("10:20"), InputError);
   EXPECT_THROW(parse_speed_range("0:20:1"), InputError);
+}
+
+// summary.json against the directory, as tests/cli/check_output_integrity.sh checks run's: every
+// listed file exists with its bytes and rows (lines after the header), nothing else is there, no
+// hidden file is left.
+void expect_listed_set(const fs::path& dir) {
+  const YAML::Node s = YAML::LoadFile((dir / "summary.json").string());
+  ASSERT_TRUE(s["files"].IsSequence());
+  std::set<std::string> listed, present;
+  for (const YAML::Node& f : s["files"]) {
+    const std::string name = f["name"].as<std::string>();
+    listed.insert(name);
+    ASSERT_TRUE(fs::exists(dir / name)) << name;
+    EXPECT_EQ(fs::file_size(dir / name), f["bytes"].as<std::size_t>()) << name;
+    if (f["rows"]) {
+      const std::string text = slurp(dir / name);
+      EXPECT_EQ(static_cast<long>(std::count(text.begin(), text.end(), '\n')) - 1, f["rows"].as<long>()) << name;
+    }
+  }
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    EXPECT_NE(name[0], '.') << "hidden file left: " << name;
+    if (name != "summary.json") present.insert(name);
+  }
+  EXPECT_EQ(listed, present);
+}
+
+TEST(AnalysesSweep, SteadyModesAndSweepPublishOneCompleteSetEach) {
+  const fs::path dir = fs::temp_directory_path() / "flexlink_tests" / "cycle_sets";
+  fs::remove_all(dir);
+  const Scene scene = load_scene(kScene, kDamped);
+  CycleOptions o;
+  o.steps_per_revolution = 120;
+  o.angles = 12;
+  o.report = true;
+  const CycleSummary st = steady_scene(scene, dir, o);
+  expect_listed_set(dir);
+  EXPECT_TRUE(fs::exists(dir / "report.html"));
+  EXPECT_TRUE(fs::exists(dir / "stress.csv"));
+  EXPECT_EQ(st.files.back(), (dir / "summary.json").string());
+  // Rows: one recorded row per step of the revolution and t = 0.
+  EXPECT_NE(slurp(dir / "summary.json").find("\"rows\": 121"), std::string::npos);
+  // modes into the same directory, no report: nothing of the steady set is left.
+  o.report = false;
+  modes_scene(scene, dir, o);
+  expect_listed_set(dir);
+  EXPECT_FALSE(fs::exists(dir / "report.html"));
+  EXPECT_FALSE(fs::exists(dir / "deflection.csv"));
+  EXPECT_FALSE(fs::exists(dir / "stress.csv"));
+  EXPECT_NE(slurp(dir / "summary.json").find("\"rows\": 12"), std::string::npos);
+  // A sweep with the report, then steady again without it.
+  SweepOptions so;
+  so.speeds = parse_speed_range("100:140:20");
+  so.cycle = o;
+  so.cycle.report = true;
+  sweep_scene(kScene, kDamped, dir, so);
+  expect_listed_set(dir);
+  EXPECT_FALSE(fs::exists(dir / "modes.csv"));
+  EXPECT_TRUE(fs::exists(dir / "report.html"));
+  o.report = false;
+  steady_scene(scene, dir, o);
+  expect_listed_set(dir);
+  EXPECT_FALSE(fs::exists(dir / "sweep.csv"));
+  EXPECT_FALSE(fs::exists(dir / "report.html"));
+}
+
+TEST(AnalysesSweep, ABusyDirectoryOrAnAbandonedSweepLeavesThePreviousSet) {
+  const fs::path dir = fs::temp_directory_path() / "flexlink_tests" / "cycle_busy";
+  fs::remove_all(dir);
+  const Scene scene = load_scene(kScene, kDamped);
+  CycleOptions o;
+  o.steps_per_revolution = 60;
+  o.angles = 6;
+  modes_scene(scene, dir, o);
+  const std::string before = slurp(dir / "summary.json"), csv_before = slurp(dir / "modes.csv");
+  {  // another process's lock on the directory (the lock every run takes)
+    const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY);
+    ASSERT_GE(fd, 0);
+    ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
+    // flock locks belong to the open file description: a second open in this process conflicts too.
+    try {
+      steady_scene(scene, dir, o);
+      ADD_FAILURE() << "a busy directory was written";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("another flexlink run is writing"), std::string::npos) << e.what();
+    }
+    SweepOptions so;
+    so.speeds = {100, 120};
+    so.cycle = o;
+    EXPECT_THROW(sweep_scene(kScene, kDamped, dir, so), Error);
+    ::close(fd);
+  }
+  EXPECT_EQ(slurp(dir / "summary.json"), before);
+  // A sweep abandoned after its first speed (an interrupt: on_done throws) writes nothing.
+  SweepOptions so;
+  so.speeds = {100, 120, 140};
+  so.jobs = 1;
+  so.cycle = o;
+  so.cycle.report = true;
+  EXPECT_THROW(sweep_scene(kScene, kDamped, dir, so, [](int, int) { throw Error("stop"); }), Error);
+  EXPECT_EQ(slurp(dir / "summary.json"), before);
+  EXPECT_EQ(slurp(dir / "modes.csv"), csv_before);
+  expect_listed_set(dir);
+}
+
+// Three speeds' worth of results with one link whose single mode's band is 90..110 rad/s at every
+// speed: k omega meets its middle 100 at omega = 100 / k.
+std::vector<CycleSummary> constant_band(const std::vector<double>& speeds) {
+  std::vector<CycleSummary> r;
+  for (double w : speeds) {
+    CycleSummary s;
+    s.omega = w;
+    LinkCycle crank;
+    crank.name = "crank";
+    crank.rigid = true;
+    LinkCycle rod;
+    rod.name = "rod";
+    rod.omega_min = {90};
+    rod.omega_max = {110};
+    s.links = {crank, rod};
+    r.push_back(s);
+  }
+  return r;
+}
+
+TEST(AnalysesSweep, CampbellCrossingsWhereAHarmonicMeetsTheBand) {
+  const auto x = campbell_crossings(constant_band({10, 20, 30, 40, 50, 60}), 12);
+  // k = 2..10 give 100/k in [10, 60]: 50 (on a speed), 33.33, 25, 20, 16.67, 14.29, 12.5, 11.11, 10.
+  ASSERT_EQ(x.size(), 9u);
+  EXPECT_EQ(x[0].k, 2);
+  EXPECT_DOUBLE_EQ(x[0].omega, 50.0);
+  EXPECT_EQ(x[1].k, 3);
+  EXPECT_NEAR(x[1].omega, 100.0 / 3, 1e-12);  // the middle is constant: linear interpolation is exact
+  EXPECT_NEAR(x[1].frequency, 100.0, 1e-12);
+  EXPECT_EQ(x[1].link, "rod");
+  EXPECT_EQ(x[1].mode, 1);
+  EXPECT_DOUBLE_EQ(x[1].band_min, 90.0);
+  EXPECT_DOUBLE_EQ(x[1].band_max, 110.0);
+  EXPECT_EQ(x.back().k, 10);
+  EXPECT_DOUBLE_EQ(x.back().omega, 10.0);
+  EXPECT_TRUE(campbell_crossings(constant_band({10, 20, 30, 40, 50, 60}), 1).empty());
+}
+
+TEST(AnalysesSweep, UnstableZonesAreRunsOfUnstableSpeeds) {
+  auto r = constant_band({1, 2, 3, 4, 5, 6});
+  const char* v[] = {"stable", "parametrically unstable", "parametrically unstable", "stable", "resonant", "undamped-neutral"};
+  for (std::size_t i = 0; i < r.size(); ++i) r[i].verdict = v[i];
+  const auto z = unstable_zones(r);
+  ASSERT_EQ(z.size(), 2u);
+  EXPECT_EQ(z[0], std::make_pair(2.0, 3.0));
+  EXPECT_EQ(z[1], std::make_pair(5.0, 5.0));
+}
+
+TEST(AnalysesSweep, SweepReportHasTheStabilityChartAndTheCampbellDiagram) {
+  const fs::path dir = fs::temp_directory_path() / "flexlink_tests" / "sweep_report";
+  fs::remove_all(dir);
+  SweepOptions so;
+  // The rod's first frequency is about 830 rad/s: k omega crosses it for k = 6..8 in 100..140 rad/s.
+  so.speeds = parse_speed_range("100:140:10");
+  so.cycle.steps_per_revolution = 90;
+  so.cycle.angles = 8;
+  so.cycle.report = true;
+  so.harmonics = 10;
+  const auto results = sweep_scene(kScene, kDamped, dir, so);
+  const auto crossings = campbell_crossings(results, so.harmonics);
+  ASSERT_FALSE(crossings.empty());
+  const std::string html = slurp(dir / "report.html");
+  const auto count = [&](const std::string& what) {
+    std::size_t n = 0;
+    for (std::size_t at = html.find(what); at != std::string::npos; at = html.find(what, at + 1)) ++n;
+    return n;
+  };
+  EXPECT_EQ(count("<svg class=\"plot sweep-peak\""), 1u);
+  EXPECT_EQ(count("<svg class=\"plot stability\""), 1u);
+  EXPECT_EQ(count("<svg class=\"plot campbell\""), 1u);  // the rod; the crank is rigid
+  EXPECT_EQ(count("<line class=\"hline\""), 1u);          // rho = 1
+  EXPECT_EQ(count("<polygon class=\"band\""), 3u);        // three modes
+  EXPECT_EQ(count("<polyline class=\"guide\""), 10u);     // k = 1..10
+  EXPECT_EQ(count("<tr class=\"crossing\">"), crossings.size());
+  EXPECT_EQ(count("<circle class=\"marker\""), crossings.size());
+  // No non-finite number written as text (a word such as "resonant" holds "nan": whole tokens only).
+  for (const std::string bad : {"nan", "inf"})
+    for (std::size_t at = html.find(bad); at != std::string::npos; at = html.find(bad, at + 1)) {
+      const bool word = (at > 0 && std::isalpha(static_cast<unsigned char>(html[at - 1]))) ||
+                        (at + 3 < html.size() && std::isalpha(static_cast<unsigned char>(html[at + 3])));
+      EXPECT_TRUE(word) << html.substr(at > 40 ? at - 40 : 0, 80);
+    }
+  const YAML::Node s = YAML::LoadFile((dir / "summary.json").string());
+  ASSERT_EQ(s["crossings"].size(), crossings.size());
+  EXPECT_EQ(s["crossings"][0]["k"].as<int>(), crossings[0].k);
+  EXPECT_DOUBLE_EQ(s["crossings"][0]["omega"].as<double>(), crossings[0].omega);
+  EXPECT_EQ(s["harmonics"].as<int>(), 10);
+  EXPECT_TRUE(s["unstable_zones"].IsSequence());
+  expect_listed_set(dir);
 }
 
 }  // namespace
