@@ -42,5 +42,31 @@ check "no console message" bash -c "! grep -E 'CONSOLE|Uncaught' '$outdir/consol
 check "nothing fetched from the network" bash -c "! grep -Eq '(src|href)=\"(https?:)?//' '$outdir/run/report.html'"
 check "screenshot of the page" test -s "$outdir/report.png"
 check "screenshot of the animation" test -s "$outdir/animation.png"
+
+# A sweep's report (steady/modes/sweep share output/AnalysisReport): a small slider-crank sweep,
+# rendered once; every chart present with its data, the crossings listed, no console message.
+sweep_scene=$(realpath "$(dirname "$0")/../../input/slider_crank_ellenbroek.yaml")
+rm -rf "$outdir/sweep"
+"$bin" sweep "$sweep_scene" --speed 100:140:10 --steps-per-rev 90 --angles 8 --harmonics 10 --report --quiet \
+  --out "$outdir/sweep" --set damping.rayleigh_mass=40 --set damping.rayleigh_stiffness=1e-6
+check "sweep with --report" test $? -eq 0
+timeout 120 "$chromium" "${flags[@]}" --dump-dom "file://$outdir/sweep/report.html" >"$outdir/sweep_dom.html" \
+  2>"$outdir/sweep_console.log"
+check "sweep: chromium exit code" test $? -eq 0
+timeout 120 "$chromium" "${flags[@]}" --window-size=1360,2000 --screenshot="$outdir/sweep.png" \
+  "file://$outdir/sweep/report.html" >/dev/null 2>>"$outdir/sweep_console.log"
+scount() { grep -o "$1" "$outdir/sweep_dom.html" | wc -l; }
+crossings=$(/usr/bin/python3 -c 'import json,sys; print(len(json.load(open(sys.argv[1]))["crossings"]))' "$outdir/sweep/summary.json")
+check "sweep: peak, stability and Campbell charts" test "$(scount '<svg class="plot sweep-peak"')" -eq 1 \
+  -a "$(scount '<svg class="plot stability"')" -eq 1 -a "$(scount '<svg class="plot campbell"')" -eq 1
+check "sweep: data lines drawn" test "$(scount '<polyline class="series"[^>]*points="[0-9]')" -ge 2
+check "sweep: three frequency bands" test "$(scount '<polygon class="band"[^>]*points="[0-9]')" -eq 3
+check "sweep: ten harmonics" test "$(scount '<polyline class="guide"')" -eq 10
+check "sweep: crossings found" test "$crossings" -gt 0
+check "sweep: every crossing listed and marked" test "$(scount '<tr class="crossing">')" -eq "$crossings" \
+  -a "$(scount '<circle class="marker"')" -eq "$crossings"
+check "sweep: no console message" bash -c "! grep -E 'CONSOLE|Uncaught' '$outdir/sweep_console.log'"
+check "sweep: nothing fetched" bash -c "! grep -Eq '(src|href)=\"(https?:)?//' '$outdir/sweep/report.html'"
+check "sweep: screenshot" test -s "$outdir/sweep.png"
 echo "report: $passed passed, $failed failed"
 [ "$failed" -eq 0 ]
