@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <ctime>
 #include <numbers>
 #include <thread>
 #include <vector>
@@ -61,6 +62,14 @@ std::string write(const std::string& text, const std::string& name) {
 }
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// CPU time of the calling thread (s): on a machine shared with other jobs the wall time of a
+// millisecond-long task depends on when the scheduler preempts it; its CPU time does not.
+double thread_cpu() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -117,13 +126,16 @@ int main(int argc, char** argv) {
     ShootingOptions o;
     o.period = T;
     o.steps = steps;
-    std::vector<double> steady, transient;
+    std::vector<double> steady, transient, steady_cpu, transient_cpu;
     SteadyState st;
     for (int r = 0; r < reps; ++r) {
       auto t0 = Clock::now();
+      double c0 = thread_cpu();
       st = shoot(*model.system, propagator(scene, model), o);
       steady.push_back(seconds_since(t0));
+      steady_cpu.push_back(thread_cpu() - c0);
       t0 = Clock::now();
+      c0 = thread_cpu();
       auto integrator = integrators().make(*scene.integrator);
       auto solver = make_linear_solver(scene.solver, model.system->symmetric());
       State s;
@@ -132,11 +144,14 @@ int main(int argc, char** argv) {
       integrator->start(*model.system, *solver, s, true);
       integrate(*model.system, *integrator, *solver, s, 0.0, 5 * T, 5 * steps);
       transient.push_back(seconds_since(t0));
+      transient_cpu.push_back(thread_cpu() - c0);
     }
     fmt::print("seed four-bar, {} DOFs, {} steps/rev, {} copies: steady {:.3f} ms, 5-rev transient {:.3f} ms, "
                "ratio steady/transient5 = {:.2f} (rho = {:.4f}, residual {:.1e}; medians of {})\n",
                model.system->size(), steps, st.copies, 1e3 * median(steady), 1e3 * median(transient),
                median(steady) / median(transient), st.rho, st.residual, reps);
+    fmt::print("  thread CPU time: steady {:.3f} ms, 5-rev transient {:.3f} ms, ratio {:.2f} (medians of {})\n",
+               1e3 * median(steady_cpu), 1e3 * median(transient_cpu), median(steady_cpu) / median(transient_cpu), reps);
   }
 
   // 2. a 100-speed sweep, serial and parallel.
