@@ -10,6 +10,7 @@
 #include "analyses/Integrate.hpp"
 #include "analyses/ReplicatedSystem.hpp"
 #include "core/Error.hpp"
+#include "integrators/Newmark.hpp"
 
 namespace flexlink {
 
@@ -30,17 +31,28 @@ void check_options(const ShootingOptions& o) {
   if (o.steps < 1) throw std::invalid_argument("shoot: steps must be at least 1");
 }
 
-// One revolution of 3 n_max (+ 1 forced) copies, n_max over the dense blocks. Returns Phi_b per
-// dense block (empty for the others) and, when forced, x_p per block (3 n_b: u, v, a).
+// One revolution of parts n_max (+ 1 forced) copies, n_max over the dense blocks. Returns Phi_b per
+// dense block (empty for the others) and, when forced, x_p per block (parts n_b: u, v[, a]).
+//
+// parts = 3 in general: the state is (u, v, a). For Newmark's method (any beta, gamma) every step
+// ends on the equation of motion, M a + C v + K u = F, so the one-revolution map takes every state
+// into the consistent (affine) subspace a = M^-1 (F - C v - K u), of dimension 2n, and maps that
+// subspace into itself: its non-zero multipliers are those of the map restricted to it, the other
+// n are exactly 0, and the periodic state lies in it. With `reduce` the columns are taken there
+// (parts = 2): the copies start from unit u or v with the consistent a (homogeneous: -M^-1 (C v +
+// K u); the forced copy from rest with M^-1 F), Phi_b is the 2 n_b x 2 n_b map of (u, v), and
+// 2 n_max + 1 copies do instead of 3 n_max + 1.
 struct Pass {
   std::vector<DiagonalBlock> blocks;
   std::vector<bool> dense;
   std::vector<Eigen::MatrixXd> phi;
   std::vector<Vector> particular;
   long copies = 0;
+  int parts = 3;
 };
 
-Pass replicated_pass(SecondOrderSystem& sys, const Propagator& propagator, const ShootingOptions& o, bool forced) {
+Pass replicated_pass(SecondOrderSystem& sys, const Propagator& propagator, const ShootingOptions& o, bool forced,
+                     bool reduce = false) {
   check_options(o);
   Pass pass;
   pass.blocks = diagonal_blocks(sys.pattern());
@@ -49,14 +61,19 @@ Pass replicated_pass(SecondOrderSystem& sys, const Propagator& propagator, const
     pass.dense.push_back(3 * b.size <= o.dense_state_limit);
     if (pass.dense.back()) nmax = std::max(nmax, b.size);
   }
+  std::unique_ptr<Integrator> integrator = propagator.integrator();
+  // Reduced only when every block is dense: a block solved matrix-free works on (u, v, a) from the
+  // particular solution of the zero state.
+  const bool all_dense = std::all_of(pass.dense.begin(), pass.dense.end(), [](bool d) { return d; });
+  pass.parts = reduce && all_dense && dynamic_cast<const Newmark*>(integrator.get()) ? 2 : 3;
+  const int parts = pass.parts;
   const int first = forced ? 1 : 0;  // copy 0 is the particular solution when forced
-  const int copies = std::max(1, first + 3 * nmax);
+  const int copies = std::max(1, first + parts * nmax);
   pass.copies = copies;
   const Eigen::Index n = sys.size();
 
   ReplicatedSystem rep(sys, copies, forced);
   ReplicatedSolver solver(propagator.solver(), copies);
-  std::unique_ptr<Integrator> integrator = propagator.integrator();
   State s;
   s.t = o.t0;
   s.u = Vector::Zero(rep.size());
@@ -65,13 +82,14 @@ Pass replicated_pass(SecondOrderSystem& sys, const Propagator& propagator, const
   s.a = Vector::Zero(rep.size());
   // Copy first + kind * nmax + j starts from the unit vector of local index j of every dense block
   // in part `kind` (0: u, 1: v, 2: a); blocks do not interact, so the columns do not mix.
-  for (int kind = 0; kind < 3; ++kind)
+  for (int kind = 0; kind < parts; ++kind)
     for (int j = 0; j < nmax; ++j) {
       const Eigen::Index c = first + kind * nmax + j;
       Vector& part = kind == 0 ? s.u : kind == 1 ? s.v : s.a;
       for (std::size_t k = 0; k < pass.blocks.size(); ++k)
         if (pass.dense[k] && j < pass.blocks[k].size) part[c * n + pass.blocks[k].offset + j] = 1.0;
     }
+  if (parts == 2) consistent_acceleration(rep, solver, s);  // at t0, every copy at once
   integrate(rep, *integrator, solver, s, o.t0, o.t0 + o.period, o.steps);
   if (integrator->statistics().steps != o.steps)
     throw NumericalError(fmt::format(
@@ -84,17 +102,25 @@ Pass replicated_pass(SecondOrderSystem& sys, const Propagator& propagator, const
     const int m = b.size;
     Eigen::MatrixXd phi;
     if (pass.dense[k]) {
-      phi.resize(3 * m, 3 * m);
-      for (int kind = 0; kind < 3; ++kind)
+      phi.resize(parts * m, parts * m);
+      for (int kind = 0; kind < parts; ++kind)
         for (int j = 0; j < m; ++j) {
           const Eigen::Index at = (first + kind * nmax + j) * n + b.offset;
-          phi.col(kind * m + j) << s.u.segment(at, m), s.v.segment(at, m), s.a.segment(at, m);
+          if (parts == 3)
+            phi.col(kind * m + j) << s.u.segment(at, m), s.v.segment(at, m), s.a.segment(at, m);
+          else
+            phi.col(kind * m + j) << s.u.segment(at, m), s.v.segment(at, m);
         }
     }
     pass.phi.push_back(std::move(phi));
     if (forced) {
-      Vector xp(3 * m);
-      xp << s.u.segment(b.offset, m), s.v.segment(b.offset, m), s.a.segment(b.offset, m);
+      // A block solved matrix-free needs its whole (u, v, a) (GMRES works on the 3 n_b state).
+      const int p = pass.dense[k] ? parts : 3;
+      Vector xp(p * m);
+      if (p == 3)
+        xp << s.u.segment(b.offset, m), s.v.segment(b.offset, m), s.a.segment(b.offset, m);
+      else
+        xp << s.u.segment(b.offset, m), s.v.segment(b.offset, m);
       pass.particular.push_back(std::move(xp));
     }
   }
@@ -269,7 +295,7 @@ std::vector<Eigen::MatrixXd> monodromy(SecondOrderSystem& sys, const Propagator&
 
 SteadyState shoot(SecondOrderSystem& sys, const Propagator& propagator, const ShootingOptions& o,
                   const CycleVisitor& visit) {
-  Pass pass = replicated_pass(sys, propagator, o, true);
+  Pass pass = replicated_pass(sys, propagator, o, true, true);
   SteadyState out;
   out.copies = pass.copies;
   const Eigen::Index n = sys.size();
@@ -283,7 +309,10 @@ SteadyState shoot(SecondOrderSystem& sys, const Propagator& propagator, const Sh
     f.rho = f.multipliers.empty() ? 0.0 : std::abs(f.multipliers.front());
     f.distance_to_one = std::numeric_limits<double>::infinity();
     for (const auto& l : f.multipliers) f.distance_to_one = std::min(f.distance_to_one, std::abs(1.0 - l));
-    if (!(f.rcond >= o.resonance_rcond))
+    // Singular to working precision: by the conditioning of I - Phi_b, or a multiplier within
+    // resonance_rcond of 1 (the reduced (u, v) map of an undamped resonant block is I up to
+    // rounding, which equilibration would scale back to a well-conditioned matrix).
+    if (!(f.rcond >= o.resonance_rcond) || !(f.distance_to_one >= o.resonance_rcond))
       f.verdict = Verdict::resonant;
     else if (f.rho > 1 + o.neutral_tolerance)
       f.verdict = Verdict::unstable;
@@ -296,7 +325,7 @@ SteadyState shoot(SecondOrderSystem& sys, const Propagator& propagator, const Sh
     const int m = b.size;
     out.start.u.segment(b.offset, m) = x0.segment(at, m);
     out.start.v.segment(b.offset, m) = x0.segment(at + m, m);
-    out.start.a.segment(b.offset, m) = x0.segment(at + 2 * m, m);
+    if (x0.size() >= at + 3 * m) out.start.a.segment(b.offset, m) = x0.segment(at + 2 * m, m);
   };
   out.blocks.resize(pass.blocks.size());
   std::vector<DiagonalBlock> large;
@@ -357,6 +386,11 @@ SteadyState shoot(SecondOrderSystem& sys, const Propagator& propagator, const Sh
   if (out.verdict == Verdict::resonant) {
     out.start = State{};
     return out;
+  }
+  if (pass.parts == 2) {
+    // The blocks were solved in (u, v) only: the periodic state's a is the consistent one.
+    sys.set_time(o.t0);
+    consistent_acceleration(sys, *propagator.solver(), out.start);
   }
 
   // The closing revolution over the base system from x0.

@@ -10,7 +10,10 @@
 // (core/DiagonalBlocks), so it is built and solved per block: one pass over a ReplicatedSystem with
 // 3 n_max + 1 copies (n_max the largest block) propagates x_p and every block's columns at once,
 // column j of each block's u-, v- and a-part sharing a copy. The eigenvalues of each Phi_b are the
-// Floquet multipliers; their largest modulus rho decides the verdict.
+// Floquet multipliers; their largest modulus rho decides the verdict. For Newmark's method, whose
+// steps end on the equation of motion, shoot() works on the consistent states only (a from u and
+// v): 2 n_max + 1 copies, Phi_b of the (u, v) map, whose multipliers are the non-zero ones of the
+// whole map (the other n_b are exactly 0); monodromy() always returns the whole 3 n_b map.
 //
 // A block whose state (3 n_b) exceeds `dense_state_limit` is not built: its shooting equations are
 // solved matrix-free by GMRES, each product with I - Phi one homogeneous revolution of the system,
@@ -42,8 +45,9 @@ struct ShootingOptions {
   long steps = 0;     // steps per revolution
   // |rho - 1| at most this: neutral (undamped); above 1 + it: parametrically unstable.
   double neutral_tolerance = 1e-8;
-  // I - Phi_b whose reciprocal condition number (LU estimate) is below this is singular to working
-  // precision: resonance, and no steady answer is given. Phi after s steps carries rounding errors
+  // I - Phi_b whose reciprocal condition number (LU estimate) is below this, or with a multiplier
+  // closer than this to 1, is singular to working precision: resonance, and no steady answer is
+  // given. Phi after s steps carries rounding errors
   // of about s eps relative (1e-12 for thousands of steps), so below 1e-10 the solution of
   // (I - Phi) x0 = x_p would have no correct digit left to report.
   double resonance_rcond = 1e-10;
@@ -62,7 +66,9 @@ struct BlockFloquet {
   double rho = 0;              // spectral radius of Phi_b
   double distance_to_one = 0;  // min over multipliers of |1 - lambda| (0: resonance)
   double rcond = 0;            // reciprocal condition estimate of I - Phi_b, rows and columns equilibrated
-  std::vector<std::complex<double>> multipliers;  // all (dense) or Ritz values (Krylov), by decreasing modulus
+  // All (dense; for Newmark those of the (u, v) map, without the n_b zeros) or Ritz values (Krylov),
+  // by decreasing modulus.
+  std::vector<std::complex<double>> multipliers;
   Verdict verdict = Verdict::stable;
   bool krylov = false;  // solved matrix-free; multipliers are Ritz values
 };
