@@ -9,6 +9,7 @@
 #include <exception>
 #include <mutex>
 #include <numbers>
+#include <optional>
 #include <thread>
 
 #include "core/Error.hpp"
@@ -32,18 +33,42 @@ std::string num(double x) { return std::isfinite(x) ? fmt::format("{}", x == 0 ?
 // A CSV field in the same text: empty for a value that is not finite.
 std::string csv(double x) { return std::isfinite(x) ? fmt::format("{}", x == 0 ? 0.0 : x) : ""; }
 
-Propagator propagator_for(const Scene& scene, const Model& model) {
-  const LinearSolver* prototype = model.solver.get();
-  return {[&scene]() -> std::unique_ptr<Integrator> {
-            if (scene.integrator) return integrators().make(*scene.integrator);
-            return std::make_unique<Newmark>(0.25, 0.5);
-          },
-          [prototype] { return prototype->clone(); }};
-}
+// The scene's scheme with a call before every step (CycleOptions::between_steps): the steps and
+// their statistics are the scheme's own.
+class WatchedIntegrator final : public Integrator {
+ public:
+  WatchedIntegrator(std::unique_ptr<Integrator> inner, std::function<void()> before)
+      : inner_(std::move(inner)), before_(std::move(before)) {}
+  std::string name() const override { return inner_->name(); }
+  void start(SecondOrderSystem& sys, LinearSolver& solver, State& s, bool consistent) override {
+    inner_->start(sys, solver, s, consistent);
+    stats_ = inner_->statistics();
+  }
+  void step(SecondOrderSystem& sys, LinearSolver& solver, double dt, State& s) override {
+    before_();
+    inner_->step(sys, solver, dt, s);
+    stats_ = inner_->statistics();
+  }
+  double stability_limit() const override { return inner_->stability_limit(); }
 
-double crank_deg(double theta0, double omega, double t) {
-  double d = std::fmod((theta0 + omega * t) * 180.0 / kPi, 360.0);
-  return d < 0 ? d + 360.0 : d;
+ private:
+  std::unique_ptr<Integrator> inner_;
+  std::function<void()> before_;
+};
+
+Propagator propagator_for(const Scene& scene, const Model& model, const CycleOptions& o) {
+  const LinearSolver* prototype = model.solver.get();
+  auto scheme = [&scene]() -> std::unique_ptr<Integrator> {
+    return scene.integrator ? integrators().make(*scene.integrator) : std::make_unique<Newmark>(0.25, 0.5);
+  };
+  // Decided from the scene's own scheme, the same with or without the wrapper.
+  const bool consistent = dynamic_cast<const Newmark*>(scheme().get()) != nullptr;
+  return {[scheme, before = o.between_steps]() -> std::unique_ptr<Integrator> {
+            std::unique_ptr<Integrator> inner = scheme();
+            if (!before) return inner;
+            return std::make_unique<WatchedIntegrator>(std::move(inner), before);
+          },
+          [prototype] { return prototype->clone(); }, consistent};
 }
 
 // Link k of the model for a diagonal block, by its first DOF; -1 when no link starts there.
@@ -171,13 +196,11 @@ std::string block_name(const ElasticModel& m, const DiagonalBlock& b) {
   return names.empty() ? fmt::format("DOFs {}..{}", b.offset + 1, b.offset + b.size) : names;
 }
 
-ReportLines cycle_lines(const Scene& scene, const Model& model, const CycleSummary& s) {
-  ReportLines lines{{"scene", scene.file},
-                    {"mechanism", model.mechanism->describe()},
-                    {"crank speed", fmt::format("{:.6g} rad/s ({:.6g} rpm), period {:.6g} s", s.omega,
-                                                s.omega * 30 / kPi, s.period)},
-                    {"DOFs", std::to_string(model.system->size())}};
-  return lines;
+ReportLines cycle_lines(const Scene& scene, const CycleSummary& s) {
+  return {{"scene", scene.file},
+          {"mechanism", s.mechanism},
+          {"crank speed", fmt::format("{:.6g} rad/s ({:.6g} rpm), period {:.6g} s", s.omega, s.omega * 30 / kPi, s.period)},
+          {"DOFs", std::to_string(s.dofs)}};
 }
 
 ShootingOptions shooting_options(const Scene& scene, const CycleOptions& o, double omega) {
@@ -188,7 +211,84 @@ ShootingOptions shooting_options(const Scene& scene, const CycleOptions& o, doub
   return so;
 }
 
+// steady_scene's recording: the Recorder's CSV files in the (staging) directory and, for the
+// report, per elastic link the largest |value| over its stations of each field at every recorded step.
+class FileRecording : public CycleRecording {
+ public:
+  FileRecording(fs::path dir, bool curves) : dir_(std::move(dir)), keep_curves_(curves) {}
+  void start(const Scene& scene, const ElasticModel& model) override {
+    fs::create_directories(dir_);
+    recorder_.emplace(scene, model, dir_);
+    model_ = &model;
+    if (keep_curves_)
+      for (int k = 0; k < model.element_count(); ++k)
+        if (model.element(k).dofs() > 0) {
+          curve_of_.push_back(static_cast<int>(curves_.size()));
+          curves_.push_back({.name = model.element(k).name(), .crank_deg = {}, .deflection = {}, .moment = {},
+                             .stress = {}, .deflection_point = {}, .moment_point = {}, .stress_point = {}});
+        } else {
+          curve_of_.push_back(-1);
+        }
+  }
+  void record(const RigidState& rigid, const Vector& u) override {
+    recorder_->record(rigid, u);
+    ++recorded_;
+    if (!keep_curves_) return;
+    t_.push_back(rigid.t);
+    for (int e = 0; e < model_->element_count(); ++e) {
+      if (curve_of_[e] < 0) continue;
+      CycleCurves& c = curves_[curve_of_[e]];
+      const unsigned fields = model_->element(e).output_fields() & (kDeflection | kMoment | kStress);
+      model_->local_values(e, u, local_);
+      model_->element(e).output(local_, fields, station_);
+      if (fields & kDeflection) envelope(station_.deflection, c.deflection, c.deflection_point);
+      if (fields & kMoment) envelope(station_.moment, c.moment, c.moment_point);
+      if (fields & kStress) envelope(station_.stress, c.stress, c.stress_point);
+    }
+  }
+  const std::vector<LinkExtremes>& extremes() const override { return recorder_->extremes(); }
+  Recorder& recorder() { return *recorder_; }
+  long recorded() const { return recorded_; }
+  // The curves with their crank angles (theta0 + omega t, degrees in [0, 360)).
+  std::vector<CycleCurves> curves(double theta0, double omega) const {
+    std::vector<CycleCurves> out = curves_;
+    for (CycleCurves& c : out)
+      for (double t : t_) c.crank_deg.push_back(crank_deg(theta0, omega, t));
+    return out;
+  }
+
+ private:
+  static void envelope(const Eigen::VectorXd& v, std::vector<double>& value, std::vector<int>& point) {
+    if (v.size() == 0) return;
+    Eigen::Index i = 0;
+    value.push_back(v.cwiseAbs().maxCoeff(&i));
+    point.push_back(static_cast<int>(i) + 1);
+  }
+  fs::path dir_;
+  bool keep_curves_;
+  std::optional<Recorder> recorder_;
+  const ElasticModel* model_ = nullptr;
+  long recorded_ = 0;
+  std::vector<int> curve_of_;
+  std::vector<CycleCurves> curves_;
+  std::vector<double> t_;
+  Eigen::VectorXd local_;
+  StationOutput station_;
+};
+
 }  // namespace
+
+double crank_deg(double theta0, double omega, double t) {
+  double d = std::fmod((theta0 + omega * t) * 180.0 / kPi, 360.0);
+  return d < 0 ? d + 360.0 : d;
+}
+
+std::string resonance_message(double omega) {
+  return fmt::format(
+      "resonance at omega = {:.6g} rad/s: a Floquet multiplier is 1 to working precision (I - Phi singular), "
+      "so there is no periodic steady state",
+      omega);
+}
 
 double constant_speed(const Scene& scene) {
   const SceneNode drive = scene.mechanism.at("drive");
@@ -248,7 +348,7 @@ ModesTable frozen_cycle(Model& model, double omega, const CycleOptions& o, std::
   return table;
 }
 
-CycleSummary steady_scene(const Scene& scene, const fs::path& out_dir, const CycleOptions& o) {
+CycleSummary steady_cycle(const Scene& scene, const CycleOptions& o, CycleRecording& recording) {
   const auto start = std::chrono::steady_clock::now();
   const double omega = constant_speed(scene);
   Model model = build_model(scene);
@@ -257,73 +357,56 @@ CycleSummary steady_scene(const Scene& scene, const fs::path& out_dir, const Cyc
   const ShootingOptions so = shooting_options(scene, o, omega);
   s.period = so.period;
   s.steps = so.steps;
+  s.theta0 = model.mechanism->drive().at(0.0).theta;
   s.links = link_list(*model.system);
-  // Everything is staged and published as one set at the end (output/OutputDirectory), as run does.
-  OutputDirectory dir(out_dir);
-  Recorder recorder(scene, *model.system, dir.staging());
-  const ElasticModel& m = *model.system;
-  const double theta0 = model.mechanism->drive().at(0.0).theta;
-  // For the report: per elastic link, the largest |value| over its stations at every recorded step.
-  std::vector<CycleCurves> curves;
-  std::vector<int> curve_of(m.element_count(), -1);
-  if (o.report)
-    for (int k = 0; k < m.element_count(); ++k)
-      if (m.element(k).dofs() > 0) {
-        curve_of[k] = static_cast<int>(curves.size());
-        curves.push_back({.name = m.element(k).name(), .crank_deg = {}, .deflection = {}, .moment = {}, .stress = {},
-                          .deflection_point = {}, .moment_point = {}, .stress_point = {}});
-      }
-  Eigen::VectorXd local;
-  StationOutput station;
-  auto envelope = [](const Eigen::VectorXd& v, std::vector<double>& value, std::vector<int>& point) {
-    if (v.size() == 0) return;
-    Eigen::Index i = 0;
-    value.push_back(v.cwiseAbs().maxCoeff(&i));
-    point.push_back(static_cast<int>(i) + 1);
-  };
-  long recorded = 0;
-  const SteadyState st = shoot(*model.system, propagator_for(scene, model), so, [&](long k, const State& x) {
-    if (k % scene.output.every != 0 && k != so.steps) return;
-    recorder.record(model.system->rigid(), x.u);
-    ++recorded;
-    for (int e = 0; e < m.element_count(); ++e) {
-      if (curve_of[e] < 0) continue;
-      CycleCurves& c = curves[curve_of[e]];
-      const unsigned fields = m.element(e).output_fields() & (kDeflection | kMoment | kStress);
-      m.local_values(e, x.u, local);
-      m.element(e).output(local, fields, station);
-      c.crank_deg.push_back(crank_deg(theta0, omega, x.t));
-      if (fields & kDeflection) envelope(station.deflection, c.deflection, c.deflection_point);
-      if (fields & kMoment) envelope(station.moment, c.moment, c.moment_point);
-      if (fields & kStress) envelope(station.stress, c.stress, c.stress_point);
-    }
+  s.mechanism = model.mechanism->describe();
+  s.dofs = model.system->size();
+  recording.start(scene, *model.system);
+  const SteadyState st = shoot(*model.system, propagator_for(scene, model, o), so, [&](long k, const State& x) {
+    if (k % scene.output.every == 0 || k == so.steps) recording.record(model.system->rigid(), x.u);
   });
-  fill_floquet(m, st, s);
-  std::vector<FileEntry> files;
-  if (st.verdict != Verdict::resonant) {
+  fill_floquet(*model.system, st, s);
+  for (const BlockFloquet& b : st.blocks)
+    s.floquet.push_back({.name = block_name(*model.system, b.block), .rho = b.rho, .verdict = to_string(b.verdict),
+                         .ritz = b.krylov, .multipliers = b.multipliers});
+  if (st.verdict != Verdict::resonant)
     for (std::size_t k = 0; k < s.links.size(); ++k) {
-      const LinkExtremes& x = recorder.extremes()[k];
+      const LinkExtremes& x = recording.extremes()[k];
       LinkCycle& l = s.links[k];
       l.peak_deflection = x.max_deflection;
       l.peak_deflection_point = x.max_deflection_point;
-      l.peak_deflection_deg = crank_deg(theta0, omega, x.max_deflection_t);
+      l.peak_deflection_deg = crank_deg(s.theta0, omega, x.max_deflection_t);
       l.has_stress = x.has_stress;
       l.peak_stress = x.max_stress;
       l.peak_stress_point = x.max_stress_point;
-      l.peak_stress_deg = crank_deg(theta0, omega, x.max_stress_t);
+      l.peak_stress_deg = crank_deg(s.theta0, omega, x.max_stress_t);
     }
-    recorder.commit();
-    for (const std::string& path : recorder.files())
-      files.push_back({fs::path(path).filename().string(), static_cast<std::size_t>(fs::file_size(path)), recorded});
+  s.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return s;
+}
+
+CycleSummary steady_scene(const Scene& scene, const fs::path& out_dir, const CycleOptions& o) {
+  const auto start = std::chrono::steady_clock::now();
+  // Everything is staged and published as one set at the end (output/OutputDirectory), as run does.
+  OutputDirectory dir(out_dir);
+  FileRecording recording(dir.staging(), o.report);
+  CycleSummary s = steady_cycle(scene, o, recording);
+  const bool resonant = s.verdict == to_string(Verdict::resonant);
+  std::vector<FileEntry> files;
+  if (!resonant) {
+    recording.recorder().commit();
+    for (const std::string& path : recording.recorder().files())
+      files.push_back({fs::path(path).filename().string(), static_cast<std::size_t>(fs::file_size(path)),
+                       recording.recorded()});
   }
   if (o.report) {
     SteadyReport rep;
     rep.scene_name = scene.name;
-    rep.summary = cycle_lines(scene, model, s);
-    rep.summary.emplace_back("steps per revolution", fmt::format("{} ({} recorded)", s.steps, recorded));
+    rep.summary = cycle_lines(scene, s);
+    rep.summary.emplace_back("steps per revolution", fmt::format("{} ({} recorded)", s.steps, recording.recorded()));
     rep.summary.emplace_back("Floquet", fmt::format("rho = {:.8g}, {}; closing residual {:.2e}", s.rho, s.verdict, s.residual));
     for (const LinkCycle& l : s.links)
-      if (!l.rigid && st.verdict != Verdict::resonant)
+      if (!l.rigid && !resonant)
         rep.summary.emplace_back(
             l.name, fmt::format("max |v| = {:.4e} m at point {} ({:.1f} deg){}", l.peak_deflection, l.peak_deflection_point,
                                 l.peak_deflection_deg,
@@ -332,24 +415,20 @@ CycleSummary steady_scene(const Scene& scene, const fs::path& out_dir, const Cyc
                                              : ""));
     rep.verdict = s.verdict;
     rep.rho = s.rho;
-    if (st.verdict != Verdict::resonant) rep.links = std::move(curves);
-    for (const BlockFloquet& b : st.blocks)
-      rep.blocks.push_back({.name = block_name(m, b.block), .rho = b.rho, .verdict = to_string(b.verdict),
-                            .ritz = b.krylov, .multipliers = b.multipliers});
+    if (!resonant) rep.links = recording.curves(s.theta0, s.omega);
+    rep.blocks = s.floquet;
     files.push_back({"report.html", write_steady_report(dir.staging(), rep), -1});
   }
   s.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   write_cycle_summary(scene, s, dir.staging(), "steady", files);
   s.files = publish(dir, files);
-  if (st.verdict == Verdict::resonant)
-    throw NumericalError(fmt::format(
-        "resonance at omega = {:.6g} rad/s: a Floquet multiplier is 1 to working precision (I - Phi singular), "
-        "so there is no periodic steady state; summary.json has the multipliers' verdict per link, no cycle was written",
-        omega));
+  if (resonant)
+    throw NumericalError(resonance_message(s.omega) +
+                         "; summary.json has the multipliers' verdict per link, no cycle was written");
   return s;
 }
 
-CycleSummary modes_scene(const Scene& scene, const fs::path& out_dir, const CycleOptions& o) {
+CycleSummary modes_cycle(const Scene& scene, const CycleOptions& o, ModesTable& table) {
   const auto start = std::chrono::steady_clock::now();
   const double omega = constant_speed(scene);
   Model model = build_model(scene);
@@ -357,9 +436,20 @@ CycleSummary modes_scene(const Scene& scene, const fs::path& out_dir, const Cycl
   s.omega = omega;
   s.period = 2 * kPi / omega;
   s.steps = o.angles;
+  s.theta0 = model.mechanism->drive().at(0.0).theta;
   s.links = link_list(*model.system);
+  s.mechanism = model.mechanism->describe();
+  s.dofs = model.system->size();
+  table = frozen_cycle(model, omega, o, s.links);
+  s.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return s;
+}
+
+CycleSummary modes_scene(const Scene& scene, const fs::path& out_dir, const CycleOptions& o) {
+  const auto start = std::chrono::steady_clock::now();
   OutputDirectory dir(out_dir);
-  const ModesTable table = frozen_cycle(model, omega, o, s.links);
+  ModesTable table;
+  CycleSummary s = modes_cycle(scene, o, table);
   std::vector<FileEntry> files;
   {
     AtomicFile f(dir.staging(), "modes.csv");
@@ -381,7 +471,7 @@ CycleSummary modes_scene(const Scene& scene, const fs::path& out_dir, const Cycl
   if (o.report) {
     ModesReport rep;
     rep.scene_name = scene.name;
-    rep.summary = cycle_lines(scene, model, s);
+    rep.summary = cycle_lines(scene, s);
     rep.summary.emplace_back("frozen instants", std::to_string(o.angles));
     rep.crank_deg = table.theta_deg;
     for (std::size_t k = 0; k < s.links.size(); ++k) {
@@ -415,10 +505,10 @@ CycleSummary cycle_at_speed(const Scene& scene, const CycleOptions& o) {
   s.steps = so.steps;
   s.links = link_list(*model.system);
   const ElasticModel& m = *model.system;
-  const double theta0 = model.mechanism->drive().at(0.0).theta;
+  const double theta0 = s.theta0 = model.mechanism->drive().at(0.0).theta;
   Eigen::VectorXd local;
   StationOutput station;
-  const SteadyState st = shoot(*model.system, propagator_for(scene, model), so, [&](long, const State& x) {
+  const SteadyState st = shoot(*model.system, propagator_for(scene, model, o), so, [&](long, const State& x) {
     for (int k = 0; k < m.element_count(); ++k) {
       LinkCycle& l = s.links[k];
       if (l.rigid) continue;
@@ -526,27 +616,22 @@ std::vector<std::pair<double, double>> unstable_zones(const std::vector<CycleSum
   return zones;
 }
 
-std::vector<CycleSummary> sweep_scene(const std::string& scene_file, const std::vector<std::string>& overrides,
-                                      const fs::path& out_dir, const SweepOptions& o,
-                                      const std::function<void(int, int)>& on_done) {
-  const auto start = std::chrono::steady_clock::now();
+int sweep_jobs(int speeds, int jobs) {
+  return std::max(1, std::min(speeds, jobs > 0 ? jobs : static_cast<int>(std::thread::hardware_concurrency())));
+}
+
+std::vector<CycleSummary> sweep_cycles(const std::function<Scene(double)>& scene_at, const SweepOptions& o,
+                                       const std::function<void(int, int)>& on_done) {
   const int n = static_cast<int>(o.speeds.size());
-  if (n == 0) throw InputError("--speed", "no speed to sweep");
-  const Scene first = load_scene(scene_file, overrides);
-  constant_speed(first);  // refuses another drive law before any work
-  // Locked before the first speed: a second writer is refused at once, not after the sweep.
-  OutputDirectory dir(out_dir);
   std::vector<CycleSummary> results(n);
-  const int jobs = std::max(1, std::min(n, o.jobs > 0 ? o.jobs : static_cast<int>(std::thread::hardware_concurrency())));
+  const int jobs = sweep_jobs(n, o.jobs);
   std::atomic<int> next{0}, done{0};
   std::mutex report;
   std::exception_ptr failure;
   auto work = [&] {
     for (int i = next++; i < n; i = next++) {
       try {
-        std::vector<std::string> ov = overrides;
-        ov.push_back(fmt::format("mechanism.drive.omega={:.17g}", o.speeds[i]));
-        results[i] = cycle_at_speed(load_scene(scene_file, ov), o.cycle);
+        results[i] = cycle_at_speed(scene_at(o.speeds[i]), o.cycle);
         const int d = ++done;
         std::lock_guard<std::mutex> lock(report);
         if (!failure && on_done) on_done(d, n);
@@ -562,6 +647,27 @@ std::vector<CycleSummary> sweep_scene(const std::string& scene_file, const std::
   work();
   for (std::thread& t : pool) t.join();
   if (failure) std::rethrow_exception(failure);
+  return results;
+}
+
+std::vector<CycleSummary> sweep_scene(const std::string& scene_file, const std::vector<std::string>& overrides,
+                                      const fs::path& out_dir, const SweepOptions& o,
+                                      const std::function<void(int, int)>& on_done) {
+  const auto start = std::chrono::steady_clock::now();
+  const int n = static_cast<int>(o.speeds.size());
+  if (n == 0) throw InputError("--speed", "no speed to sweep");
+  const Scene first = load_scene(scene_file, overrides);
+  constant_speed(first);  // refuses another drive law before any work
+  // Locked before the first speed: a second writer is refused at once, not after the sweep.
+  OutputDirectory dir(out_dir);
+  const int jobs = sweep_jobs(n, o.jobs);
+  const std::vector<CycleSummary> results = sweep_cycles(
+      [&](double omega) {
+        std::vector<std::string> ov = overrides;
+        ov.push_back(fmt::format("mechanism.drive.omega={:.17g}", omega));
+        return load_scene(scene_file, ov);
+      },
+      o, on_done);
 
   std::vector<FileEntry> files;
   const std::vector<LinkCycle>& links = results.front().links;

@@ -65,7 +65,9 @@ Pass replicated_pass(SecondOrderSystem& sys, const Propagator& propagator, const
   // Reduced only when every block is dense: a block solved matrix-free works on (u, v, a) from the
   // particular solution of the zero state.
   const bool all_dense = std::all_of(pass.dense.begin(), pass.dense.end(), [](bool d) { return d; });
-  pass.parts = reduce && all_dense && dynamic_cast<const Newmark*>(integrator.get()) ? 2 : 3;
+  const bool consistent = propagator.consistent_steps ? *propagator.consistent_steps
+                                                      : dynamic_cast<const Newmark*>(integrator.get()) != nullptr;
+  pass.parts = reduce && all_dense && consistent ? 2 : 3;
   const int parts = pass.parts;
   const int first = forced ? 1 : 0;  // copy 0 is the particular solution when forced
   const int copies = std::max(1, first + parts * nmax);

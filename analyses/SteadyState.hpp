@@ -22,6 +22,7 @@
 #include <complex>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,10 @@ namespace flexlink {
 struct Propagator {
   std::function<std::unique_ptr<Integrator>()> integrator;
   std::function<std::unique_ptr<LinearSolver>()> solver;
+  // Whether the scheme ends every step on the equation of motion (Newmark's method), so that
+  // shoot() may work on the consistent states; unset: decided from the scheme (a Newmark). A caller
+  // that wraps the scheme says what the wrapped one is, so that both give the same bits.
+  std::optional<bool> consistent_steps;
 };
 
 struct ShootingOptions {
