@@ -9,6 +9,9 @@
 #include <numbers>
 
 #include "core/Error.hpp"
+#include "mechanisms/Linkage.hpp"
+#include "mechanisms/QuickReturn.hpp"
+#include "output/MinMaxEnvelope.hpp"
 #include "output/ReportAssets.hpp"
 #include "output/ReportOptions.hpp"
 #include "output/ReportSvg.hpp"
@@ -16,6 +19,19 @@
 namespace flexlink {
 
 using namespace svg;  // plots and page helpers (output/ReportSvg.hpp)
+
+namespace {
+
+// An angle in degrees in [0, 360), as it reads once printed with 6 significant digits (so
+// 359.9999999 shows as 0, not 360).
+double wrapped_degrees(double rad) {
+  double d = std::fmod(rad * 180 / std::numbers::pi, 360.0);
+  if (d < 0) d += 360.0;
+  if (std::stod(fmt::format("{:.6g}", d)) >= 360.0) d = 0.0;
+  return d == 0 ? 0.0 : d;  // no -0
+}
+
+}  // namespace
 
 struct Report::Impl {
   struct LinkInfo {
@@ -57,6 +73,10 @@ struct Report::Impl {
   long observed = 0, stride = 1;
   std::vector<Shape> shapes;
   std::vector<Worst> worst;
+  // Time plots: every recorded step enters a min/max envelope (output/MinMaxEnvelope), per link
+  // and chosen point, and the drive torque.
+  std::vector<std::vector<MinMaxEnvelope>> point_series;
+  MinMaxEnvelope torque_series{kMaxFrames};
   mutable Eigen::VectorXd local;
   mutable StationOutput values;
   ReportOptions options;
@@ -74,6 +94,7 @@ struct Report::Impl {
     for (double t : options.instants) shapes.push_back({.target = t, .t = 0, .taken = false, .v = {}});
     exaggeration = options.exaggeration;
     worst.resize(links.size());
+    for (const LinkInfo& l : links) point_series.emplace_back(l.points.size(), MinMaxEnvelope(kMaxFrames));
   }
 
   // Station deflections of link k (zeros when the element gives none).
@@ -103,6 +124,9 @@ struct Report::Impl {
   void observe(const RigidState& rigid, const Vector& u) {
     last = make_frame(rigid, u);
     have_last = true;
+    for (std::size_t k = 0; k < links.size(); ++k)
+      for (std::size_t p = 0; p < links[k].points.size(); ++p) point_series[k][p].add(rigid.t, last.links[k].points[p]);
+    torque_series.add(rigid.t, rigid.drive_torque);
     if (observed % stride == 0) {
       frames.push_back(last);
       if (frames.size() > kMaxFrames) {
@@ -143,6 +167,95 @@ struct Report::Impl {
     }
   }
 
+  // What the animation draws besides the links: ground pivots, the straight guides and the blocks
+  // that slide on them (sliders, the quick-return's block in its slotted rocker), for every
+  // mechanism type, from its topology (Mechanism::topology) or, for the general linkage, its spec.
+  struct Block {
+    int link = 0, end = 0;  // the block sits on this end of this link
+    int along = -1;         // its orientation follows this link's chord; -1: fixed at `angle`
+    double angle = 0;       // rad, global (along = -1) or relative to the chord of `along`
+  };
+  struct Decorations {
+    std::vector<Eigen::Vector2d> pivots;
+    std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> guides;
+    std::vector<Block> blocks;
+  };
+  Eigen::Vector2d end_at(const Frame& f, int link, int end) const {
+    const LinkFrame& lf = f.links[link];
+    const Eigen::Vector2d o(lf.ox, lf.oy);
+    return end == 0 ? o : Eigen::Vector2d(o + links[link].length * Eigen::Vector2d(std::cos(lf.theta), std::sin(lf.theta)));
+  }
+  // The guide through `through` along `angle`, long enough for the block's whole path, plus a margin.
+  std::pair<Eigen::Vector2d, Eigen::Vector2d> guide(const Eigen::Vector2d& through, double angle, const Block& b,
+                                                    double margin) const {
+    const Eigen::Vector2d u(std::cos(angle), std::sin(angle));
+    double lo = 0, hi = 0;
+    for (const Frame& f : frames) {
+      const double s = u.dot(end_at(f, b.link, b.end) - through);
+      lo = std::min(lo, s), hi = std::max(hi, s);
+    }
+    return {through + (lo - margin) * u, through + (hi + margin) * u};
+  }
+  Decorations decorations(double margin) const {
+    Decorations d;
+    if (frames.empty()) return d;
+    const Mechanism& m = mech.mechanism();
+    if (const auto* lk = dynamic_cast<const Linkage*>(&m)) {
+      const LinkageSpec& spec = lk->kinematics().spec();
+      auto point = [&](const std::string& name) {
+        for (const LinkagePoint& p : spec.points)
+          if (p.name == name) return p.at;
+        return Eigen::Vector2d(0, 0);
+      };
+      auto element_of = [&](const std::string& body) {  // the link element of a body, or -1
+        if (body == "ground") return -1;
+        const int index = lk->kinematics().body_index(body);
+        for (int k = 0; k < mech.element_count(); ++k)
+          if (lk->link_body(k) == index) return k;
+        return -1;
+      };
+      for (const LinkageJoint& j : spec.joints) {
+        if (j.kind == LinkageJointKind::revolute && (j.first == "ground" || j.second == "ground")) {
+          d.pivots.push_back(point(j.point));
+          continue;
+        }
+        if (j.kind != LinkageJointKind::prismatic) continue;
+        // The block's position: the end of a link element pinned to it at the block's point.
+        Block b;
+        bool found = false;
+        for (const LinkageJoint& r : spec.joints) {
+          if (r.kind != LinkageJointKind::revolute || (r.first != j.second && r.second != j.second)) continue;
+          const std::string other = r.first == j.second ? r.second : r.first;
+          const int k = element_of(other);
+          if (k < 0) continue;
+          const LinkageBody& body = spec.bodies[lk->kinematics().body_index(other)];
+          b.link = k, b.end = body.points.size() > 1 && body.points[1] == r.point ? 1 : 0;
+          found = true;
+          break;
+        }
+        if (!found) continue;
+        if (j.first == "ground") {
+          const Eigen::Vector2d from = point(j.guide_from), to = point(j.guide_to);
+          b.angle = std::atan2(to.y() - from.y(), to.x() - from.x());
+          d.guides.push_back(guide(from, b.angle, b, margin));
+        } else {
+          b.along = element_of(j.first);  // a block on a moving link: along its chord
+        }
+        d.blocks.push_back(b);
+      }
+      return d;
+    }
+    const MechanismTopology topo = m.topology();
+    for (const LinkEnd& e : topo.ground) d.pivots.push_back(end_at(frames.front(), e.link, e.end));
+    for (const auto& slide : topo.slides) {
+      Block b{.link = slide.at.link, .end = slide.at.end, .along = -1, .angle = slide.guide_angle};
+      d.guides.push_back(guide(end_at(frames.front(), b.link, b.end), b.angle, b, margin));
+      d.blocks.push_back(b);
+    }
+    if (dynamic_cast<const QuickReturn*>(&m)) d.blocks.push_back({.link = 0, .end = 1, .along = 1, .angle = 0});
+    return d;
+  }
+
   std::vector<double> stations(int k, bool all) const {
     const Eigen::VectorXd& x = mech.element(k).stations();
     std::vector<double> out;
@@ -169,9 +282,12 @@ struct Report::Impl {
     fmt::format_to(out, fmt::runtime(report_page_head()),
                    escape(scene_name));
     for (const auto& [k, v] : summary) fmt::format_to(out, "<tr><td>{}</td><td>{}</td></tr>\n", escape(k), escape(v));
-    fmt::format_to(out, "</table>\n<p class=\"note\">Time plots and the animation show {} of {} recorded steps "
-                        "(every {}{}).</p>\n",
-                   frames.size(), observed, stride, stride == 1 ? "" : ", plus the last");
+    const long bucket = torque_series.per_bucket();
+    fmt::format_to(out, "</table>\n<p class=\"note\">The animation shows {} of {} recorded steps (every {}{}). {}</p>\n",
+                   frames.size(), observed, stride, stride == 1 ? "" : ", plus the last",
+                   bucket == 1 ? std::string("Time plots draw every recorded step.")
+                               : fmt::format("Time plots draw the smallest and the largest value of each run of {} "
+                                             "recorded steps, so no peak is lost.", bucket));
 
     // Deflection of chosen points against time.
     fmt::format_to(out, "<section id=\"deflection-time\"><h2>Deflection of chosen points against time</h2>"
@@ -179,13 +295,18 @@ struct Report::Impl {
     for (std::size_t k = 0; k < links.size(); ++k) {
       if (links[k].n == 0) continue;  // rigid: nothing bends
       std::vector<Series> s;
+      double peak = 0;
       for (std::size_t p = 0; p < links[k].points.size(); ++p) {
         Series se{.name = fmt::format("point {}", links[k].points[p] + 1), .x = {}, .y = {}};
-        for (const auto& f : frames) se.x.push_back(f.t), se.y.push_back(f.links[k].points[p] * 1e3);
+        point_series[k][p].points(se.x, se.y);
+        for (double v : se.y) peak = std::max(peak, std::abs(v));
         s.push_back(std::move(se));
       }
+      const LengthUnit unit = length_unit(peak);
+      for (Series& se : s)
+        for (double& v : se.y) v *= unit.scale;
       b.append(svg_plot("deflection-time", links[k].name + ": deflection against time", "time (s)",
-                        "deflection (mm)", s));
+                        fmt::format("deflection ({})", unit.name), s));
     }
     fmt::format_to(out, "</div></section>\n");
 
@@ -195,15 +316,20 @@ struct Report::Impl {
       if (links[k].n == 0) continue;  // rigid: nothing bends
       std::vector<Series> s;
       const std::vector<double> x = stations(static_cast<int>(k), false);
+      double peak = 0;
+      for (const auto& sh : shapes)
+        if (sh.taken)
+          for (double v : sh.v[k]) peak = std::max(peak, std::abs(v));
+      const LengthUnit unit = length_unit(peak);
       for (const auto& sh : shapes) {
         if (!sh.taken) continue;
         Series se{.name = fmt::format("t = {:.4g} s", sh.t), .x = {0.0}, .y = {0.0}};
-        for (std::size_t i = 0; i < x.size(); ++i) se.x.push_back(x[i]), se.y.push_back(sh.v[k][i] * 1e3);
+        for (std::size_t i = 0; i < x.size(); ++i) se.x.push_back(x[i]), se.y.push_back(sh.v[k][i] * unit.scale);
         se.x.push_back(links[k].length), se.y.push_back(0.0);
         s.push_back(std::move(se));
       }
       b.append(svg_plot("shape", links[k].name + ": deflected shape", "position along the chord (m)",
-                        "deflection (mm)", s));
+                        fmt::format("deflection ({})", unit.name), s));
     }
     fmt::format_to(out, "</div></section>\n");
 
@@ -229,7 +355,7 @@ struct Report::Impl {
     // Drive torque.
     {
       Series se{.name = "T", .x = {}, .y = {}};
-      for (const auto& f : frames) se.x.push_back(f.t), se.y.push_back(f.torque);
+      torque_series.points(se.x, se.y);
       fmt::format_to(out, "<section id=\"torque\"><h2>Drive torque (rigid-body)</h2><div class=\"plots\">\n");
       b.append(svg_plot("torque", "drive torque against time", "time (s)", "torque (N m)", {se}));
       fmt::format_to(out, "</div></section>\n");
@@ -245,7 +371,15 @@ struct Report::Impl {
         ymin = std::min({ymin, lf.oy, ey}), ymax = std::max({ymax, lf.oy, ey});
       }
     if (!std::isfinite(xmin)) xmin = ymin = 0, xmax = ymax = 1;
-    const double pad = 0.12 * std::max({xmax - xmin, ymax - ymin, 1e-9});
+    double span = std::max({xmax - xmin, ymax - ymin, 1e-9});
+    const Decorations deco = decorations(0.08 * span);
+    for (const auto& p : deco.pivots)
+      xmin = std::min(xmin, p.x()), xmax = std::max(xmax, p.x()), ymin = std::min(ymin, p.y()), ymax = std::max(ymax, p.y());
+    for (const auto& [a, c] : deco.guides)
+      for (const Eigen::Vector2d& p : {a, c})
+        xmin = std::min(xmin, p.x()), xmax = std::max(xmax, p.x()), ymin = std::min(ymin, p.y()), ymax = std::max(ymax, p.y());
+    span = std::max({xmax - xmin, ymax - ymin, 1e-9});
+    const double pad = 0.12 * span;
     xmin -= pad, xmax += pad, ymin -= pad, ymax += pad;
     fmt::format_to(out,
                    "<section id=\"animation\"><h2>Animation</h2>\n<p>Deflection exaggerated {} times ({}); "
@@ -264,11 +398,43 @@ struct Report::Impl {
                    "viewBox=\"{:.6g} {:.6g} {:.6g} {:.6g}\"><g transform=\"scale(1,-1)\" id=\"anim-links\" "
                    "stroke-linecap=\"round\">\n",
                    900.0, 900.0 * vh / vw, xmin, -ymax, vw, vh);
+    // Ground: the guides (a line and a hatched band under it), then the pivots (a triangle on a
+    // hatched base), all fixed.
+    for (const auto& [a, c] : deco.guides) {
+      const Eigen::Vector2d u = (c - a).normalized(), nrm(-u.y(), u.x());
+      const Eigen::Vector2d a2 = a - 3.5 * sw * nrm, c2 = c - 3.5 * sw * nrm;
+      fmt::format_to(out,
+                     "<line class=\"guide\" x1=\"{:.6g}\" y1=\"{:.6g}\" x2=\"{:.6g}\" y2=\"{:.6g}\" stroke=\"#666\" "
+                     "stroke-width=\"{:.4g}\"/>\n",
+                     a2.x(), a2.y(), c2.x(), c2.y(), 0.8 * sw);
+      const double length = (c - a).norm();
+      for (double s = 0; s <= length; s += 4 * sw) {
+        const Eigen::Vector2d p = a2 + s * u, q = p - 2.5 * sw * (nrm + u);
+        fmt::format_to(out, "<line class=\"hatch\" x1=\"{:.6g}\" y1=\"{:.6g}\" x2=\"{:.6g}\" y2=\"{:.6g}\" "
+                            "stroke=\"#999\" stroke-width=\"{:.4g}\"/>\n", p.x(), p.y(), q.x(), q.y(), 0.5 * sw);
+      }
+    }
+    for (const Eigen::Vector2d& p : deco.pivots) {
+      const double h = 6 * sw;
+      fmt::format_to(out,
+                     "<path class=\"ground\" d=\"M{0:.6g} {1:.6g} L{2:.6g} {3:.6g} L{4:.6g} {3:.6g} Z M{5:.6g} {3:.6g} "
+                     "L{6:.6g} {3:.6g}\" fill=\"#eee\" stroke=\"#444\" stroke-width=\"{7:.4g}\"/>\n",
+                     p.x(), p.y(), p.x() - 0.6 * h, p.y() - h, p.x() + 0.6 * h, p.x() - 0.9 * h, p.x() + 0.9 * h, 0.8 * sw);
+      for (int i = 0; i < 5; ++i) {
+        const double x = p.x() - 0.9 * h + 0.45 * h * i;
+        fmt::format_to(out, "<line class=\"hatch\" x1=\"{:.6g}\" y1=\"{:.6g}\" x2=\"{:.6g}\" y2=\"{:.6g}\" "
+                            "stroke=\"#999\" stroke-width=\"{:.4g}\"/>\n", x, p.y() - h, x - 0.35 * h, p.y() - 1.35 * h, 0.5 * sw);
+      }
+    }
     for (std::size_t k = 0; k < links.size(); ++k)
       fmt::format_to(out,
                      "<line class=\"chord\" stroke=\"#bbb\" stroke-width=\"{0:.4g}\" stroke-dasharray=\"{1:.4g} "
                      "{1:.4g}\"/><polyline class=\"flex\" fill=\"none\" stroke=\"{2}\" stroke-width=\"{3:.4g}\"/>\n",
                      sw, 3 * sw, kPalette[k % std::size(kPalette)], 1.6 * sw);
+    for (std::size_t k = 0; k < deco.blocks.size(); ++k)
+      fmt::format_to(out, "<rect class=\"block\" x=\"{:.4g}\" y=\"{:.4g}\" width=\"{:.4g}\" height=\"{:.4g}\" "
+                          "fill=\"#d8d8d8\" stroke=\"#333\" stroke-width=\"{:.4g}\"/>\n",
+                     -4.5 * sw, -3.5 * sw, 9 * sw, 7 * sw, 0.8 * sw);
     for (std::size_t k = 0; k < 2 * links.size(); ++k)
       fmt::format_to(out, "<circle class=\"hinge\" r=\"{:.4g}\" fill=\"#fff\" stroke=\"#333\" stroke-width=\"{:.4g}\"/>\n",
                      2.5 * sw, 0.8 * sw);
@@ -282,10 +448,14 @@ struct Report::Impl {
       for (std::size_t i = 0; i < x.size(); ++i) fmt::format_to(out, "{}{:.6g}", i ? "," : "", x[i]);
       fmt::format_to(out, "]}}");
     }
+    fmt::format_to(out, "],\n\"blocks\": [");
+    for (std::size_t k = 0; k < deco.blocks.size(); ++k)
+      fmt::format_to(out, "{}[{},{},{},{:.9g}]", k ? "," : "", deco.blocks[k].link, deco.blocks[k].end,
+                     deco.blocks[k].along, deco.blocks[k].angle);
     fmt::format_to(out, "],\n\"frames\": [\n");
     for (std::size_t i = 0; i < frames.size(); ++i) {
       const Frame& f = frames[i];
-      fmt::format_to(out, "{}[{:.6g},{:.6g}", i ? ",\n" : "", f.t, f.angle * 180 / std::numbers::pi);
+      fmt::format_to(out, "{}[{:.6g},{:.6g}", i ? ",\n" : "", f.t, wrapped_degrees(f.angle));
       for (const auto& lf : f.links) {
         fmt::format_to(out, ",[{:.7g},{:.7g},{:.7g},[", lf.ox, lf.oy, lf.theta);
         for (std::size_t j = 0; j < lf.v.size(); ++j) fmt::format_to(out, "{}{:.5g}", j ? "," : "", lf.v[j]);

@@ -31,6 +31,7 @@ const char* report_script() {
   const chords = document.querySelectorAll('#anim-links line.chord');
   const flexes = document.querySelectorAll('#anim-links polyline.flex');
   const hinges = document.querySelectorAll('#anim-links circle.hinge');
+  const blocks = document.querySelectorAll('#anim-links rect.block');
   const clock = document.getElementById('clock'), scrub = document.getElementById('scrub');
   const play = document.getElementById('play');
   function draw(i) {
@@ -51,7 +52,17 @@ const char* report_script() {
       hinges[2 * k].setAttribute('cx', ox); hinges[2 * k].setAttribute('cy', oy);
       hinges[2 * k + 1].setAttribute('cx', ox + l.length * c); hinges[2 * k + 1].setAttribute('cy', oy + l.length * s);
     });
-    clock.textContent = 't = ' + f[0].toFixed(3) + ' s, crank angle ' + f[1].toFixed(1) + ' deg';
+    D.blocks.forEach(function (b, i) {
+      const [k, end, along, angle] = b;
+      const [ox, oy, th] = f[2 + k];
+      const L = end ? D.links[k].length : 0;
+      const x = ox + L * Math.cos(th), y = oy + L * Math.sin(th);
+      const a = (along >= 0 ? f[2 + along][2] + angle : angle) * 180 / Math.PI;
+      blocks[i].setAttribute('transform', 'translate(' + x + ' ' + y + ') rotate(' + a + ')');
+    });
+    let angle = (f[1] % 360 + 360) % 360;  // written in [0, 360); shown to 0.1 deg, 359.96 as 0.0
+    if (angle >= 359.95) angle = 0;
+    clock.textContent = 't = ' + f[0].toFixed(3) + ' s, crank angle ' + angle.toFixed(1) + ' deg';
     scrub.value = i;
   }
   if (n === 0) { document.body.dataset.animation = 'empty'; return; }

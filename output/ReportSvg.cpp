@@ -123,6 +123,12 @@ std::string svg_plot(const std::string& cls, const std::string& title, const std
   return fmt::to_string(b);
 }
 
+LengthUnit length_unit(double max_abs) {
+  if (!(max_abs > 0) || !std::isfinite(max_abs) || max_abs >= 1e-3) return {1e3, "mm"};
+  if (max_abs >= 1e-6) return {1e6, "µm"};
+  return {1e9, "nm"};
+}
+
 // Evenly spaced indices 0..n-1, at most `max` of them, always including the first and last.
 std::vector<int> sample(int n, int max) {
   std::vector<int> idx;

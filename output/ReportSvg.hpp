@@ -24,6 +24,14 @@ struct Series {
 std::string svg_plot(const std::string& cls, const std::string& title, const std::string& xlabel,
                      const std::string& ylabel, const std::vector<Series>& series);
 
+// A length unit for an axis whose values reach max_abs metres: mm from 1 mm up, µm from 1 µm, nm
+// below (and mm for 0), so the tick labels read as plain numbers. value_in_unit = metres * scale.
+struct LengthUnit {
+  double scale = 1e3;
+  const char* name = "mm";
+};
+LengthUnit length_unit(double max_abs);
+
 // Evenly spaced indices 0..n-1, at most `max` of them, always including the first and last.
 std::vector<int> sample(int n, int max);
 

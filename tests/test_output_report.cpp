@@ -10,6 +10,8 @@
 
 #include "core/Error.hpp"
 #include "analyses/Simulation.hpp"
+#include "output/MinMaxEnvelope.hpp"
+#include "output/ReportSvg.hpp"
 
 namespace fs = std::filesystem;
 using namespace flexlink;
@@ -60,7 +62,8 @@ TEST(Report, SeedRunWritesEveryPlotAndStatesItsFactor) {
   const double factor = target >= 5 * p ? 5 * p : target >= 2 * p ? 2 * p : p;
   EXPECT_NE(html.find("Deflection exaggerated " + std::to_string(static_cast<long>(factor)) + " times"),
             std::string::npos);
-  EXPECT_NE(html.find("show 31 of 31 recorded steps"), std::string::npos);
+  EXPECT_NE(html.find("shows 31 of 31 recorded steps"), std::string::npos);
+  EXPECT_NE(html.find("Time plots draw every recorded step."), std::string::npos);
   // summary.json is written after the report and lists it.
   EXPECT_TRUE(fs::exists(dir / "summary.json"));
   EXPECT_EQ(r.files.back(), (dir / "summary.json").string());
@@ -74,7 +77,8 @@ TEST(Report, LongRunKeepsAtMost512EvenlySpacedFrames) {
   const std::string html = read(dir / "report.html");
   // 3001 recorded steps; the stride doubles each time more than 512 frames are held: 1 -> 8,
   // leaving steps 0, 8, ..., 3000 (3000 is a multiple of 8, so the last step is among them).
-  EXPECT_NE(html.find("show 376 of 3001 recorded steps (every 8, plus the last)"), std::string::npos);
+  EXPECT_NE(html.find("shows 376 of 3001 recorded steps (every 8, plus the last)"), std::string::npos);
+  EXPECT_NE(html.find("each run of 8 recorded steps, so no peak is lost"), std::string::npos);
   const std::string frames = html.substr(html.find("\"frames\": ["));
   EXPECT_EQ(count(frames.substr(0, frames.find("]};")), "\n["), 376);  // one frame per line
   fs::remove_all(dir);
@@ -102,4 +106,109 @@ TEST(Report, OptionsAreChecked) {
   }
   EXPECT_TRUE(fs::is_empty(dir));
   fs::remove_all(dir);
+}
+
+TEST(MinMaxEnvelope, ASingleStepSpikeSurvivesDecimation) {
+  // 100 001 samples of a slow sine with one step at +5 and one at -7: 512 buckets of 256 samples
+  // remain, and both spikes are drawn at full height at their own time. Keeping every 256th sample
+  // (what the animation frames do) would have missed both.
+  MinMaxEnvelope e(512);
+  const long n = 100001, up = 54321, down = 77777;
+  for (long i = 0; i < n; ++i) {
+    const double t = 1e-4 * static_cast<double>(i);
+    e.add(t, i == up ? 5.0 : i == down ? -7.0 : std::sin(t));
+  }
+  EXPECT_EQ(e.samples(), n);
+  EXPECT_LE(e.buckets(), 512u);
+  EXPECT_EQ(e.per_bucket(), 256);
+  std::vector<double> x, y;
+  e.points(x, y);
+  EXPECT_LE(x.size(), 2 * e.buckets());
+  ASSERT_EQ(x.size(), y.size());
+  const auto hi = std::max_element(y.begin(), y.end()), lo = std::min_element(y.begin(), y.end());
+  EXPECT_EQ(*hi, 5.0);
+  EXPECT_DOUBLE_EQ(x[hi - y.begin()], 1e-4 * up);
+  EXPECT_EQ(*lo, -7.0);
+  EXPECT_DOUBLE_EQ(x[lo - y.begin()], 1e-4 * down);
+  EXPECT_TRUE(std::is_sorted(x.begin(), x.end()));
+  EXPECT_NE(up % 256, 0);  // not on the kept grid of a stride-256 sampling
+}
+
+TEST(ReportSvg, LengthUnitFollowsTheMagnitude) {
+  EXPECT_STREQ(svg::length_unit(0.012).name, "mm");
+  EXPECT_STREQ(svg::length_unit(1e-3).name, "mm");
+  EXPECT_STREQ(svg::length_unit(4.2e-5).name, "µm");
+  EXPECT_EQ(svg::length_unit(4.2e-5).scale, 1e6);
+  EXPECT_STREQ(svg::length_unit(3e-8).name, "nm");
+  EXPECT_STREQ(svg::length_unit(0.0).name, "mm");
+}
+
+namespace {
+
+// The crank angles of the animation's frames (the second number of each frame line).
+std::vector<double> frame_angles(const std::string& html) {
+  std::vector<double> out;
+  const std::string frames = html.substr(html.find("\"frames\": ["));
+  static const std::regex line("\n\\[[-0-9.e+]+,([-0-9.e+]+),");
+  for (auto it = std::sregex_iterator(frames.begin(), frames.end(), line); it != std::sregex_iterator(); ++it)
+    out.push_back(std::stod((*it)[1]));
+  return out;
+}
+
+}  // namespace
+
+TEST(Report, CrankAngleIsWrappedAndDeflectionUnitsAreLabelled) {
+  const fs::path dir = fresh_dir("wrap");
+  // 10 s of the seed's acceleration: the crank turns about 7 times.
+  run_scene(load_scene(kSeed, {"time.end=10", "time.steps=400"}), dir, {}, true);
+  const std::string html = read(dir / "report.html");
+  const std::vector<double> angles = frame_angles(html);
+  ASSERT_GT(angles.size(), 300u);
+  double previous = -1;
+  int wraps = 0;
+  for (double a : angles) {
+    EXPECT_GE(a, 0.0);
+    EXPECT_LT(a, 360.0);
+    wraps += a < previous;
+    previous = a;
+  }
+  EXPECT_GE(wraps, 5);
+  EXPECT_EQ(angles.front(), 30.0);
+  // Every deflection axis (3 against time, 3 shapes) names its unit; the coupler's millimetres
+  // show in mm, the short crank's micrometres in µm.
+  const long mm = count(html, "deflection (mm)"), um = count(html, "deflection (µm)");
+  EXPECT_EQ(mm + um, 6);
+  EXPECT_GE(mm, 1);
+  EXPECT_GE(um, 1);
+  // 1e4 times stiffer: nothing reaches a millimetre any more.
+  run_scene(load_scene(kSeed, {"mechanism.material.E=2e15"}), dir, {}, true);
+  const std::string stiff = read(dir / "report.html");
+  EXPECT_EQ(count(stiff, "deflection (mm)"), 0);
+  EXPECT_EQ(count(stiff, "deflection (µm)") + count(stiff, "deflection (nm)"), 6);
+  fs::remove_all(dir);
+}
+
+TEST(Report, AnimationDrawsGroundGuidesAndBlocksOfEveryMechanismType) {
+  struct Case {
+    const char* scene;
+    long pivots, guides, blocks;
+  };
+  const Case cases[] = {
+      {"vesal_fourbar.yaml", 2, 0, 0},
+      {"slider_crank_ellenbroek.yaml", 1, 1, 1},
+      {"quick_return_shaper.yaml", 2, 1, 2},  // the ram on its guide, the block in the slotted rocker
+      {"linkage_vesal_fourbar.yaml", 2, 0, 0},
+      {"linkage_slider_crank_ellenbroek.yaml", 1, 1, 1},
+      {"linkage_quick_return_shaper.yaml", 2, 1, 2},
+  };
+  for (const Case& c : cases) {
+    const fs::path dir = fresh_dir("deco");
+    run_scene(load_scene(std::string(FLEXLINK_SOURCE_DIR "/input/") + c.scene, {"time.steps=40"}), dir, {}, true);
+    const std::string html = read(dir / "report.html");
+    EXPECT_EQ(count(html, "<path class=\"ground\""), c.pivots) << c.scene;
+    EXPECT_EQ(count(html, "<line class=\"guide\""), c.guides) << c.scene;
+    EXPECT_EQ(count(html, "<rect class=\"block\""), c.blocks) << c.scene;
+    EXPECT_EQ(count(html, "nan"), 0) << c.scene;
+    fs::remove_all(dir);
+  }
 }
