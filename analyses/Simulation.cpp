@@ -23,10 +23,16 @@ namespace flexlink {
 
 namespace fs = std::filesystem;
 
+std::unique_ptr<MechanismParts> build_mechanism(const Scene& scene) {
+  const bool fe = scene.model.element == "hermite_fe";
+  return mechanisms().make(scene.mechanism, fe ? "hermite_fe" : scene.model.form);
+}
+
 Model build_model(const Scene& scene) {
   Model m;
   const bool fe = scene.model.element == "hermite_fe";
-  std::unique_ptr<MechanismParts> parts = mechanisms().make(scene.mechanism, fe ? "hermite_fe" : scene.model.form);
+  std::unique_ptr<MechanismParts> parts = build_mechanism(scene);
+  check_start(*parts->mechanism, scene.mechanism);  // a linkage that cannot start is an error in the file
   int dofs = 0;
   for (const auto& e : parts->elements) dofs += e->dofs();
   if (dofs == 0) scene.mechanism.at("links").fail("every link is rigid: there is no elastic motion to compute");

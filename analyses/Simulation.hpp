@@ -37,7 +37,11 @@ struct Model {
 // Checks what needs the built model (stress output needs a fibre distance; the CSV output must
 // stay below kMaxOutputBytes) and throws InputError naming the scene key.
 inline constexpr double kMaxOutputBytes = 50e9;
+// Throws InputError at the mechanism's key when the linkage cannot assemble at t = 0 (check_start).
 Model build_model(const Scene& scene);
+// The mechanism and its link elements alone, read from the scene without the start check:
+// `flexlink info` describes a linkage that cannot start (analyses/CrankRange).
+std::unique_ptr<MechanismParts> build_mechanism(const Scene& scene);
 
 // Runs the scene to its end, writing the requested outputs into out_dir (created if needed) and
 // summary.json (always the last file written). `on_step(n)` is called after every committed step

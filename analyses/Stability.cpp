@@ -2,7 +2,6 @@
 
 #include <fmt/format.h>
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 
@@ -13,41 +12,28 @@
 
 namespace flexlink {
 
-double highest_frequency(const SecondOrderSystem& sys) {
-  SparseMatrix M = sys.pattern(), K = sys.pattern();
-  sys.assemble(1.0, 0.0, 0.0, M);
-  sys.assemble(0.0, 0.0, 1.0, K);
-  double lambda_max = 0;
-  for (const DiagonalBlock& b : diagonal_blocks(sys.pattern())) {
-    const Eigen::MatrixXd Mb = dense_block(M, b), Kb = dense_block(K, b);
-    if (sys.symmetric()) {
-      Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(Kb, Mb, Eigen::EigenvaluesOnly);
-      if (es.info() == Eigen::Success) {
-        lambda_max = std::max(lambda_max, es.eigenvalues().maxCoeff());
-        continue;
-      }
-    }
-    const Eigen::VectorXcd ev = Eigen::EigenSolver<Eigen::MatrixXd>(Mb.lu().solve(Kb), false).eigenvalues();
-    for (const auto& l : ev) lambda_max = std::max(lambda_max, std::abs(l));
-  }
-  return std::sqrt(lambda_max);
-}
-
 StabilityReport stability_report(const Scene& scene) {
   Model model = build_model(scene);
   return stability_report(scene, model);
 }
 
-StabilityReport stability_report(const Scene& scene, Model& model) {
+StabilityReport stability_report(const Scene& scene, Model& model, const SampleCallback& on_sample,
+                                 double t_limit) {
   StabilityReport r;
   r.dt = scene.dt();
   r.integrator = model.integrator->name();
   r.integrator_omega_dt = model.integrator->stability_limit();
   const long samples = std::min<long>(scene.steps, 2000);
+  const double t_last = t_limit >= 0 && t_limit < scene.t_end ? t_limit : scene.t_end;
+  HighestFrequency estimate;  // warm-started from one instant to the next
+  std::uint64_t revision = 0;
+  double w = 0;
   for (long k = 0; k <= samples; ++k) {
-    const double t = scene.t_end * static_cast<double>(k) / static_cast<double>(samples);
+    const double t = t_last * static_cast<double>(k) / static_cast<double>(samples);
+    if (on_sample) on_sample(k, t);
     model.system->set_time(t);
-    const double w = highest_frequency(*model.system);
+    if (k == 0 || model.system->matrix_revision() != revision) w = estimate(*model.system);
+    revision = model.system->matrix_revision();
     if (k == 0) r.omega_max_start = w;
     if (w > r.omega_max) r.omega_max = w, r.omega_max_time = t;
   }
@@ -57,7 +43,10 @@ StabilityReport stability_report(const Scene& scene, Model& model) {
     YAML::Node node;
     node["type"] = key;
     const double bound = integrators().make(SceneNode(node, source, "integrator"))->stability_limit();
-    if (std::isfinite(bound)) r.explicit_bounds.push_back({key, bound, bound / r.omega_max});
+    if (std::isfinite(bound))
+      r.explicit_bounds.push_back({key, bound, bound / r.omega_max});
+    else
+      r.unconditional.push_back(key);
   }
   // Newmark is conditionally stable below beta = gamma/2: its presets with beta < 1/4, and the
   // scene's own scheme when its parameters make it so (run refuses those too).
@@ -82,10 +71,10 @@ void require_stable_step(const Scene& scene) {
   require_stable_step(scene, model);
 }
 
-void require_stable_step(const Scene& scene, Model& model) {
+void require_stable_step(const Scene& scene, Model& model, const SampleCallback& on_sample) {
   if (!scene.integrator) return;  // the default, Newmark's average acceleration, is unconditionally stable
   if (std::isinf(model.integrator->stability_limit())) return;
-  const StabilityReport r = stability_report(scene, model);
+  const StabilityReport r = stability_report(scene, model, on_sample);
   if (!std::isfinite(r.omega_max))
     throw InputError(scene.file, fmt::format(
         "{} is only conditionally stable, and the highest natural frequency of this scene is not finite "

@@ -4,18 +4,18 @@
 // motion, and for every scheme with a finite stability bound (Integrator::stability_limit(),
 // omega dt) the largest stable dt = bound / omega_max. `flexlink info` prints it; `flexlink run`
 // refuses a conditionally stable scheme whose dt exceeds it (unless --force).
+#include <functional>
 #include <string>
 #include <vector>
 
+#include "analyses/HighestFrequency.hpp"
 #include "core/Scene.hpp"
 #include "core/SecondOrderSystem.hpp"
 
 namespace flexlink {
 
-// omega_max (rad/s) of the system at its current time: per diagonal block, the largest eigenvalue
-// of (K, M) (symmetric generalized solver when the system is symmetric, the largest |lambda| of
-// M^-1 K otherwise); 0 when K has no positive eigenvalue.
-double highest_frequency(const SecondOrderSystem& sys);
+// omega_max (rad/s) of the system at its current time: highest_frequency() and the class behind
+// it, analyses/HighestFrequency.hpp (banded bracket for narrow-band blocks, dense otherwise).
 
 struct ExplicitBound {
   std::string integrator;    // registry key, built with its defaults
@@ -32,19 +32,27 @@ struct StabilityReport {
   std::string integrator;         // the scene's integrator, name()
   double integrator_omega_dt = 0; // its bound (infinity: unconditionally stable / adaptive)
   std::vector<ExplicitBound> explicit_bounds;  // every registered scheme with a finite bound
+  std::vector<std::string> unconditional;      // the registered schemes (defaults) with none
 };
 
 struct Model;
 
+// Called before each sampled instant k (0-based) with its time: a caller may throw from it to
+// abandon the analysis (the CLI's Ctrl-C).
+using SampleCallback = std::function<void(long k, double t)>;
+
 // Walks the rigid motion of the scene's model (built once by build_model(scene), moved through the
-// motion and left at its last sample; a run starts it again at t = 0).
-StabilityReport stability_report(const Scene& scene, Model& model);
+// motion and left at its last sample; a run starts it again at t = 0). Samples up to `t_limit`
+// only when it is given (below t_end: `flexlink info` on a motion that fails at t_limit); an
+// instant whose matrices did not change (SecondOrderSystem::matrix_revision) is not solved again.
+StabilityReport stability_report(const Scene& scene, Model& model, const SampleCallback& on_sample = {},
+                                 double t_limit = -1);
 // The same on a model built here.
 StabilityReport stability_report(const Scene& scene);
 
 // Throws InputError naming both dt and the stable dt when the scene's integrator is conditionally
 // stable and dt * omega_max exceeds its bound.
-void require_stable_step(const Scene& scene, Model& model);
+void require_stable_step(const Scene& scene, Model& model, const SampleCallback& on_sample = {});
 void require_stable_step(const Scene& scene);
 
 }  // namespace flexlink

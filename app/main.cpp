@@ -15,13 +15,17 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 
 #include "core/Error.hpp"
+#include "output/Recorder.hpp"
 #include "output/Report.hpp"
 #include "analyses/Simulation.hpp"
 #include "mechanisms/FourBar.hpp"
 #include "analyses/MotionWatch.hpp"
 #include "mechanisms/Linkage.hpp"
+#include "analyses/CrankRange.hpp"
+#include "analyses/FrozenModes.hpp"
 #include "analyses/Stability.hpp"
 #include "analyses/Warnings.hpp"
 #include "analyses/SteadyRun.hpp"
@@ -49,6 +53,22 @@ void check_interrupt(long step, double t) {
   if (g_stop_signal)
     throw Interrupted(fmt::format("interrupted by {} at step {} (t = {:.6g} s); no output of this run was kept",
                                   g_stop_signal == SIGINT ? "SIGINT" : "SIGTERM", step, t));
+}
+
+// The same between the steps of a phase before any output exists (set-up, the stability analysis,
+// eigen solves): `what` names the phase and where it was.
+void check_interrupt(const std::string& what) {
+  if (g_stop_signal)
+    throw Interrupted(fmt::format("interrupted by {} {}; nothing was written",
+                                  g_stop_signal == SIGINT ? "SIGINT" : "SIGTERM", what));
+}
+
+// Interrupt checks between the instants of the stability analysis (analyses/Stability).
+SampleCallback stability_interrupt(const Scene& scene) {
+  const long samples = std::min<long>(scene.steps, 2000) + 1;
+  return [samples](long k, double t) {
+    check_interrupt(fmt::format("during the stability analysis (instant {} of {}, t = {:.6g} s)", k + 1, samples, t));
+  };
 }
 
 // One line on stderr: whatever a message echoes (a file name, a value) has its control characters
@@ -118,22 +138,79 @@ void walk_motion(const Scene& scene, Model& model) {
   const double dt = scene.dt();
   MotionWatch toggles(*model.mechanism);  // and between the steps, as run does
   for (long n = 0; n <= scene.steps; ++n) {
-    if (n % 1024 == 0) check_interrupt(n, dt * static_cast<double>(n));
+    if (n % 1024 == 0) check_interrupt(fmt::format("while checking the motion (step {}, t = {:.6g} s)", n, dt * static_cast<double>(n)));
     model.system->set_time(dt * static_cast<double>(n));
     toggles.observe(model.system->rigid());
   }
 }
 
-void print_info(const std::string& scene_file, const Scene& scene, Model& model) {
+// `info` on a motion that fails: the last step that passed and the failure (empty when none).
+struct MotionCheck {
+  double t_good = 0;
+  std::string failure;
+};
+MotionCheck check_motion(const Scene& scene, Model& model) {
   const double dt = scene.dt();
-  const Mechanism& m = *model.mechanism;
+  MotionWatch toggles(*model.mechanism);
+  MotionCheck r;
+  for (long n = 0; n <= scene.steps; ++n) {
+    if (n % 1024 == 0) check_interrupt(fmt::format("while checking the motion (step {}, t = {:.6g} s)", n, dt * static_cast<double>(n)));
+    try {
+      model.system->set_time(dt * static_cast<double>(n));
+      toggles.observe(model.system->rigid());
+    } catch (const KinematicsError& e) {
+      r.failure = e.what();
+      return r;
+    }
+    r.t_good = dt * static_cast<double>(n);
+  }
+  return r;
+}
+
+// `flexlink info`: describes the scene, also a linkage that cannot start or cannot make its whole
+// motion (then with the crank's reachable range and where the motion stops). Exit 0 whenever the
+// scene could be read; what run would refuse is said in the lines "start" and "motion".
+void print_info(const std::string& scene_file, const Scene& scene, bool quiet) {
+  const double dt = scene.dt();
+  std::unique_ptr<MechanismParts> parts = build_mechanism(scene);
+  const Mechanism& m = *parts->mechanism;
   fmt::print("scene        {}\n", scene_file);
   fmt::print("mechanism    {}\n", m.describe());
   if (const auto* fb = dynamic_cast<const FourBar*>(&m)) {
     const double crank = fb->link(0).length, coupler = fb->link(1).length, rocker = fb->link(2).length;
-    fmt::print("grashof      {}\n", grashof_class(crank, coupler, rocker, fb->ground()));
+    const double ground = fb->ground(), longest = std::max({crank, coupler, rocker, ground});
+    const double sum = crank + coupler + rocker + ground;
+    if (longest >= sum - longest)
+      fmt::print("grashof      none: the loop cannot close (the longest link, {:.6g} m, is not shorter than the "
+                 "other three together, {:.6g} m)\n", longest, sum - longest);
+    else
+      fmt::print("grashof      {}\n", grashof_class(crank, coupler, rocker, fb->ground()));
   }
   if (const auto* lk = dynamic_cast<const Linkage*>(&m)) fmt::print("{}", lk->topology_text());
+  check_interrupt("while reading the scene");
+  fmt::print("crank range  {}\n", describe(crank_ranges(m)));
+  {
+    RigidState start;
+    try {
+      m.evaluate(0.0, start);
+    } catch (const KinematicsError& e) {
+      fmt::print("start        {}\n", printable(e.what(), 1000));
+      fmt::print("run          refused: the linkage cannot start (set mechanism.drive.theta0_deg inside the "
+                 "crank range, or change the lengths)\n");
+      return;
+    }
+  }
+  Model model = build_model(scene);
+  check_interrupt("while setting up the model");
+  Report::check_options(scene, *model.system);
+  RecordRows columns(scene, *model.system);  // output.links / output.points, as run checks them
+  const MotionCheck motion = check_motion(scene, model);
+  if (!motion.failure.empty())
+    fmt::print("motion       {}\nrun          refused: the motion stops after t = {:.6g} s; the analysis below "
+               "covers 0 .. {:.6g} s\n", printable(motion.failure, 1000), motion.t_good, motion.t_good);
+  if (!quiet)
+    for (const std::string& w : input_warnings(scene))
+      std::fprintf(stderr, "flexlink: warning: %s\n", printable(w, w.size()).c_str());
   fmt::print("form         {}\n", scene.model.form);
   std::string per_link;
   for (int k = 0; k < model.system->element_count(); ++k)
@@ -143,20 +220,44 @@ void print_info(const std::string& scene_file, const Scene& scene, Model& model)
   fmt::print("integrator   {}\n", model.integrator->name());
   model.solver->analyze(model.system->pattern());  // auto decides from the pattern
   fmt::print("solver       {}\n", model.solver->name());
-  const StabilityReport st = stability_report(scene, model);
+  const StabilityReport st =
+      stability_report(scene, model, stability_interrupt(scene), motion.failure.empty() ? -1.0 : motion.t_good);
   fmt::print("omega_max    {:.6g} rad/s at t = 0, {:.6g} rad/s over the motion (at t = {:.6g} s, {} samples)\n",
              st.omega_max_start, st.omega_max, st.omega_max_time, st.samples);
+  std::size_t width = 0;
+  for (const ExplicitBound& b : st.explicit_bounds) width = std::max(width, b.integrator.size());
   for (const ExplicitBound& b : st.explicit_bounds)
-    fmt::print("stable_dt    {:<20} {:.6g} s (omega dt <= {:.4g})\n", b.integrator, b.stable_dt, b.omega_dt);
-  // First natural frequency of each elastic link frozen at t = 0 (analyses/FrozenModes).
+    fmt::print("stable_dt    {:<{}} {:.6g} s (omega dt <= {:.4g}; {} steps at least)\n", b.integrator, width, b.stable_dt,
+               b.omega_dt, b.stable_dt > 0 ? fmt::format("{:.0f}", std::ceil(scene.t_end / b.stable_dt)) : "-");
+  std::string unconditional;
+  for (const std::string& key : st.unconditional) unconditional += (unconditional.empty() ? "" : ", ") + key;
+  if (!unconditional.empty()) fmt::print("stable_dt    any dt (unconditionally stable or step-controlled): {}\n", unconditional);
+  // First natural frequency of each elastic block frozen at t = 0 (analyses/FrozenModes: banded
+  // dsbgvx above its dense limit, so a 20 000-point link costs one band reduction).
+  check_interrupt("before the eigen solve at t = 0");
   model.system->set_time(0.0);
   ModesOptions first;
   first.count = 1;
-  for (const BlockModes& b : frozen_modes(*model.system, first))
-    for (int k = 0; k < model.system->element_count(); ++k)
-      if (model.system->element(k).dofs() > 0 && model.system->offset(k) == b.block.offset)
-        fmt::print("frequency    {:<8} {:.6g} rad/s ({:.6g} Hz) at t = 0\n", model.system->element(k).name(),
-                   b.omega[0], b.omega[0] / (2 * 3.14159265358979323846));
+  for (const BlockModes& b : frozen_modes(*model.system, first)) {
+    std::string names;
+    for (int k = 0; k < model.system->element_count(); ++k) {
+      const int off = model.system->offset(k), n = model.system->element(k).dofs();
+      if (n > 0 && off >= b.block.offset && off < b.block.offset + b.block.size)
+        names += (names.empty() ? "" : "+") + model.system->element(k).name();
+    }
+    // Rounding in K alone moves every eigenvalue by about eps lambda_max: below 100 eps lambda_max
+    // the first one is not known to 1 % (the stiffness of a very fine lumped link spans more than
+    // double precision holds).
+    const double lambda1 = b.omega[0] * std::abs(b.omega[0]);
+    const double resolution = 100 * std::numeric_limits<double>::epsilon() * eigenvalue_bound(*model.system, b.block);
+    if (std::abs(lambda1) < resolution)
+      fmt::print("frequency    {:<8} not resolved in double precision: rounding in K moves it by up to about "
+                 "{:.3g} rad/s (lambda_max / |lambda_1| above 4.5e13); fewer mass points resolve it\n",
+                 names, std::sqrt(resolution / 100));
+    else
+      fmt::print("frequency    {:<8} {:.6g} rad/s ({:.6g} Hz) at t = 0\n", names, b.omega[0],
+                 b.omega[0] / (2 * 3.14159265358979323846));
+  }
 }
 
 }  // namespace
@@ -228,6 +329,7 @@ int main(int argc, char** argv) {
   std::signal(SIGTERM, on_signal);
   try {
     const Scene scene = load_scene(scene_file, overrides);
+    check_interrupt("while reading the scene");
     if (*steady || *modes || *sweep) {
       const std::string what = *steady ? "steady" : *modes ? "modes" : "sweep";
       const std::filesystem::path dir =
@@ -270,26 +372,29 @@ int main(int argc, char** argv) {
       }
       return 0;
     }
-    if (*validate || *info) {
+    if (*info) {
+      print_info(scene_file, scene, quiet);
+      return 0;
+    }
+    if (*validate) {
       Model model = build_model(scene);
+      check_interrupt("while setting up the model");
       Report::check_options(scene, *model.system);
+      RecordRows columns(scene, *model.system);  // output.links / output.points, as run checks them
       walk_motion(scene, model);
       // As run: an explicit step above the stable one is refused (unless --force).
-      if (*validate && !force) require_stable_step(scene, model);
+      if (!force) require_stable_step(scene, model, stability_interrupt(scene));
       if (!quiet)
         for (const std::string& w : input_warnings(scene))
           std::fprintf(stderr, "flexlink: warning: %s\n", printable(w, w.size()).c_str());
-      if (*validate) {
-        if (!quiet) fmt::print("{}: ok ({})\n", scene_file, model.mechanism->describe());
-        return 0;
-      }
-      print_info(scene_file, scene, model);
+      if (!quiet) fmt::print("{}: ok ({})\n", scene_file, model.mechanism->describe());
       return 0;
     }
     const std::filesystem::path dir =
         out_dir.empty() ? std::filesystem::path("out") / scene.name : std::filesystem::path(out_dir);
     Model model = build_model(scene);  // once: the stability check and the run share it
-    if (!force) require_stable_step(scene, model);
+    check_interrupt("while setting up the model");
+    if (!force) require_stable_step(scene, model, stability_interrupt(scene));
     // Warnings about the input come before the run: a scene in millimetres that then explodes
     // shows why next to the error.
     const std::vector<std::string> before = input_warnings(scene);

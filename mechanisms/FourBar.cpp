@@ -58,7 +58,6 @@ MechanismParts read_four_bar(const SceneNode& node, const std::string& form) {
   }
   auto drive = make_drive_law(node.at("drive"));
   parts.mechanism = std::make_unique<FourBar>(g, link_inertias(parts.elements), std::move(drive));
-  check_start(*parts.mechanism, node);
   return parts;
 }
 

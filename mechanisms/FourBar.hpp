@@ -61,7 +61,8 @@ class FourBar final : public Mechanism {
 };
 
 // The YAML adapter: reads a `mechanism:` map of type four_bar, builds the link elements in the model
-// form ("load" | "moment") and the mechanism, and checks that it can start.
+// form ("load" | "moment") and the mechanism. build_model() checks that it can start (check_start);
+// `flexlink info` describes one that cannot.
 MechanismParts read_four_bar(const SceneNode& node, const std::string& form);
 
 }  // namespace flexlink

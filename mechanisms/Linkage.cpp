@@ -153,7 +153,6 @@ MechanismParts read_linkage(const SceneNode& node, const std::string& form) {
   } catch (const KinematicsError& e) {
     node.fail(e.what());
   }
-  check_start(*parts.mechanism, node);
   return parts;
 }
 

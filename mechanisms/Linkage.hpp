@@ -48,7 +48,7 @@ class Linkage final : public Mechanism {
 
 // The YAML adapter: reads a `mechanism:` map of type linkage (every key checked, every topology
 // mistake reported at its entry, file:line:col), builds the link elements in the model form and the
-// mechanism, and checks that it can start.
+// mechanism. build_model() checks that it can start (check_start).
 MechanismParts read_linkage(const SceneNode& node, const std::string& form);
 
 }  // namespace flexlink

@@ -55,7 +55,6 @@ MechanismParts read_quick_return(const SceneNode& node, const std::string& form)
   g.ram_mass = point_mass(node, "ram");
   auto drive = make_drive_law(node.at("drive"));
   parts.mechanism = std::make_unique<QuickReturn>(g, link_inertias(parts.elements), std::move(drive));
-  check_start(*parts.mechanism, node);
   return parts;
 }
 

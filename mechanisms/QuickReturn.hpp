@@ -75,7 +75,8 @@ class QuickReturn final : public Mechanism {
   double block_mass_, ram_mass_;
 };
 
-// The YAML adapter (type quick_return): elements in the model form, the mechanism, a start check.
+// The YAML adapter (type quick_return): elements in the model form and the mechanism
+// (build_model() checks that it can start).
 MechanismParts read_quick_return(const SceneNode& node, const std::string& form);
 
 }  // namespace flexlink

@@ -35,7 +35,6 @@ MechanismParts read_slider_crank(const SceneNode& node, const std::string& form)
   g.slider_mass = slider.at("mass").non_negative();
   auto drive = make_drive_law(node.at("drive"));
   parts.mechanism = std::make_unique<SliderCrank>(g, link_inertias(parts.elements), std::move(drive));
-  check_start(*parts.mechanism, node);
   return parts;
 }
 

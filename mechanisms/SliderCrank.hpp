@@ -62,7 +62,8 @@ class SliderCrank final : public Mechanism {
   double slider_mass_;
 };
 
-// The YAML adapter (type slider_crank): elements in the model form, the mechanism, a start check.
+// The YAML adapter (type slider_crank): elements in the model form and the mechanism
+// (build_model() checks that it can start).
 MechanismParts read_slider_crank(const SceneNode& node, const std::string& form);
 
 }  // namespace flexlink

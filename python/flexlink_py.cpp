@@ -355,6 +355,7 @@ void validate(const PyScene& ps) {
     py::gil_scoped_release release;
     Model model = build_model(scene);
     Report::check_options(scene, *model.system);
+    RecordRows columns(scene, *model.system);  // output.links / output.points, as run checks them
     const double dt = scene.dt();
     MotionWatch toggles(*model.mechanism);  // toggles between the steps too, as the CLI's validate
     for (long n = 0; n <= scene.steps; ++n) {

@@ -31,6 +31,12 @@ endif()
 add_test(NAME package.consumer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check_consumer.sh
          ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/consumer)
 set_tests_properties(package.consumer PROPERTIES TIMEOUT 300 LABELS package)
+# info describes a linkage that cannot start or cannot make its motion; a 20 000-point link is
+# quick; Ctrl-C in info, validate and run before the time stepping: exit 130.
+add_test(NAME cli.info COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_info.sh
+         $<TARGET_FILE:flexlink_cli> ${PROJECT_SOURCE_DIR}/input/vesal_fourbar.yaml
+         ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs)
+set_tests_properties(cli.info PROPERTIES TIMEOUT 300)
 # Progress line on a terminal only (script(1) provides the pseudo-terminal).
 add_test(NAME cli.progress COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_progress.sh
          $<TARGET_FILE:flexlink_cli> ${PROJECT_SOURCE_DIR}/input/vesal_fourbar.yaml)

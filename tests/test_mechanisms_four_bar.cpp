@@ -157,8 +157,9 @@ TEST(FourBar, AssemblyFailureAtStartIsAnInputError) {
   const Scene s = load_scene(test::seed_scene_path(),
                              {"mechanism.links.crank.length=0.9", "mechanism.links.coupler.length=0.2",
                               "mechanism.links.rocker.length=0.2"});
+  EXPECT_NO_THROW(read_four_bar(s.mechanism, "load"));  // the adapter builds it; build_model checks the start
   try {
-    read_four_bar(s.mechanism, "load");
+    build_model(s);
     FAIL() << "no error";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("cannot assemble at crank angle 30 deg"), std::string::npos) << e.what();

@@ -252,7 +252,9 @@ TEST(SliderCrank, RegisteredAndRefusesAnUnreachableGuide) {
   std::string text = mechanism_yaml("right", kAccelerating);
   text.replace(text.find("offset: 0.04"), 12, "offset: 0.5");
   try {
-    read_slider_crank(testkit::yaml_node(text), "load");
+    const SceneNode node = testkit::yaml_node(text);
+    const MechanismParts parts = read_slider_crank(node, "load");  // builds; the start check refuses
+    check_start(*parts.mechanism, node);
     FAIL() << "accepted an unreachable guide";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("cannot reach the slider guide"), std::string::npos) << e.what();

@@ -1,0 +1,85 @@
+#include "analyses/CrankRange.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "core/Error.hpp"
+
+namespace flexlink {
+
+namespace {
+
+bool assembles(const Mechanism& m, double theta, double t) {
+  RigidState out;
+  try {
+    m.evaluate(DriveValue{t, theta, 0.0, 0.0}, out);
+    return true;
+  } catch (const KinematicsError&) {
+    return false;
+  }
+}
+
+// The change between a (assembles: ok_a) and b (the other way round), to 1e-12 rad.
+double boundary(const Mechanism& m, double a, double b, bool ok_a, double t) {
+  for (int i = 0; i < 60 && std::abs(b - a) > 1e-12; ++i) {
+    const double mid = 0.5 * (a + b);
+    (assembles(m, mid, t) == ok_a ? a : b) = mid;
+  }
+  return ok_a ? a : b;  // the end that assembles
+}
+
+}  // namespace
+
+CrankRanges crank_ranges(const Mechanism& m, int samples, double t) {
+  constexpr double turn = 2 * std::numbers::pi;
+  CrankRanges r;
+  r.samples = samples;
+  std::vector<char> ok(samples);
+  for (int i = 0; i < samples; ++i) ok[i] = assembles(m, turn * i / samples, t);
+  int count = 0;
+  for (char c : ok) count += c;
+  if (count == samples) {
+    r.full_turn = true;
+    r.ranges.push_back({0.0, turn});
+    return r;
+  }
+  if (count == 0) return r;
+  // Start from a sample that does not assemble, so every range has both ends inside the walk.
+  int first = 0;
+  while (ok[first]) ++first;
+  double from = 0;
+  for (int s = 1; s <= samples; ++s) {
+    const int i = (first + s) % samples, prev = (first + s - 1) % samples;
+    if (ok[i] == ok[prev]) continue;
+    const double a = turn * (first + s - 1) / samples, b = turn * (first + s) / samples;
+    if (ok[i]) {
+      from = boundary(m, b, a, true, t);
+    } else {
+      double to = boundary(m, a, b, true, t);
+      double f = std::fmod(from, turn);
+      if (f < 0) f += turn;
+      to = f + (to - from);
+      r.ranges.push_back({f, to});
+    }
+  }
+  std::sort(r.ranges.begin(), r.ranges.end(), [](const CrankRange& x, const CrankRange& y) { return x.from < y.from; });
+  return r;
+}
+
+std::string describe(const CrankRanges& r) {
+  if (r.full_turn) return fmt::format("full turn (assembles at all {} sampled crank angles)", r.samples);
+  if (r.ranges.empty())
+    return fmt::format("none: the linkage closes at none of {} crank angles over one turn", r.samples);
+  constexpr double to_deg = 180 / std::numbers::pi;
+  std::string out;
+  for (const CrankRange& c : r.ranges) {
+    out += fmt::format("{}{:.4f} .. {:.4f} deg", out.empty() ? "" : ", ", c.from * to_deg, c.to * to_deg);
+    if (c.to > 2 * std::numbers::pi) out += " (through 0 deg)";
+  }
+  return out + "; the crank cannot turn fully";
+}
+
+}  // namespace flexlink
