@@ -37,6 +37,27 @@ CrankRanges crank_ranges(const Mechanism& m, int samples, double t) {
   constexpr double turn = 2 * std::numbers::pi;
   CrankRanges r;
   r.samples = samples;
+  const double step = turn / samples, theta0 = m.drive().at(t).theta;
+  if (assembles(m, theta0, t)) {
+    // From the start angle both ways, one sample at a time: a mechanism that continues its
+    // position from the nearest solution found (the general linkage) stays on its branch.
+    int up = 0;
+    while (up < samples && assembles(m, theta0 + (up + 1) * step, t)) ++up;
+    if (up == samples) {
+      r.full_turn = true;
+      r.ranges.push_back({0.0, turn});
+      return r;
+    }
+    const double hi = boundary(m, theta0 + up * step, theta0 + (up + 1) * step, true, t);
+    int down = 0;
+    while (down < samples - up && assembles(m, theta0 - (down + 1) * step, t)) ++down;
+    const double lo = boundary(m, theta0 - down * step, theta0 - (down + 1) * step, true, t);
+    double from = std::fmod(lo, turn);
+    if (from < 0) from += turn;
+    r.ranges.push_back({from, from + (hi - lo)});
+    r.from_start = true;
+    return r;
+  }
   std::vector<char> ok(samples);
   for (int i = 0; i < samples; ++i) ok[i] = assembles(m, turn * i / samples, t);
   int count = 0;

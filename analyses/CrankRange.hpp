@@ -3,10 +3,13 @@
 // `flexlink info` prints them, so a scene whose linkage cannot start (or cannot turn through its
 // motion) is described rather than refused.
 //
-// Method: evaluate at `samples` evenly spaced crank angles over one turn (zero speed and
-// acceleration: assembly is a matter of position only), then bisect every change between a sample
-// that assembles and one that does not down to 1e-12 rad. A toggle position counts as not
-// assembling (evaluate throws there), so the ends of a range are the limit positions.
+// Method (zero speed and acceleration: assembly is a matter of position only): when the linkage
+// assembles at its start angle, walk from there both ways in steps of one turn / `samples` until it
+// does not, and bisect each end down to 1e-12 rad: the range the crank can reach from its start
+// (the general linkage continues its position from the nearest solution found, so it stays on its
+// branch). Otherwise evaluate at `samples` evenly spaced angles over one turn and bisect every
+// change between a sample that assembles and one that does not: every range. A toggle position
+// counts as not assembling (evaluate throws there), so the ends of a range are the limit positions.
 #include <string>
 #include <vector>
 
@@ -21,6 +24,7 @@ struct CrankRange {
 struct CrankRanges {
   std::vector<CrankRange> ranges;  // ascending, disjoint
   bool full_turn = false;          // assembles at every sample: the crank turns fully
+  bool from_start = false;         // the one range reachable from the start angle
   int samples = 0;
 };
 

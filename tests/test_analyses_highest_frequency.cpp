@@ -138,6 +138,22 @@ TEST(CrankRange, NonGrashofFourBarStopsAtItsLimitPositions) {
   EXPECT_NE(describe(r).find("250.5288 .. 469.4712 deg (through 0 deg)"), std::string::npos) << describe(r);
 }
 
+// The same loop as a general linkage (its positions continued from the nearest solution): crank 0.5,
+// coupler 0.45, rocker 0.45, ground 0.7 reach cos(theta) >= (0.25 + 0.49 - 0.81) / 0.7 = -0.1, the
+// range walked from the start angle (30 deg) both ways.
+TEST(CrankRange, GeneralLinkageStopsAtItsLimitPositions) {
+  const Scene s = load_scene(FLEXLINK_SOURCE_DIR "/input/linkage_vesal_fourbar.yaml",
+                             {"mechanism.links.crank.length=0.5", "mechanism.links.coupler.length=0.45",
+                              "mechanism.links.rocker.length=0.45"});
+  const auto parts = build_mechanism(s);
+  const CrankRanges r = crank_ranges(*parts->mechanism);
+  ASSERT_EQ(r.ranges.size(), 1u);
+  EXPECT_TRUE(r.from_start);
+  const double limit = std::acos(-0.1);
+  EXPECT_NEAR(r.ranges[0].from, 2 * std::numbers::pi - limit, 1e-6);
+  EXPECT_NEAR(r.ranges[0].to, 2 * std::numbers::pi + limit, 1e-6);
+}
+
 TEST(CrankRange, SeedTurnsFullyAndAnOpenLoopNowhere) {
   const auto seed = build_mechanism(load_scene(test::seed_scene_path()));
   EXPECT_TRUE(crank_ranges(*seed->mechanism).full_turn);
