@@ -157,7 +157,6 @@ MechanismParts read_linkage(const SceneNode& node, const std::string& form) {
   if (form == "hermite_fe")
     for (const auto& [item, message] : linkage->finite_element_problems()) item_node(node, item).fail(message);
   parts.mechanism = std::move(linkage);
-  check_start(*parts.mechanism, node);
   return parts;
 }
 
