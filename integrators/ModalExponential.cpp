@@ -3,12 +3,12 @@
 #include <fmt/format.h>
 
 #include <Eigen/Eigenvalues>
-#include <unsupported/Eigen/MatrixFunctions>
 
 #include <array>
 #include <cmath>
 
 #include "core/Error.hpp"
+#include "integrators/ModePropagator.hpp"
 
 namespace flexlink {
 
@@ -42,7 +42,7 @@ void ModalExponential::start(SecondOrderSystem& sys, LinearSolver& /*solver*/, S
       throw Error(fmt::format("modal_exponential: a link with {} DOFs exceeds its dense modal basis limit of {}",
                               b.size, kMaxBlock));
     const Eigen::MatrixXd Mb = dense_block(M, b), Kb = dense_block(K0_, b);
-    Block blk{b, {}, {}, {}};
+    Block blk{b, {}, {}, {}, 0, 0, {}};
     if (sys.symmetric()) {  // Phi^T M Phi = I, Phi^T K_e Phi = Lambda
       const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(Kb, Mb);
       if (es.info() != Eigen::Success)
@@ -92,6 +92,7 @@ void ModalExponential::start(SecondOrderSystem& sys, LinearSolver& /*solver*/, S
   to_modal(s.u, true, q_);
   to_modal(s.v, true, p_);
   gamma_ = Vector::Zero(n);
+  diag0_valid_ = false;
   raw_forcing(q_, g0_);
   if (consistent) {
     commit(s);
@@ -106,45 +107,39 @@ void ModalExponential::compute_propagators(double h) {
   const Eigen::Index n = lambda_.size();
   for (auto& t : table_) t.assign(static_cast<std::size_t>(n * kTaylor), {});
   shift_bound_.resize(n);
-  constexpr int B = 5, N = B * kTaylor;
-  Eigen::Matrix<double, N, N> W;
-  Eigen::Matrix<double, N, N> E;
+  // The propagators as polynomials of degree kTaylor - 1 in a shift lambda -> lambda + gamma,
+  // |gamma| <= Gamma: interpolation at the Chebyshev-Lobatto points gamma_j = Gamma cos(j pi / 4)
+  // (gamma = 0 among them, so the unshifted propagators are exact) of the closed forms
+  // (ModePropagator), converted to monomials in gamma for the Horner evaluation of each step.
+  static_assert(kTaylor == 5, "five Chebyshev-Lobatto points");
+  Eigen::Matrix<double, kTaylor, kTaylor> V;
+  Eigen::Matrix<double, kTaylor, 1> x;
+  for (int j = 0; j < kTaylor; ++j) {
+    x[j] = j == 2 ? 0.0 : std::cos(j * M_PI / (kTaylor - 1));
+    for (int k = 0; k < kTaylor; ++k) V(j, k) = std::pow(x[j], k);
+  }
+  const Eigen::Matrix<double, kTaylor, kTaylor> Vinv = V.inverse();
+  Eigen::Matrix<double, kTaylor, 10> values;
   for (Eigen::Index i = 0; i < n; ++i) {
-    // Balanced coordinates (sigma q, q'): the 2 x 2 block's entries stay near h omega.
     const double lambda = lambda_[i], d = damping_[i];
     const double sigma = std::max(std::sqrt(std::abs(lambda)), 1.0 / h);
-    // A shift gamma turns the phase by about gamma h / (2 sigma); kept below 0.03 rad the Taylor
-    // series below is exact to (0.03)^kTaylor / kTaylor! per step.
-    shift_bound_[i] = 0.06 * sigma / h;
+    // A shift gamma turns the phase by about gamma h / (2 sigma); kept below 0.03 rad the
+    // interpolant below is exact to about (0.03)^kTaylor / kTaylor! per step.
+    const double bound = 0.06 * sigma / h;
+    shift_bound_[i] = bound;
     for (int ci = 0; ci < 2; ++ci) {
-      const double c = ci == 0 ? 1.0 : 0.5;
-      // exp([[X, e2, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1], [0, 0, 0, 0]]) = [[e^X, phi1(X) e2, phi2(X) e2,
-      // phi3(X) e2], ...] (Sidje 1998, Theorem 1), X = c h A in balanced coordinates. Its Taylor
-      // coefficients in a shift lambda -> lambda + gamma are the blocks (0, k) of the exponential of
-      // the block-bidiagonal [[W, V, 0 ...], [0, W, V ...], ...] with V = dW/dlambda (Mathias 1996).
-      W.setZero();
-      for (int k = 0; k < kTaylor; ++k) {
-        const int o = B * k;
-        W(o + 0, o + 1) = c * h * sigma;
-        W(o + 1, o + 0) = -c * h * lambda / sigma;
-        W(o + 1, o + 1) = -c * h * d;
-        W(o + 1, o + 2) = 1.0;
-        W(o + 2, o + 3) = 1.0;
-        W(o + 3, o + 4) = 1.0;
-        if (k + 1 < kTaylor) W(o + 1, o + B) = -c * h / sigma;
+      const double tau = ci == 0 ? h : 0.5 * h;
+      for (int j = 0; j < kTaylor; ++j) {
+        const ModePropagator P = ModePropagator::compute(lambda + bound * x[j], d, tau);
+        // The order-2 step needs the first 8 (exp, phi_1, phi_2), order 4 all 10 (phi_3 too).
+        values.row(j) << P.eqq, P.eqp, P.epq, P.epp, P.phi_q[0], P.phi_p[0], P.phi_q[1], P.phi_p[1], P.phi_q[2],
+            P.phi_p[2];
       }
-      E = W.exp();
-      for (int k = 0; k < kTaylor; ++k) {
+      const Eigen::Matrix<double, kTaylor, 10> coef = Vinv * values;  // in x = gamma / Gamma
+      double scale = 1;
+      for (int k = 0; k < kTaylor; ++k, scale /= bound) {
         std::array<double, 10>& t = table_[ci][static_cast<std::size_t>(i * kTaylor + k)];
-        const int o = B * k;
-        t[0] = E(0, o + 0);
-        t[1] = E(0, o + 1) / sigma;
-        t[2] = E(1, o + 0) * sigma;
-        t[3] = E(1, o + 1);
-        for (int j = 0; j < 3; ++j) {
-          t[4 + j] = E(0, o + 2 + j) / sigma;
-          t[7 + j] = E(1, o + 2 + j);
-        }
+        for (int q = 0; q < 10; ++q) t[q] = coef(k, q) * scale;
       }
     }
   }
@@ -156,19 +151,20 @@ void ModalExponential::compute_propagators(double h) {
   ++propagator_count_;
 }
 
-void ModalExponential::shift_propagators() {
+template <int Count>
+void ModalExponential::shift_propagators(int fractions) {
   const Eigen::Index n = lambda_.size();
-  for (int ci = 0; ci < 2; ++ci) {
+  for (int ci = 0; ci < fractions; ++ci) {
     Propagator& P = ci == 0 ? full_ : half_;
-    for (Eigen::Index i = 0; i < n; ++i) {
+    const std::array<double, 10>* table = table_[ci].data();
+    for (Eigen::Index i = 0; i < n; ++i, table += kTaylor) {
       const double g = gamma_[i];
-      std::array<double, 10> v = table_[ci][static_cast<std::size_t>(i * kTaylor + kTaylor - 1)];
-      for (int k = kTaylor - 2; k >= 0; --k) {  // Horner in gamma
-        const std::array<double, 10>& t = table_[ci][static_cast<std::size_t>(i * kTaylor + k)];
-        for (int j = 0; j < 10; ++j) v[j] = t[j] + g * v[j];
-      }
+      double v[Count];
+      for (int j = 0; j < Count; ++j) v[j] = table[kTaylor - 1][j];
+      for (int k = kTaylor - 2; k >= 0; --k)  // Horner in gamma
+        for (int j = 0; j < Count; ++j) v[j] = table[k][j] + g * v[j];
       P.eqq[i] = v[0], P.eqp[i] = v[1], P.epq[i] = v[2], P.epp[i] = v[3];
-      for (int j = 0; j < 3; ++j) P.phi_q[j][i] = v[4 + j], P.phi_p[j][i] = v[7 + j];
+      for (int j = 0; j < Count / 2 - 2; ++j) P.phi_q[j][i] = v[4 + 2 * j], P.phi_p[j][i] = v[5 + 2 * j];
     }
   }
 }
@@ -177,7 +173,7 @@ void ModalExponential::modal_diagonal(int at, Vector& diag) const {
   diag.resize(lambda_.size());
   const Eigen::Map<const Vector> values(dK_[at].valuePtr(), dK_[at].nonZeros());
   for (const Block& b : blocks_)
-    diag.segment(b.range.offset, b.range.size).noalias() = b.shift_map * values.segment(b.first, b.count);
+    diag.segment(b.range.offset, b.range.size).noalias() = b.shift_map.lazyProduct(values.segment(b.first, b.count));
 }
 
 void ModalExponential::read_coefficients(SecondOrderSystem& sys, int at) {
@@ -191,14 +187,14 @@ void ModalExponential::read_coefficients(SecondOrderSystem& sys, int at) {
 void ModalExponential::to_physical(const Vector& modal, Vector& physical) const {
   physical.resize(modal.size());
   for (const Block& b : blocks_)
-    physical.segment(b.range.offset, b.range.size).noalias() = b.phi * modal.segment(b.range.offset, b.range.size);
+    physical.segment(b.range.offset, b.range.size).noalias() = b.phi.lazyProduct(modal.segment(b.range.offset, b.range.size));
 }
 
 void ModalExponential::to_modal(const Vector& physical, bool state, Vector& modal) const {
   modal.resize(physical.size());
   for (const Block& b : blocks_)
     modal.segment(b.range.offset, b.range.size).noalias() =
-        (state ? b.state_map : b.force_map) * physical.segment(b.range.offset, b.range.size);
+        (state ? b.state_map : b.force_map).lazyProduct(physical.segment(b.range.offset, b.range.size));
 }
 
 void ModalExponential::forcing(int at, const Vector& q, Vector& g) {
@@ -235,76 +231,91 @@ void ModalExponential::step(SecondOrderSystem& sys, LinearSolver& /*solver*/, do
     to_modal(s.u, true, q_);
     to_modal(s.v, true, p_);
     raw_forcing(q_, g0_);
+    diag0_valid_ = false;
   }
   if (std::abs(h - h_) > 1e-14 * h) compute_propagators(h);
   const Propagator &E = full_, &H = half_;
   // x+ = E x + h sum_j w_j(hA) G_j, q and q' rows.
-  auto advance = [&](const Propagator& P, Vector& q, Vector* p, auto&& weights_q, auto&& weights_p) {
+  auto stage = [&](const Propagator& P, Vector& q, auto&& weights_q) {  // q row only
     q = P.eqq.cwiseProduct(q_) + P.eqp.cwiseProduct(p_) + h * weights_q;
-    if (p) *p = P.epq.cwiseProduct(q_) + P.epp.cwiseProduct(p_) + h * weights_p;
+  };
+  auto advance = [&](const Propagator& P, auto&& weights_q, auto&& weights_p) {
+    qn_ = P.eqq.cwiseProduct(q_) + P.eqp.cwiseProduct(p_) + h * weights_q;
+    pn_ = P.epq.cwiseProduct(q_) + P.epp.cwiseProduct(p_) + h * weights_p;
   };
   // The diagonal of Phi^-1 M^-1 dK Phi over the step (the frequency shifts), clipped to where the
-  // Taylor series in the shift is exact, moves into the propagators; any value is a valid split.
-  auto choose_shift = [&](const Vector& diag) {
-    gamma_ = diag.cwiseMax(-shift_bound_).cwiseMin(shift_bound_);
-    shift_propagators();
-  };
-  Vector qn, pn, g1;
+  // interpolated propagators are exact, moves into the propagators; any value is a valid split.
+  auto clip = [&](const auto& diag) { gamma_ = diag.cwiseMax(-shift_bound_).cwiseMin(shift_bound_); };
   if (order_ == 2) {
     sys.set_time(t0 + h);
     read_coefficients(sys, 2);
-    modal_diagonal(0, diag_);
-    modal_diagonal(2, g_[0]);
-    choose_shift(0.5 * (diag_ + g_[0]));
-    g1 = g0_ + gamma_.cwiseProduct(q_);
-    advance(E, qs_, nullptr, E.phi_q[0].cwiseProduct(g1), Vector());
+    // The diagonal at t_n is the previous step's at t_n + h (same coefficients, dK_ swapped).
+    if (!diag0_valid_) modal_diagonal(0, diag0_);
+    modal_diagonal(2, diag2_);
+    clip(0.5 * (diag0_ + diag2_));
+    shift_propagators<8>(1);  // exp(hA), phi_1, phi_2 only
+    g1_ = g0_ + gamma_.cwiseProduct(q_);
+    stage(E, qs_, E.phi_q[0].cwiseProduct(g1_));
     forcing(2, qs_, g_[1]);
-    const Vector wq0 = E.phi_q[0] - E.phi_q[1], wp0 = E.phi_p[0] - E.phi_p[1];
-    advance(E, qn, &pn, wq0.cwiseProduct(g1) + E.phi_q[1].cwiseProduct(g_[1]),
-            wp0.cwiseProduct(g1) + E.phi_p[1].cwiseProduct(g_[1]));
+    advance(E, (E.phi_q[0] - E.phi_q[1]).cwiseProduct(g1_) + E.phi_q[1].cwiseProduct(g_[1]),
+            (E.phi_p[0] - E.phi_p[1]).cwiseProduct(g1_) + E.phi_p[1].cwiseProduct(g_[1]));
+    std::swap(diag0_, diag2_);
+    diag0_valid_ = true;
   } else {
     // Hochbruck & Ostermann (2005), (5.19): c = (0, 1/2, 1/2, 1, 1/2); phi_{k,i} = phi_k(c_i h A).
     sys.set_time(t0 + h / 2);
     read_coefficients(sys, 1);
     sys.set_time(t0 + h);
     read_coefficients(sys, 2);
-    modal_diagonal(1, diag_);
-    choose_shift(diag_);
-    g1 = g0_ + gamma_.cwiseProduct(q_);
+    modal_diagonal(1, diag2_);
+    clip(diag2_);
+    shift_propagators<10>(2);
+    diag0_valid_ = false;
+    g1_ = g0_ + gamma_.cwiseProduct(q_);
+    const Vector& g1 = g1_;
     const Vector(&p1q)[3] = H.phi_q;                    // phi_k(h A / 2), q rows
     const Vector(&pq)[3] = E.phi_q, (&pp)[3] = E.phi_p;  // phi_k(h A)
     // U2 = E(h/2) x + h/2 phi_{1,2} G1
-    advance(H, qs_, nullptr, (0.5 * p1q[0]).cwiseProduct(g1), Vector());
+    stage(H, qs_, (0.5 * p1q[0]).cwiseProduct(g1));
     forcing(1, qs_, g_[1]);
     // U3 = E(h/2) x + h [(phi_{1,3}/2 - phi_{2,3}) G1 + phi_{2,3} G2]
-    advance(H, qs_, nullptr, (0.5 * p1q[0] - p1q[1]).cwiseProduct(g1) + p1q[1].cwiseProduct(g_[1]), Vector());
+    stage(H, qs_, (0.5 * p1q[0] - p1q[1]).cwiseProduct(g1) + p1q[1].cwiseProduct(g_[1]));
     forcing(1, qs_, g_[2]);
     // U4 = E(h) x + h [(phi_{1,4} - 2 phi_{2,4}) G1 + phi_{2,4} (G2 + G3)]
-    const Vector g23 = g_[1] + g_[2];
-    advance(E, qs_, nullptr, (pq[0] - 2 * pq[1]).cwiseProduct(g1) + pq[1].cwiseProduct(g23), Vector());
+    g_[2] += g_[1];  // G2 + G3
+    const Vector& g23 = g_[2];
+    stage(E, qs_, (pq[0] - 2 * pq[1]).cwiseProduct(g1) + pq[1].cwiseProduct(g23));
     forcing(2, qs_, g_[3]);
     // U5 = E(h/2) x + h [a51 G1 + a52 (G2 + G3) + a54 G4],
     // a52 = phi_{2,5}/2 - phi_{3,4} + phi_{2,4}/4 - phi_{3,5}/2, a54 = phi_{2,5}/4 - a52,
     // a51 = phi_{1,5}/2 - 2 a52 - a54.
-    const Vector a52 = 0.5 * p1q[1] - pq[2] + 0.25 * pq[1] - 0.5 * p1q[2];
-    const Vector a54 = 0.25 * p1q[1] - a52;
-    const Vector a51 = 0.5 * p1q[0] - 2 * a52 - a54;
-    advance(H, qs_, nullptr, a51.cwiseProduct(g1) + a52.cwiseProduct(g23) + a54.cwiseProduct(g_[3]), Vector());
+    auto a52 = 0.5 * p1q[1] - pq[2] + 0.25 * pq[1] - 0.5 * p1q[2];
+    auto a54 = 0.25 * p1q[1] - a52;
+    auto a51 = 0.5 * p1q[0] - 2 * a52 - a54;
+    stage(H, qs_, a51.cwiseProduct(g1) + a52.cwiseProduct(g23) + a54.cwiseProduct(g_[3]));
     forcing(1, qs_, g_[4]);
     // x+ = E(h) x + h [(phi1 - 3 phi2 + 4 phi3) G1 + (-phi2 + 4 phi3) G4 + (4 phi2 - 8 phi3) G5]
     auto combine = [&](const Vector(&f)[3]) {
-      return Vector((f[0] - 3 * f[1] + 4 * f[2]).cwiseProduct(g1) + (4 * f[2] - f[1]).cwiseProduct(g_[3]) +
-                    (4 * f[1] - 8 * f[2]).cwiseProduct(g_[4]));
+      return (f[0] - 3 * f[1] + 4 * f[2]).cwiseProduct(g1) + (4 * f[2] - f[1]).cwiseProduct(g_[3]) +
+             (4 * f[1] - 8 * f[2]).cwiseProduct(g_[4]);
     };
-    advance(E, qn, &pn, combine(pq), combine(pp));
+    advance(E, combine(pq), combine(pp));
   }
-  q_.swap(qn);
-  p_.swap(pn);
+  q_.swap(qn_);
+  p_.swap(pn_);
   std::swap(F_[0], F_[2]);
   std::swap(dK_[0], dK_[2]);
-  raw_forcing(q_, g0_);
   s.t = t0 + h;
-  commit(s);
+  // u, v at t_n + h; the modal forcing there (the next step's first stage) from that u; the
+  // acceleration q'' = g - d q' - lambda q.
+  to_physical(q_, s.u);
+  to_physical(p_, s.v);
+  r_.noalias() = dK_[0] * s.u;
+  r_ = F_[0] - r_;
+  to_modal(r_, false, g0_);
+  qs_ = g0_ - damping_.cwiseProduct(p_) - lambda_.cwiseProduct(q_);
+  to_physical(qs_, s.a);
+  last_t_ = s.t, last_u_ = s.u, last_v_ = s.v;
   ++stats_.steps;
 }
 

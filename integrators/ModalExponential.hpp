@@ -11,8 +11,9 @@
 //     q_i'' + d_i q_i' + lambda_i q_i = g_i(t, q),   g = Phi^T (F(t) - dK(t) Phi q),
 // i.e. x' = A x + e2 g with x = (q_i, q_i') and A = [[0, 1], [-lambda_i, -d_i]] constant.
 // The per-mode propagators exp(c h A) and phi_k(c h A) e2 (k = 1, 2, 3; c = 1/2, 1) for the run's
-// constant step are computed once (Eigen's Pade scaling and squaring on a 5 x 5 augmented matrix
-// per mode, balanced; Sidje, ACM TOMS 24, 1998, Theorem 1); the step loop evaluates only g and
+// constant step are computed once, in closed form (ModePropagator: underdamped, critically damped
+// and overdamped modes), as degree-4 polynomials in a shift of lambda (interpolated at five
+// Chebyshev-Lobatto points); the step loop evaluates only g, the shifted propagators (Horner) and
 // 2 x 2 updates per mode. Schemes (M. Hochbruck, A. Ostermann, "Explicit exponential Runge-Kutta
 // methods for semilinear parabolic problems", SIAM J. Numer. Anal. 43, 2005; Acta Numerica 19,
 // 2010, sec. 2.3):
@@ -53,15 +54,19 @@ class ModalExponential final : public Integrator {
   long propagator_computations() const { return propagator_count_; }
 
  private:
+  // Row-major, multiplied coefficient-wise (lazyProduct): for the small dense blocks of a link
+  // (28 DOFs in three blocks on the seed) this avoids the general matrix-vector kernel's set-up,
+  // which cost a quarter of a step.
+  using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   struct Block {
     DiagonalBlock range;
-    Eigen::MatrixXd phi;         // u = Phi q
-    Eigen::MatrixXd state_map;   // q = state_map u: Phi^T M (symmetric), Phi^-1 (otherwise)
-    Eigen::MatrixXd force_map;   // modal force = force_map r: Phi^T (symmetric), Phi^-1 M^-1
+    RowMatrix phi;         // u = Phi q
+    RowMatrix state_map;   // q = state_map u: Phi^T M (symmetric), Phi^-1 (otherwise)
+    RowMatrix force_map;   // modal force = force_map r: Phi^T (symmetric), Phi^-1 M^-1
     // The block's entries are the values [first, first + count) of the pattern (it is block-
     // diagonal, column-major); diag(force_map dK Phi) = shift_map * those values of dK.
     Eigen::Index first = 0, count = 0;
-    Eigen::MatrixXd shift_map;
+    RowMatrix shift_map;
   };
   // Per mode, for one fraction c of the step: exp(c h A) and the vectors phi_k(c h A) e2.
   struct Propagator {
@@ -69,11 +74,13 @@ class ModalExponential final : public Integrator {
     Vector phi_q[3], phi_p[3];       // phi_k(c h A) e2, k = 1, 2, 3: q and q' rows
   };
 
-  static constexpr int kTaylor = 5;  // terms of the Taylor series of the propagators in a shift of lambda
+  static constexpr int kTaylor = 5;  // coefficients of the propagators' polynomial in a shift of lambda
 
   void compute_propagators(double h);
-  // full_ and half_ for the shifted stiffness lambda + gamma_ (Horner in the tables).
-  void shift_propagators();
+  // full_ (and half_ if fractions = 2) for the shifted stiffness lambda + gamma_ (Horner in the
+  // tables); Count = 8: exp, phi_1, phi_2 (order 2), 10: phi_3 too.
+  template <int Count>
+  void shift_propagators(int fractions);
   // The diagonal of the modal dK at `at`.
   void modal_diagonal(int at, Vector& diag) const;
   // Phi^-1 M^-1 (F - dK u) at t_n (no shift).
@@ -94,17 +101,20 @@ class ModalExponential final : public Integrator {
   Vector F_[3];
   double h_ = 0;
   Propagator full_, half_;
-  // Per mode and fraction c (0: h, 1: h/2), kTaylor Taylor coefficients in the shift of: exp(c h A)
-  // (qq, qp, pq, pp), phi_k(c h A) e2 q rows (k = 1..3), p rows.
+  // Per mode and fraction c (0: h, 1: h/2), kTaylor polynomial coefficients in the shift of: exp(c h A)
+  // (qq, qp, pq, pp), then phi_k(c h A) e2 (q row, q' row) for k = 1, 2, 3.
   std::vector<std::array<double, 10>> table_[2];
-  Vector gamma_, shift_bound_, diag_;
+  Vector gamma_, shift_bound_;
   // Modal state and the forcing at its time, kept between steps; last_* detects a state changed
   // from outside between steps (then q, q' are recomputed from it).
   Vector q_, p_, g0_;
   double last_t_ = 0;
   Vector last_u_, last_v_;
   bool valid_ = false;
-  Vector u_, r_, qs_, ps_, g_[5];  // scratch
+  // The diagonal of the modal dK at t_n (valid: kept from the previous step's t_n + h) and t_n + h.
+  Vector diag0_, diag2_;
+  bool diag0_valid_ = false;
+  Vector u_, r_, qs_, ps_, g1_, qn_, pn_, g_[5];  // scratch
 };
 
 }  // namespace flexlink
