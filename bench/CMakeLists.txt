@@ -37,3 +37,8 @@ target_link_libraries(bench_steady PRIVATE flexlink)
 add_executable(fe_accuracy_cost fe_accuracy_cost.cpp)
 target_link_libraries(fe_accuracy_cost PRIVATE flexlink)
 target_compile_definitions(fe_accuracy_cost PRIVATE FLEXLINK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Where a short run's time goes (scene, model, start, first step with modal_exponential's propagators, steps).
+add_executable(one_time_costs one_time_costs.cpp)
+target_link_libraries(one_time_costs PRIVATE flexlink)
+target_compile_definitions(one_time_costs PRIVATE FLEXLINK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
