@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cmath>
+#include <numbers>
 
 #include "core/Error.hpp"
 #include "integrators/ModePropagator.hpp"
@@ -115,7 +116,7 @@ void ModalExponential::compute_propagators(double h) {
   Eigen::Matrix<double, kTaylor, kTaylor> V;
   Eigen::Matrix<double, kTaylor, 1> x;
   for (int j = 0; j < kTaylor; ++j) {
-    x[j] = j == 2 ? 0.0 : std::cos(j * M_PI / (kTaylor - 1));
+    x[j] = j == 2 ? 0.0 : std::cos(j * std::numbers::pi / (kTaylor - 1));
     for (int k = 0; k < kTaylor; ++k) V(j, k) = std::pow(x[j], k);
   }
   const Eigen::Matrix<double, kTaylor, kTaylor> Vinv = V.inverse();

@@ -55,8 +55,8 @@ class ModalExponential final : public Integrator {
 
  private:
   // Row-major, multiplied coefficient-wise (lazyProduct): for the small dense blocks of a link
-  // (28 DOFs in three blocks on the seed) this avoids the general matrix-vector kernel's set-up,
-  // which cost a quarter of a step.
+  // (28 DOFs in three blocks on the seed) this avoids the set-up of Eigen's general matrix-vector
+  // kernel, whose 21 calls per step took 27 % of an order-2 step in a profile.
   using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   struct Block {
     DiagonalBlock range;
