@@ -10,6 +10,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -72,6 +73,8 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  // Line-buffered: a long sweep redirected to a file shows its progress and loses nothing when stopped.
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);
   std::vector<std::string> base = {"output={fields: [deflection]}"};
   if (damped) base.push_back("damping.rayleigh_stiffness=2.58e-4");
   const Eigen::MatrixXd ref = samples(base, "modal_exponential, order: 4", 76800);
