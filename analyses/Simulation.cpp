@@ -40,7 +40,7 @@ Model build_model(const Scene& scene) {
   m.mechanism = std::shared_ptr<const Mechanism>(std::move(parts->mechanism));
   if (fe) {  // finite-element links share their hinge translations (model/HingeCoupling.hpp)
     DofMap map = couple_hinges(parts->elements, m.mechanism->topology(),
-                               {scene.model.crank_root == "clamped", scene.model.mass == "lumped"});
+                               {.crank_clamped = scene.model.crank_root == "clamped", .lumped_mass = scene.model.mass == "lumped", .slots = {}});
     m.system = std::make_unique<ElasticModel>(m.mechanism, std::move(parts->elements), std::move(map),
                                               scene.damping.mass, scene.damping.stiffness,
                                               scene.model.geometric_stiffness);

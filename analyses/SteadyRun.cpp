@@ -220,15 +220,16 @@ class FileRecording : public CycleRecording {
     fs::create_directories(dir_);
     recorder_.emplace(scene, model, dir_);
     model_ = &model;
-    if (keep_curves_)
-      for (int k = 0; k < model.element_count(); ++k)
-        if (model.element(k).dofs() > 0) {
-          curve_of_.push_back(static_cast<int>(curves_.size()));
-          curves_.push_back({.name = model.element(k).name(), .crank_deg = {}, .deflection = {}, .moment = {},
-                             .stress = {}, .deflection_point = {}, .moment_point = {}, .stress_point = {}});
-        } else {
-          curve_of_.push_back(-1);
-        }
+    if (!keep_curves_) return;
+    for (int k = 0; k < model.element_count(); ++k) {
+      if (model.element(k).dofs() > 0) {
+        curve_of_.push_back(static_cast<int>(curves_.size()));
+        curves_.push_back({.name = model.element(k).name(), .crank_deg = {}, .deflection = {}, .moment = {},
+                           .stress = {}, .deflection_point = {}, .moment_point = {}, .stress_point = {}});
+      } else {
+        curve_of_.push_back(-1);
+      }
+    }
   }
   void record(const RigidState& rigid, const Vector& u) override {
     recorder_->record(rigid, u);
