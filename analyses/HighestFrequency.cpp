@@ -37,6 +37,10 @@ double eigenvalue_bound(const SecondOrderSystem& sys, const DiagonalBlock& b) {
   return bound;
 }
 
+double eigenvalue_resolution(const SecondOrderSystem& sys, const DiagonalBlock& b) {
+  return 100 * std::numeric_limits<double>::epsilon() * eigenvalue_bound(sys, b);
+}
+
 double HighestFrequency::operator()(const SecondOrderSystem& sys) {
   SparseMatrix K = sys.pattern();
   sys.assemble(0.0, 0.0, 1.0, K);

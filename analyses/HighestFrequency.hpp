@@ -68,5 +68,8 @@ double highest_frequency(const SecondOrderSystem& sys);
 // error on the block is about eps times lambda_max, so an eigenvalue whose size is within a few
 // hundred eps of this bound has no correct digit (a 20 000-point lumped_fd link's first one).
 double eigenvalue_bound(const SecondOrderSystem& sys, const DiagonalBlock& block);
+// 100 eps eigenvalue_bound: an eigenvalue |lambda| below it is not known to 1 % (its frequency is
+// not resolved in double precision; about lambda_max / |lambda_1| > 4.5e13).
+double eigenvalue_resolution(const SecondOrderSystem& sys, const DiagonalBlock& block);
 
 }  // namespace flexlink

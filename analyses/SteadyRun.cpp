@@ -12,6 +12,7 @@
 #include <optional>
 #include <thread>
 
+#include "analyses/HighestFrequency.hpp"
 #include "core/Error.hpp"
 #include "output/JsonText.hpp"
 #include "integrators/IntegratorRegistry.hpp"
@@ -315,6 +316,19 @@ long steps_per_revolution(const Scene& scene, const CycleOptions& o) {
   return std::max<long>(16, std::lround(T / dt));
 }
 
+// A first frequency that rounding in K alone moves by more than 1 % (analyses/HighestFrequency's
+// eigenvalue_resolution; a very fine lumped_fd link: lambda_max / lambda_1 grows like N^4) is
+// refused, not written.
+void require_resolved(const SecondOrderSystem& sys, const BlockModes& b, const std::string& link) {
+  const double lambda1 = b.omega[0] * std::abs(b.omega[0]);
+  const double resolution = eigenvalue_resolution(sys, b.block);
+  if (!(std::abs(lambda1) >= resolution))
+    throw NumericalError(fmt::format(
+        "modes: the first frequency of link {} is not resolved in double precision (rounding in K moves it by up "
+        "to about {:.3g} rad/s: lambda_max / |lambda_1| is above 4.5e13 with {} DOFs); use fewer mass points",
+        link, std::sqrt(resolution / 100), b.block.size));
+}
+
 ModesTable frozen_cycle(Model& model, double omega, const CycleOptions& o, std::vector<LinkCycle>& links) {
   ModesTable table;
   const double T = 2 * kPi / omega;
@@ -335,6 +349,7 @@ ModesTable frozen_cycle(Model& model, double omega, const CycleOptions& o, std::
     for (const BlockModes& b : frozen_modes(*model.system, mo)) {
       const int k = link_of_block(*model.system, b.block);
       if (k < 0) continue;
+      if (j == 0) require_resolved(*model.system, b, links[k].name);
       row[k].assign(b.omega.data(), b.omega.data() + b.omega.size());
       for (int i = 0; i < b.omega.size(); ++i) {
         links[k].omega_min[i] = std::min(links[k].omega_min[i], b.omega[i]);

@@ -71,6 +71,11 @@ std::vector<std::string> resolution_warnings(const Scene& scene, Model& model) {
   const long samples = std::min<long>(scene.steps, 8);
   ModesOptions first;
   first.count = 1;
+  // The moment form's blocks are not symmetric: frozen_modes solves them densely up to its dense
+  // limit only, and a warning must not make a valid run fail. Above it this check is not made.
+  if (!sys.symmetric())
+    for (const DiagonalBlock& d : diagonal_blocks(sys.pattern()))
+      if (d.size > first.dense_limit) return {};
   std::vector<BlockModes> blocks;  // per block: its largest first frequency over the samples
   std::vector<double> at;          // and where
   for (long k = 0; k <= samples; ++k) {

@@ -245,11 +245,9 @@ void print_info(const std::string& scene_file, const Scene& scene, bool quiet) {
       if (n > 0 && off >= b.block.offset && off < b.block.offset + b.block.size)
         names += (names.empty() ? "" : "+") + model.system->element(k).name();
     }
-    // Rounding in K alone moves every eigenvalue by about eps lambda_max: below 100 eps lambda_max
-    // the first one is not known to 1 % (the stiffness of a very fine lumped link spans more than
-    // double precision holds).
+    // The stiffness of a very fine lumped link spans more than double precision holds.
     const double lambda1 = b.omega[0] * std::abs(b.omega[0]);
-    const double resolution = 100 * std::numeric_limits<double>::epsilon() * eigenvalue_bound(*model.system, b.block);
+    const double resolution = eigenvalue_resolution(*model.system, b.block);
     if (std::abs(lambda1) < resolution)
       fmt::print("frequency    {:<8} not resolved in double precision: rounding in K moves it by up to about "
                  "{:.3g} rad/s (lambda_max / |lambda_1| above 4.5e13); fewer mass points resolve it\n",
@@ -339,12 +337,17 @@ int main(int argc, char** argv) {
       const std::string what = *steady ? "steady" : *modes ? "modes" : "sweep";
       const std::filesystem::path dir =
           out_dir.empty() ? std::filesystem::path("out") / scene.name / what : std::filesystem::path(out_dir);
+      // Ctrl-C between the time steps of every revolution (the first, which builds the one-revolution
+      // map, can take minutes); nothing of this run is published (output/OutputDirectory).
+      cycle.between_steps = [what] {
+        if (g_stop_signal) check_interrupt(fmt::format("during the {} analysis", what));
+      };
       if (*sweep) {
         sweep_options.speeds = parse_speed_range(speed_range);
         sweep_options.cycle = cycle;
         const bool tty = !quiet && isatty(STDERR_FILENO);
         const auto results = sweep_scene(scene_file, overrides, dir, sweep_options, [&](int done, int total) {
-          check_interrupt(done, 0.0);
+          if (g_stop_signal) check_interrupt(fmt::format("during the sweep ({} of {} speeds done)", done, total));
           if (tty) fmt::print(stderr, "\rsweep: {}/{} speeds", done, total), std::fflush(stderr);
         });
         if (tty) fmt::print(stderr, "\r{:40}\r", "");

@@ -50,9 +50,10 @@ std::vector<std::string> listed_in_summary(const fs::path& summary) {
 }  // namespace
 
 const std::vector<std::string>& OutputDirectory::known_names() {
-  static const std::vector<std::string> names{"deflection.csv", "moment.csv", "stress.csv",
-                                              "reactions.csv",  "report.html", "summary.json",
-                                              "modes.csv",      "sweep.csv"};
+  static const std::vector<std::string> names{
+      "deflection.csv", "moment.csv",     "stress.csv",     "slope.csv",   "axial.csv",
+      "axial_stress.csv", "stress_max.csv", "stress_min.csv", "hinges.csv",  "reactions.csv",
+      "report.html",    "summary.json",   "modes.csv",      "sweep.csv"};
   return names;
 }
 

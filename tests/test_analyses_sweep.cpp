@@ -8,7 +8,9 @@
 #include <yaml-cpp/yaml.h>
 
 #include <filesystem>
+#include <cmath>
 #include <fstream>
+#include <numbers>
 #include <set>
 #include <sstream>
 
@@ -276,6 +278,34 @@ TEST(AnalysesSweep, SweepReportHasTheStabilityChartAndTheCampbellDiagram) {
   EXPECT_EQ(s["harmonics"].as<int>(), 10);
   EXPECT_TRUE(s["unstable_zones"].IsSequence());
   expect_listed_set(dir);
+}
+
+// A lumped_fd link so fine that lambda_max / lambda_1 (about 0.16 N^4) exceeds what double precision
+// holds: its first frequency is refused with the reason, not written; at 500 points it is resolved
+// and equals the pinned-pinned value (pi/L)^2 sqrt(EI/(rho A)) of input/slider_crank_ellenbroek.yaml's
+// rod (0.3 m, d = 6 mm steel) to the lumped model's error, -pi^2/(12 N^2) relative.
+TEST(AnalysesSweep, ModesRefuseAFrequencyBeyondDoublePrecision) {
+  CycleOptions o;
+  o.angles = 2;
+  o.modes = 1;
+  ModesTable table;
+  const Scene fine = load_scene(kScene, {"mechanism.links.rod.mass_points=6000", "model.geometric_stiffness=false",
+                                         "mechanism.drive.omega=1e-3"});
+  try {
+    modes_cycle(fine, o, table);
+    FAIL() << "no error";
+  } catch (const NumericalError& e) {
+    EXPECT_NE(std::string(e.what()).find("link rod is not resolved in double precision"), std::string::npos)
+        << e.what();
+  }
+  const Scene resolved = load_scene(kScene, {"mechanism.links.rod.mass_points=500", "model.geometric_stiffness=false",
+                                             "mechanism.drive.omega=1e-3"});
+  const CycleSummary s = modes_cycle(resolved, o, table);
+  ASSERT_EQ(s.links.size(), 2u);
+  const double pi = std::numbers::pi, d = 6e-3, L = 0.3;
+  const double EI = 2.0e11 * pi * std::pow(d, 4) / 64, rhoA = 7870 * pi * d * d / 4;
+  const double exact = std::pow(pi / L, 2) * std::sqrt(EI / rhoA);
+  EXPECT_NEAR(s.links[1].omega_min.at(0) / exact - 1, -pi * pi / (12.0 * 501 * 501), 2e-6);
 }
 
 }  // namespace

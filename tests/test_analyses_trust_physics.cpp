@@ -196,6 +196,17 @@ TEST(Warnings, StepThatDoesNotResolveALinkFrequency) {
   EXPECT_EQ(wm[0].find("rocker"), std::string::npos);
 }
 
+// The moment form's links are non-symmetric blocks, which the frozen-mode solver takes only up to
+// its dense limit (400 DOFs): a 450-point moment-form coupler runs, and the resolution check is
+// simply not made for it instead of failing the run.
+TEST(Warnings, ResolutionCheckNeverFailsAMomentFormRun) {
+  const Scene s = load_scene(test::seed_scene_path(),
+                             {"model.form=moment", "mechanism.links.coupler.mass_points=450", "time.steps=10"});
+  Model m = build_model(s);
+  EXPECT_NO_THROW(model_warnings(s, m));
+  EXPECT_NO_THROW(run_scene(s, m, fresh_dir("moment_450")));
+}
+
 // A forced run past the stable step: the warning once, and the stability walk of the check reused
 // by the run (model.stability, one object).
 TEST(Warnings, ForcedStepWarnedOnceWithOneStabilityWalk) {

@@ -133,7 +133,7 @@ def study(scene, grid: Mapping[str, Sequence], analysis: str = "run", executor=N
 
     Columns: the grid keys (one per key, in grid order), then per elastic link
     "<link>.max_abs_stress" (Pa, when stress is recorded) and "<link>.max_abs_deflection" (m), the
-    peaks over the recorded steps as in summary.json; "seconds" (the case's wall time) and
+    peaks over every computed step as in summary.json; "seconds" (the case's wall time) and
     "error" (the message of a case that failed, else missing). Rows follow the grid's product order.
     Result columns are pandas' nullable Float64: a failed case has missing values, never NaN.
     "steady" adds "<link>.rho" per elastic link and "rho", "verdict" (text) after the link columns;

@@ -29,5 +29,24 @@ shopt -s nullglob dotglob
 left=("$work"/out/*)
 [ ${#left[@]} -eq 0 ] || { echo "FAIL: files left: ${left[*]}"; fail=1; }
 echo "stderr: ${lines[0]:-}"
-[ "$fail" -eq 0 ] && echo "interrupt: 1 passed, 0 failed"
+
+# SIGINT during the first revolution of a steady-state analysis (the one-revolution map of a
+# 1500-point rod at 20 000 steps takes far longer than the wait): 130, one line, nothing published.
+ellenbroek=$(dirname "$scene")/slider_crank_ellenbroek.yaml
+"$bin" steady "$ellenbroek" --out "$work/steady" --steps-per-rev 20000 --set mechanism.links.rod.mass_points=1500 \
+  >"$work/stdout" 2>"$work/stderr" &
+pid=$!
+sleep 1.5
+kill -INT "$pid"
+wait "$pid"
+code=$?
+[ "$code" -eq 130 ] || { echo "FAIL: steady exit code $code, expected 130"; fail=1; }
+mapfile -t lines <"$work/stderr"
+[ ${#lines[@]} -eq 1 ] || { echo "FAIL: steady stderr has ${#lines[@]} lines"; fail=1; }
+[[ "${lines[0]:-}" == "flexlink: interrupted by SIGINT during the steady analysis; nothing was written" ]] ||
+  { echo "FAIL: steady message: ${lines[0]:-}"; fail=1; }
+left=("$work"/steady/*)
+[ ${#left[@]} -eq 0 ] || { echo "FAIL: steady files left: ${left[*]}"; fail=1; }
+echo "stderr: ${lines[0]:-}"
+[ "$fail" -eq 0 ] && echo "interrupt: 2 passed, 0 failed"
 exit "$fail"
