@@ -5,12 +5,13 @@
 #      configures and builds build/
 #   2. ctest in build/: unit tests, bad inputs, SIGINT, report.html in headless Chromium,
 #      cmake --install + a consumer project
-#   3. the suite built by clang with AddressSanitizer + UndefinedBehaviorSanitizer in build-asan/:
-#      its ctest, then every scene of input/ through run --report, validate and info
-#      (scripts/sanitize_scenes.sh); then the same scenes with build/flexlink under valgrind memcheck
-#   4. two fuzzers (clang, libFuzzer) in build-fuzz/, FLEXLINK_FUZZ_SECONDS (>= 60) each, with a
-#      seed corpus from input/ and tests/bad_inputs/: the scene loader, and the whole run path with
-#      the report on (small step counts and mass points)
+#   3. one clang build in build-asan/ with AddressSanitizer + UndefinedBehaviorSanitizer and the
+#      fuzzers' coverage instrumentation (one compile serves both): its ctest, then every scene of
+#      input/ through run --report, validate and info (scripts/sanitize_scenes.sh); then the same
+#      scenes with build/flexlink under valgrind memcheck
+#   4. two fuzzers (libFuzzer) from build-asan/, FLEXLINK_FUZZ_SECONDS (>= 60) each, with a seed
+#      corpus from input/ and tests/bad_inputs/: the scene loader, and the whole run path with the
+#      report on (small step counts and mass points)
 #   scripts/test.sh           # everything
 #   scripts/test.sh --quick   # parts 1 and 2 only
 set -euo pipefail
@@ -36,9 +37,12 @@ if ! $quick; then
   asan() {
     # clang's AddressSanitizer: gcc's misses a write one element before an Eigen vector (Eigen's
     # aligned allocator leaves that byte addressable), clang's reports it. clang's UBSan also
-    # checks float-to-integer conversions that overflow.
+    # checks float-to-integer conversions that overflow. The fuzzers' coverage instrumentation
+    # (-fsanitize=fuzzer-no-link) is in the same compile: the tests and the CLI run with it, the
+    # fuzz targets link libFuzzer; line tables are all a sanitizer report needs.
     CC=clang CXX=clang++ cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFLEXLINK_SANITIZE=ON \
-      -DFLEXLINK_BUILD_BENCH=OFF >/dev/null
+      -DFLEXLINK_BUILD_FUZZER=ON -DFLEXLINK_BUILD_BENCH=OFF \
+      -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -gline-tables-only -DNDEBUG" >/dev/null
     cmake --build build-asan --parallel "$jobs"
     export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
     # The browser and packaging tests exercise Chromium and CMake, not flexlink's code paths.
@@ -51,17 +55,11 @@ if ! $quick; then
   # The Release build under valgrind memcheck: the same scenes, with the optimised code.
   part "valgrind memcheck, scenes" scripts/sanitize_scenes.sh --valgrind build/flexlink
 
-  fuzz_build() {
-    CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-      -DFLEXLINK_BUILD_FUZZER=ON -DFLEXLINK_BUILD_TESTS=OFF -DFLEXLINK_BUILD_BENCH=OFF >/dev/null
-    cmake --build build-fuzz --parallel "$jobs" --target fuzz_scene_loader fuzz_run
-  }
-  part "fuzz build" fuzz_build
   fuzz() {  # target, max_len
-    local target=$1 max_len=$2 dir=build-fuzz/work-$1
+    local target=$1 max_len=$2 dir=build-asan/fuzz-$1
     rm -rf "$dir"; mkdir -p "$dir/corpus" "$dir/crashes"
     # New inputs go to $dir/corpus; input/ and tests/bad_inputs/ are only read.
-    build-fuzz/"$target" -max_total_time="$fuzz_seconds" -max_len="$max_len" -rss_limit_mb=2048 -timeout=20 \
+    build-asan/"$target" -max_total_time="$fuzz_seconds" -max_len="$max_len" -rss_limit_mb=2048 -timeout=20 \
       -artifact_prefix="$dir/crashes/" -print_final_stats=1 "$dir/corpus" input tests/bad_inputs \
       2>"$dir/fuzz.log" || { tail -40 "$dir/fuzz.log"; echo "fuzz: a crash, see $dir/crashes/"; return 1; }
     grep -E "^(Done|stat::number_of_executed_units)" "$dir/fuzz.log" || true
