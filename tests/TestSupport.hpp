@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,23 @@ inline std::string write_scene(const std::string& text, const std::string& suffi
   const auto path = dir / (std::string(info->test_suite_name()) + "_" + info->name() + suffix + ".yaml");
   std::ofstream(path) << text;
   return path.string();
+}
+
+// An output directory for the running test, named after it and `name`, removed if it exists.
+inline std::filesystem::path fresh_dir(const std::string& name) {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const auto dir = std::filesystem::temp_directory_path() / "flexlink_tests" /
+                   (std::string(info->test_suite_name()) + "_" + info->name() + "_" + name);
+  std::filesystem::remove_all(dir);
+  return dir;
+}
+
+// The whole content of a file (empty when it cannot be read).
+inline std::string read_file(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
 }
 
 // Deflections of all DOFs at every step (row 0 is t = 0).

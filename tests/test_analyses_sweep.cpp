@@ -21,14 +21,9 @@
 namespace flexlink {
 namespace {
 
-namespace fs = std::filesystem;
+using test::read_file;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+namespace fs = std::filesystem;
 
 const std::string kScene = FLEXLINK_SOURCE_DIR "/input/slider_crank_ellenbroek.yaml";
 const std::vector<std::string> kDamped = {"damping.rayleigh_mass=40", "damping.rayleigh_stiffness=1e-6"};
@@ -51,10 +46,10 @@ TEST(AnalysesSweep, SteadyWritesTheCycleWithRunsColumns) {
   const CycleSummary s = steady_scene(scene, dir, {});
   EXPECT_EQ(s.verdict, "stable");
   EXPECT_EQ(s.steps, 720);
-  const std::string deflection = slurp(dir / "deflection.csv");
+  const std::string deflection = read_file(dir / "deflection.csv");
   EXPECT_EQ(deflection.substr(0, deflection.find(',')), "t");
   EXPECT_NE(deflection.find("rod.11"), std::string::npos);
-  const std::string summary = slurp(dir / "summary.json");
+  const std::string summary = read_file(dir / "summary.json");
   EXPECT_NE(summary.find("\"verdict\": \"stable\""), std::string::npos);
   EXPECT_EQ(summary.find("nan"), std::string::npos);
   EXPECT_GT(s.links[1].peak_deflection, 0.0);
@@ -71,7 +66,7 @@ TEST(AnalysesSweep, ParallelSweepEqualsSerial) {
   sweep_scene(kScene, kDamped, base / "sweep1", o);
   o.jobs = 3;
   sweep_scene(kScene, kDamped, base / "sweep3", o);
-  const std::string a = slurp(base / "sweep1" / "sweep.csv"), b = slurp(base / "sweep3" / "sweep.csv");
+  const std::string a = read_file(base / "sweep1" / "sweep.csv"), b = read_file(base / "sweep3" / "sweep.csv");
   EXPECT_EQ(a, b);
   EXPECT_EQ(std::count(a.begin(), a.end(), '\n'), 5);
 }
@@ -99,7 +94,7 @@ void expect_listed_set(const fs::path& dir) {
     ASSERT_TRUE(fs::exists(dir / name)) << name;
     EXPECT_EQ(fs::file_size(dir / name), f["bytes"].as<std::size_t>()) << name;
     if (f["rows"]) {
-      const std::string text = slurp(dir / name);
+      const std::string text = read_file(dir / name);
       EXPECT_EQ(static_cast<long>(std::count(text.begin(), text.end(), '\n')) - 1, f["rows"].as<long>()) << name;
     }
   }
@@ -125,7 +120,7 @@ TEST(AnalysesSweep, SteadyModesAndSweepPublishOneCompleteSetEach) {
   EXPECT_TRUE(fs::exists(dir / "stress.csv"));
   EXPECT_EQ(st.files.back(), (dir / "summary.json").string());
   // Rows: one recorded row per step of the revolution and t = 0.
-  EXPECT_NE(slurp(dir / "summary.json").find("\"rows\": 121"), std::string::npos);
+  EXPECT_NE(read_file(dir / "summary.json").find("\"rows\": 121"), std::string::npos);
   // modes into the same directory, no report: nothing of the steady set is left.
   o.report = false;
   modes_scene(scene, dir, o);
@@ -133,7 +128,7 @@ TEST(AnalysesSweep, SteadyModesAndSweepPublishOneCompleteSetEach) {
   EXPECT_FALSE(fs::exists(dir / "report.html"));
   EXPECT_FALSE(fs::exists(dir / "deflection.csv"));
   EXPECT_FALSE(fs::exists(dir / "stress.csv"));
-  EXPECT_NE(slurp(dir / "summary.json").find("\"rows\": 12"), std::string::npos);
+  EXPECT_NE(read_file(dir / "summary.json").find("\"rows\": 12"), std::string::npos);
   // A sweep with the report, then steady again without it.
   SweepOptions so;
   so.speeds = parse_speed_range("100:140:20");
@@ -158,7 +153,7 @@ TEST(AnalysesSweep, ABusyDirectoryOrAnAbandonedSweepLeavesThePreviousSet) {
   o.steps_per_revolution = 60;
   o.angles = 6;
   modes_scene(scene, dir, o);
-  const std::string before = slurp(dir / "summary.json"), csv_before = slurp(dir / "modes.csv");
+  const std::string before = read_file(dir / "summary.json"), csv_before = read_file(dir / "modes.csv");
   {  // another process's lock on the directory (the lock every run takes)
     const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY);
     ASSERT_GE(fd, 0);
@@ -176,7 +171,7 @@ TEST(AnalysesSweep, ABusyDirectoryOrAnAbandonedSweepLeavesThePreviousSet) {
     EXPECT_THROW(sweep_scene(kScene, kDamped, dir, so), Error);
     ::close(fd);
   }
-  EXPECT_EQ(slurp(dir / "summary.json"), before);
+  EXPECT_EQ(read_file(dir / "summary.json"), before);
   // A sweep abandoned after its first speed (an interrupt: on_done throws) writes nothing.
   SweepOptions so;
   so.speeds = {100, 120, 140};
@@ -184,8 +179,8 @@ TEST(AnalysesSweep, ABusyDirectoryOrAnAbandonedSweepLeavesThePreviousSet) {
   so.cycle = o;
   so.cycle.report = true;
   EXPECT_THROW(sweep_scene(kScene, kDamped, dir, so, [](int, int) { throw Error("stop"); }), Error);
-  EXPECT_EQ(slurp(dir / "summary.json"), before);
-  EXPECT_EQ(slurp(dir / "modes.csv"), csv_before);
+  EXPECT_EQ(read_file(dir / "summary.json"), before);
+  EXPECT_EQ(read_file(dir / "modes.csv"), csv_before);
   expect_listed_set(dir);
 }
 
@@ -250,7 +245,7 @@ TEST(AnalysesSweep, SweepReportHasTheStabilityChartAndTheCampbellDiagram) {
   const auto results = sweep_scene(kScene, kDamped, dir, so);
   const auto crossings = campbell_crossings(results, so.harmonics);
   ASSERT_FALSE(crossings.empty());
-  const std::string html = slurp(dir / "report.html");
+  const std::string html = read_file(dir / "report.html");
   const auto count = [&](const std::string& what) {
     std::size_t n = 0;
     for (std::size_t at = html.find(what); at != std::string::npos; at = html.find(what, at + 1)) ++n;

@@ -24,20 +24,10 @@ namespace fs = std::filesystem;
 namespace flexlink {
 namespace {
 
+using test::fresh_dir;
+using test::read_file;
+
 const std::string kSource = FLEXLINK_SOURCE_DIR;
-
-fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("flexlink-test-physics-" + name);
-  fs::remove_all(dir);
-  return dir;
-}
-
-std::string read(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 void expect_same(const ExtremeSet& a, const ExtremeSet& b, const std::string& what) {
   EXPECT_EQ(a.max_deflection, b.max_deflection) << what;
@@ -141,7 +131,7 @@ TEST(Extremes, SettledAfterAGivenTime) {
     EXPECT_GE(x.settled.max_stress_t, 1.5) << x.name;
     EXPECT_LE(x.settled.max_stress, x.max_stress) << x.name;
   }
-  const std::string json = read(dir / "summary.json");
+  const std::string json = read_file(dir / "summary.json");
   EXPECT_NE(json.find("\"extremes_after\": 1.5,"), std::string::npos) << json;
   EXPECT_NE(json.find("\"settled\": {\"max_abs_deflection\": "), std::string::npos) << json;
   EXPECT_NE(json.find("\"moment_point\": "), std::string::npos) << json;

@@ -11,6 +11,8 @@
 namespace flexlink {
 namespace {
 
+using test::fresh_dir;
+
 namespace fs = std::filesystem;
 
 std::vector<std::string> lines_of(const fs::path& p) {
@@ -18,12 +20,6 @@ std::vector<std::string> lines_of(const fs::path& p) {
   std::vector<std::string> out;
   for (std::string l; std::getline(in, l);) out.push_back(l);
   return out;
-}
-
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / "flexlink_tests" / name;
-  fs::remove_all(d);
-  return d;
 }
 
 TEST(Output, SeedSceneFilesHaveTheDocumentedColumns) {

@@ -8,6 +8,7 @@
 #include <regex>
 #include <sstream>
 
+#include "TestSupport.hpp"
 #include "core/Error.hpp"
 #include "analyses/Simulation.hpp"
 #include "output/MinMaxEnvelope.hpp"
@@ -18,20 +19,10 @@ using namespace flexlink;
 
 namespace {
 
+using test::fresh_dir;
+using test::read_file;
+
 const std::string kSeed = FLEXLINK_SOURCE_DIR "/input/vesal_fourbar.yaml";
-
-fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("flexlink-test-report-" + name);
-  fs::remove_all(dir);
-  return dir;
-}
-
-std::string read(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 long count(const std::string& text, const std::string& what) {
   long n = 0;
@@ -44,7 +35,7 @@ long count(const std::string& text, const std::string& what) {
 TEST(Report, SeedRunWritesEveryPlotAndStatesItsFactor) {
   const fs::path dir = fresh_dir("seed");
   const RunSummary r = run_scene(load_scene(kSeed), dir, {}, true);
-  const std::string html = read(dir / "report.html");
+  const std::string html = read_file(dir / "report.html");
   ASSERT_FALSE(html.empty());
   EXPECT_EQ(count(html, "<svg class=\"plot deflection-time\""), 3);
   EXPECT_EQ(count(html, "<svg class=\"plot shape\""), 3);
@@ -74,7 +65,7 @@ TEST(Report, SeedRunWritesEveryPlotAndStatesItsFactor) {
 TEST(Report, LongRunKeepsAtMost512EvenlySpacedFrames) {
   const fs::path dir = fresh_dir("long");
   run_scene(load_scene(kSeed, {"time.steps=3000", "output.fields=[deflection]"}), dir, {}, true);
-  const std::string html = read(dir / "report.html");
+  const std::string html = read_file(dir / "report.html");
   // 3001 recorded steps; the stride doubles each time more than 512 frames are held: 1 -> 8,
   // leaving steps 0, 8, ..., 3000 (3000 is a multiple of 8, so the last step is among them).
   EXPECT_NE(html.find("shows 376 of 3001 recorded steps (every 8, plus the last)"), std::string::npos);
@@ -161,7 +152,7 @@ TEST(Report, CrankAngleIsWrappedAndDeflectionUnitsAreLabelled) {
   const fs::path dir = fresh_dir("wrap");
   // 10 s of the seed's acceleration: the crank turns about 7 times.
   run_scene(load_scene(kSeed, {"time.end=10", "time.steps=400"}), dir, {}, true);
-  const std::string html = read(dir / "report.html");
+  const std::string html = read_file(dir / "report.html");
   const std::vector<double> angles = frame_angles(html);
   ASSERT_GT(angles.size(), 300u);
   double previous = -1;
@@ -182,7 +173,7 @@ TEST(Report, CrankAngleIsWrappedAndDeflectionUnitsAreLabelled) {
   EXPECT_GE(um, 1);
   // 1e4 times stiffer: nothing reaches a millimetre any more.
   run_scene(load_scene(kSeed, {"mechanism.material.E=2e15"}), dir, {}, true);
-  const std::string stiff = read(dir / "report.html");
+  const std::string stiff = read_file(dir / "report.html");
   EXPECT_EQ(count(stiff, "deflection (mm)"), 0);
   EXPECT_EQ(count(stiff, "deflection (µm)") + count(stiff, "deflection (nm)"), 6);
   fs::remove_all(dir);
@@ -204,7 +195,7 @@ TEST(Report, AnimationDrawsGroundGuidesAndBlocksOfEveryMechanismType) {
   for (const Case& c : cases) {
     const fs::path dir = fresh_dir("deco");
     run_scene(load_scene(std::string(FLEXLINK_SOURCE_DIR "/input/") + c.scene, {"time.steps=40"}), dir, {}, true);
-    const std::string html = read(dir / "report.html");
+    const std::string html = read_file(dir / "report.html");
     EXPECT_EQ(count(html, "<path class=\"ground\""), c.pivots) << c.scene;
     EXPECT_EQ(count(html, "<line class=\"guide\""), c.guides) << c.scene;
     EXPECT_EQ(count(html, "<rect class=\"block\""), c.blocks) << c.scene;

@@ -23,20 +23,10 @@ namespace fs = std::filesystem;
 namespace flexlink {
 namespace {
 
+using test::fresh_dir;
+using test::read_file;
+
 const std::string kSource = FLEXLINK_SOURCE_DIR;
-
-fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("flexlink-test-trust-" + name);
-  fs::remove_all(dir);
-  return dir;
-}
-
-std::string read(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 TEST(Printable, EscapesControlCharactersAndCutsLongText) {
   EXPECT_EQ(printable("a\nb\tc\rd\x01" "e\x7f"), "a\\nb\\tc\\rd\\x01e\\x7f");
@@ -141,7 +131,7 @@ TEST(Numbers, CsvTimesReadBackExactlyAndHaveNoNegativeZero) {
     ++row;
   }
   EXPECT_EQ(row, 31);
-  const std::string csv = read(dir / "deflection.csv");
+  const std::string csv = read_file(dir / "deflection.csv");
   EXPECT_NE(csv.find("\n0.1,"), std::string::npos);  // t = 0.1 s is written "0.1"
   EXPECT_EQ(csv.find("0.10000000000000001"), std::string::npos);
 }
@@ -177,13 +167,13 @@ TEST(Summary, ListsEveryFileWithBytesAndRows) {
 TEST(OutputDirectory, AFailedRunKeepsThePreviousSetAndALaterRunReplacesIt) {
   const fs::path dir = fresh_dir("replace");
   run_scene(load_scene(test::seed_scene_path(), {"time.steps=30"}), dir, {}, true);
-  const std::string before = read(dir / "summary.json");
+  const std::string before = read_file(dir / "summary.json");
   EXPECT_THROW(run_scene(load_scene(test::seed_scene_path(), {"time.steps=30"}), dir,
                          [](long step) {
                            if (step == 10) throw Error("stop");
                          }),
                Error);
-  EXPECT_EQ(read(dir / "summary.json"), before);
+  EXPECT_EQ(read_file(dir / "summary.json"), before);
   for (const auto& e : fs::directory_iterator(dir)) EXPECT_NE(e.path().filename().string()[0], '.') << e.path();
   run_scene(load_scene(test::seed_scene_path(), {"time.steps=30", "output.fields=[deflection]"}), dir);
   std::vector<std::string> names;
@@ -209,7 +199,7 @@ TEST(OutputDirectory, ASecondWriterIsRefused) {
 TEST(Report, RigidLinkHasNoPlotsAndIsCalledRigid) {
   const fs::path dir = fresh_dir("rigid");
   run_scene(load_scene(kSource + "/input/slider_crank_ellenbroek.yaml", {"time.steps=60"}), dir, {}, true);
-  const std::string html = read(dir / "report.html");
+  const std::string html = read_file(dir / "report.html");
   EXPECT_EQ(html.find("crank: deflection"), std::string::npos);
   EXPECT_EQ(html.find("crank: deflected shape"), std::string::npos);
   EXPECT_EQ(html.find("crank: stress"), std::string::npos);
