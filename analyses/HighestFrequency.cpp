@@ -38,7 +38,8 @@ double eigenvalue_bound(const SecondOrderSystem& sys, const DiagonalBlock& b) {
 }
 
 double eigenvalue_resolution(const SecondOrderSystem& sys, const DiagonalBlock& b) {
-  return 100 * std::numeric_limits<double>::epsilon() * eigenvalue_bound(sys, b);
+  const double bound = eigenvalue_bound(sys, b);
+  return std::isfinite(bound) ? 100 * std::numeric_limits<double>::epsilon() * bound : 0.0;
 }
 
 double HighestFrequency::operator()(const SecondOrderSystem& sys) {

@@ -69,7 +69,8 @@ double highest_frequency(const SecondOrderSystem& sys);
 // hundred eps of this bound has no correct digit (a 20 000-point lumped_fd link's first one).
 double eigenvalue_bound(const SecondOrderSystem& sys, const DiagonalBlock& block);
 // 100 eps eigenvalue_bound: an eigenvalue |lambda| below it is not known to 1 % (its frequency is
-// not resolved in double precision; about lambda_max / |lambda_1| > 4.5e13).
+// not resolved in double precision; about lambda_max / |lambda_1| > 4.5e13). 0 when there is no
+// bound (a consistent, non-diagonal mass): then nothing is judged unresolved.
 double eigenvalue_resolution(const SecondOrderSystem& sys, const DiagonalBlock& block);
 
 }  // namespace flexlink

@@ -301,6 +301,12 @@ TEST(AnalysesSweep, ModesRefuseAFrequencyBeyondDoublePrecision) {
   const double EI = 2.0e11 * pi * std::pow(d, 4) / 64, rhoA = 7870 * pi * d * d / 4;
   const double exact = std::pow(pi / L, 2) * std::sqrt(EI / rhoA);
   EXPECT_NEAR(s.links[1].omega_min.at(0) / exact - 1, -pi * pi / (12.0 * 501 * 501), 2e-6);
+  // A consistent mass has no Gershgorin bound: the check is not made, the frequencies are written.
+  const Scene fe = load_scene(FLEXLINK_SOURCE_DIR "/input/slider_crank_ellenbroek_fe.yaml");
+  const CycleSummary f = modes_cycle(fe, o, table);
+  ASSERT_EQ(f.links.size(), 2u);
+  ASSERT_FALSE(f.links[1].omega_min.empty());
+  EXPECT_GT(f.links[1].omega_min[0], 0.0);
 }
 
 }  // namespace
