@@ -148,7 +148,10 @@ Scene load_scene(const SceneNode& root, const std::string& file) {
           .name = std::filesystem::path(file).stem().string(),
           .root = root,
           .mechanism = root.at("mechanism"),
-          .integrator = root.find("integrator")};
+          .integrator = root.find("integrator"),
+          .model = {},
+          .damping = {},
+          .output = {}};
   if (!s.mechanism.is_map()) s.mechanism.fail("expected a map with a 'type'");
 
   if (auto m = root.find("model")) {

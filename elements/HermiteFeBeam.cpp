@@ -28,9 +28,8 @@ Eigen::Vector4d hermite_curvature(double xi, double h) {
   return {(-6 + 12 * xi) / (h * h), (-4 + 6 * xi) / h, (6 - 12 * xi) / (h * h), (-2 + 6 * xi) / h};
 }
 
-// Element DOF positions of the transverse (Hermite) and axial (linear) shape functions.
+// Element DOF positions of the transverse (Hermite) shape functions (the axial ones are 0 and 3).
 constexpr std::array<int, 4> kBend = {1, 2, 4, 5};
-constexpr std::array<int, 2> kAxial = {0, 3};
 
 // Rotation of a node's translations from its DOF frame (angle beta from the chord) to the chord:
 // (u, v) = R(beta) (a, b).
