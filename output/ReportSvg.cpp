@@ -43,6 +43,27 @@ double nice_step(double range) {
   return 10 * p;
 }
 
+// The grid lines and tick labels of a plot area (left, top, pw x ph) showing [x0, x1] x [y0, y1].
+template <class Out>
+void grid_and_ticks(Out out, double x0, double x1, double y0, double y1, double left, double top, double pw, double ph) {
+  auto X = [&](double x) { return left + (x - x0) / (x1 - x0) * pw; };
+  auto Y = [&](double y) { return top + (y1 - y) / (y1 - y0) * ph; };
+  const double xs = nice_step(x1 - x0), ys = nice_step(y1 - y0);
+  for (double t = std::ceil(x0 / xs) * xs; t <= x1 + 1e-9 * xs; t += xs) {
+    const double v = std::abs(t) < 1e-9 * xs ? 0.0 : t;
+    fmt::format_to(out, "<line x1=\"{0:.2f}\" y1=\"{1}\" x2=\"{0:.2f}\" y2=\"{2}\" class=\"grid\"/>"
+                        "<text x=\"{0:.2f}\" y=\"{3}\" class=\"tick\" text-anchor=\"middle\">{4:.4g}</text>\n",
+                   X(v), top, top + ph, top + ph + 16, v);
+  }
+  for (double t = std::ceil(y0 / ys) * ys; t <= y1 + 1e-9 * ys; t += ys) {
+    const double v = std::abs(t) < 1e-9 * ys ? 0.0 : t;
+    fmt::format_to(out, "<line x1=\"{1}\" y1=\"{0:.2f}\" x2=\"{2}\" y2=\"{0:.2f}\" class=\"grid\"/>"
+                        "<text x=\"{3}\" y=\"{0:.2f}\" class=\"tick\" text-anchor=\"end\" dy=\"4\">{4:.4g}</text>\n",
+                   Y(v), left, left + pw, left - 6, v);
+  }
+}
+
+
 // One line plot as inline SVG, with axes, ticks, labels and a legend.
 std::string svg_plot(const std::string& cls, const std::string& title, const std::string& xlabel,
                      const std::string& ylabel, const std::vector<Series>& series) {
@@ -74,19 +95,7 @@ std::string svg_plot(const std::string& cls, const std::string& title, const std
                  cls, W, H, W, H, escape(title));
   fmt::format_to(out, "<text x=\"{}\" y=\"18\" class=\"title\">{}</text>\n", left, escape(title));
   fmt::format_to(out, "<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" class=\"frame\"/>\n", left, top, pw, ph);
-  const double xs = nice_step(x1 - x0), ys = nice_step(y1 - y0);
-  for (double t = std::ceil(x0 / xs) * xs; t <= x1 + 1e-9 * xs; t += xs) {
-    const double v = std::abs(t) < 1e-9 * xs ? 0.0 : t;
-    fmt::format_to(out, "<line x1=\"{0:.2f}\" y1=\"{1}\" x2=\"{0:.2f}\" y2=\"{2}\" class=\"grid\"/>"
-                        "<text x=\"{0:.2f}\" y=\"{3}\" class=\"tick\" text-anchor=\"middle\">{4:.4g}</text>\n",
-                   X(v), top, top + ph, top + ph + 16, v);
-  }
-  for (double t = std::ceil(y0 / ys) * ys; t <= y1 + 1e-9 * ys; t += ys) {
-    const double v = std::abs(t) < 1e-9 * ys ? 0.0 : t;
-    fmt::format_to(out, "<line x1=\"{1}\" y1=\"{0:.2f}\" x2=\"{2}\" y2=\"{0:.2f}\" class=\"grid\"/>"
-                        "<text x=\"{3}\" y=\"{0:.2f}\" class=\"tick\" text-anchor=\"end\" dy=\"4\">{4:.4g}</text>\n",
-                   Y(v), left, left + pw, left - 6, v);
-  }
+  grid_and_ticks(out, x0, x1, y0, y1, left, top, pw, ph);
   if (y0 < 0 && y1 > 0)
     fmt::format_to(out, "<line x1=\"{}\" y1=\"{:.2f}\" x2=\"{}\" y2=\"{:.2f}\" class=\"zero\"/>\n", left, Y(0),
                    left + pw, Y(0));
@@ -141,9 +150,6 @@ std::vector<int> sample(int n, int max) {
   return idx;
 }
 
-}  // namespace flexlink::svg
-
-namespace flexlink::svg {
 
 namespace {
 
@@ -195,19 +201,7 @@ std::string svg_chart(const Chart& c) {
                  clip, left, top, pw, ph);
   fmt::format_to(out, "<text x=\"{}\" y=\"18\" class=\"title\">{}</text>\n", left, escape(c.title));
   fmt::format_to(out, "<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" class=\"frame\"/>\n", left, top, pw, ph);
-  const double xs = nice_step(x1 - x0), ys = nice_step(y1 - y0);
-  for (double t = std::ceil(x0 / xs) * xs; t <= x1 + 1e-9 * xs; t += xs) {
-    const double v = std::abs(t) < 1e-9 * xs ? 0.0 : t;
-    fmt::format_to(out, "<line x1=\"{0:.2f}\" y1=\"{1}\" x2=\"{0:.2f}\" y2=\"{2}\" class=\"grid\"/>"
-                        "<text x=\"{0:.2f}\" y=\"{3}\" class=\"tick\" text-anchor=\"middle\">{4:.4g}</text>\n",
-                   X(v), top, top + ph, top + ph + 16, v);
-  }
-  for (double t = std::ceil(y0 / ys) * ys; t <= y1 + 1e-9 * ys; t += ys) {
-    const double v = std::abs(t) < 1e-9 * ys ? 0.0 : t;
-    fmt::format_to(out, "<line x1=\"{1}\" y1=\"{0:.2f}\" x2=\"{2}\" y2=\"{0:.2f}\" class=\"grid\"/>"
-                        "<text x=\"{3}\" y=\"{0:.2f}\" class=\"tick\" text-anchor=\"end\" dy=\"4\">{4:.4g}</text>\n",
-                   Y(v), left, left + pw, left - 6, v);
-  }
+  grid_and_ticks(out, x0, x1, y0, y1, left, top, pw, ph);
   fmt::format_to(out, "<text x=\"{}\" y=\"{}\" class=\"label\" text-anchor=\"middle\">{}</text>\n", left + pw / 2,
                  H - 8, escape(c.xlabel));
   fmt::format_to(out,

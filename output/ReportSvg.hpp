@@ -35,9 +35,6 @@ LengthUnit length_unit(double max_abs);
 // Evenly spaced indices 0..n-1, at most `max` of them, always including the first and last.
 std::vector<int> sample(int n, int max);
 
-}  // namespace flexlink::svg
-
-namespace flexlink::svg {
 
 // A shaded band between two curves lo(x) and hi(x) (e.g. a natural frequency's min/max over a
 // revolution against the crank speed).
