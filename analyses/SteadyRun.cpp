@@ -72,13 +72,6 @@ Propagator propagator_for(const Scene& scene, const Model& model, const CycleOpt
           [prototype] { return prototype->clone(); }, consistent};
 }
 
-// Link k of the model for a diagonal block, by its first DOF; -1 when no link starts there.
-int link_of_block(const ElasticModel& m, const DiagonalBlock& b) {
-  for (int k = 0; k < m.element_count(); ++k)
-    if (m.element(k).dofs() > 0 && m.offset(k) == b.offset) return k;
-  return -1;
-}
-
 std::vector<LinkCycle> link_list(const ElasticModel& m) {
   std::vector<LinkCycle> links;
   for (int k = 0; k < m.element_count(); ++k) {
@@ -97,19 +90,12 @@ void fill_floquet(const ElasticModel& m, const SteadyState& st, CycleSummary& s)
   s.residual = st.residual;
   s.copies = st.copies;
   s.krylov_iterations = st.krylov_iterations;
-  for (const BlockFloquet& b : st.blocks) {
-    const int k = link_of_block(m, b.block);
-    if (k < 0) {  // a block shared by several links (coupled): every link in it gets its verdict
-      for (int j = 0; j < m.element_count(); ++j)
-        if (m.offset(j) < 0 || (m.offset(j) >= b.block.offset && m.offset(j) < b.block.offset + b.block.size)) {
-          s.links[j].rho = std::max(s.links[j].rho, b.rho);
-          s.links[j].verdict = to_string(b.verdict);
-        }
-      continue;
+  // Every link of a block (several when finite-element links share hinges) gets the block's verdict.
+  for (const BlockFloquet& b : st.blocks)
+    for (int k : m.elements_in(b.block.offset, b.block.size)) {
+      s.links[k].rho = b.rho;
+      s.links[k].verdict = to_string(b.verdict);
     }
-    s.links[k].rho = b.rho;
-    s.links[k].verdict = to_string(b.verdict);
-  }
 }
 
 struct FileEntry {
@@ -142,6 +128,15 @@ std::vector<std::string> publish(OutputDirectory& dir, const std::vector<FileEnt
   return paths;
 }
 
+// "omega_min": [...], "omega_max": [...] of a mode set.
+std::string frequency_lists(const ModeSet& set) {
+  std::string t = "\"omega_min\": [";
+  for (std::size_t i = 0; i < set.omega_min.size(); ++i) t += (i ? ", " : "") + num(set.omega_min[i]);
+  t += "], \"omega_max\": [";
+  for (std::size_t i = 0; i < set.omega_max.size(); ++i) t += (i ? ", " : "") + num(set.omega_max[i]);
+  return t + "]";
+}
+
 void write_cycle_summary(const Scene& scene, const CycleSummary& s, const fs::path& dir, const std::string& analysis,
                          const std::vector<FileEntry>& files) {
   AtomicFile f(dir, "summary.json");
@@ -155,6 +150,7 @@ void write_cycle_summary(const Scene& scene, const CycleSummary& s, const fs::pa
                    "  \"krylov_revolutions\": {},\n",
                    num(s.rho), s.verdict, num(s.residual), s.copies, s.krylov_iterations);
   fmt::format_to(out, "  \"wall_seconds\": {:.6g},\n  \"links\": {{", s.wall_seconds);
+  const std::vector<int> own = own_mode_sets(s.links.size(), s.modes);
   for (std::size_t k = 0; k < s.links.size(); ++k) {
     const LinkCycle& l = s.links[k];
     fmt::format_to(out, "{}\n    \"{}\": {{", k ? "," : "", json_escape(l.name));
@@ -172,29 +168,23 @@ void write_cycle_summary(const Scene& scene, const CycleSummary& s, const fs::pa
       fmt::format_to(out, ", \"rho\": {}, \"verdict\": \"{}\"", num(l.rho), l.verdict);
       sep = ", ";
     }
-    if (!l.omega_min.empty()) {
-      fmt::format_to(out, "{}\"omega_min\": [", sep);
-      for (std::size_t i = 0; i < l.omega_min.size(); ++i) fmt::format_to(out, "{}{}", i ? ", " : "", num(l.omega_min[i]));
-      fmt::format_to(out, "], \"omega_max\": [");
-      for (std::size_t i = 0; i < l.omega_max.size(); ++i) fmt::format_to(out, "{}{}", i ? ", " : "", num(l.omega_max[i]));
-      fmt::format_to(out, "]");
-    }
+    if (own[k] >= 0) fmt::format_to(out, "{}{}", sep, frequency_lists(s.modes[own[k]]));
     fmt::format_to(out, "}}");
   }
   fmt::format_to(out, "\n  }},\n");
+  // The coupled systems' frequencies (links sharing DOFs), by the names of their links.
+  bool first = true;
+  for (const ModeSet& set : s.modes) {
+    if (!set.coupled()) continue;
+    fmt::format_to(out, "{}\n    \"{}\": {{\"links\": [", first ? "  \"coupled\": {" : ",", json_escape(set.name));
+    for (std::size_t i = 0; i < set.links.size(); ++i)
+      fmt::format_to(out, "{}\"{}\"", i ? ", " : "", json_escape(s.links[set.links[i]].name));
+    fmt::format_to(out, "], {}}}", frequency_lists(set));
+    first = false;
+  }
+  if (!first) fmt::format_to(out, "\n  }},\n");
   write_file_list(f.buffer(), files);
   f.commit();
-}
-
-// Name of a diagonal block for the report: its link, or the links that share it.
-std::string block_name(const ElasticModel& m, const DiagonalBlock& b) {
-  const int k = link_of_block(m, b);
-  if (k >= 0) return m.element(k).name();
-  std::string names;
-  for (int j = 0; j < m.element_count(); ++j)
-    if (m.element(j).dofs() > 0 && m.offset(j) >= b.offset && m.offset(j) < b.offset + b.size)
-      names += (names.empty() ? "" : "+") + m.element(j).name();
-  return names.empty() ? fmt::format("DOFs {}..{}", b.offset + 1, b.offset + b.size) : names;
 }
 
 ReportLines cycle_lines(const Scene& scene, const CycleSummary& s) {
@@ -329,38 +319,46 @@ void require_resolved(const SecondOrderSystem& sys, const BlockModes& b, const s
         link, std::sqrt(resolution / 100), b.block.size));
 }
 
-ModesTable frozen_cycle(Model& model, double omega, const CycleOptions& o, std::vector<LinkCycle>& links) {
+std::vector<int> own_mode_sets(std::size_t links, const std::vector<ModeSet>& sets) {
+  std::vector<int> own(links, -1);
+  for (std::size_t i = 0; i < sets.size(); ++i)
+    if (!sets[i].coupled()) own[sets[i].links.front()] = static_cast<int>(i);
+  return own;
+}
+
+ModesTable frozen_cycle(Model& model, double omega, const CycleOptions& o, std::vector<ModeSet>& sets) {
   ModesTable table;
+  const ElasticModel& m = *model.system;
   const double T = 2 * kPi / omega;
   const double theta0 = model.mechanism->drive().at(0.0).theta;
   ModesOptions mo;
   mo.count = o.modes;
-  for (LinkCycle& l : links)
-    if (!l.rigid) {
-      l.omega_min.assign(o.modes, std::numeric_limits<double>::infinity());
-      l.omega_max.assign(o.modes, -std::numeric_limits<double>::infinity());
-    }
+  sets.clear();
   for (int j = 0; j < o.angles; ++j) {
     const double t = T * j / o.angles;
     model.system->set_time(t);
     table.t.push_back(t);
     table.theta_deg.push_back(crank_deg(theta0, omega, t));
-    std::vector<std::vector<double>> row(links.size());
-    for (const BlockModes& b : frozen_modes(*model.system, mo)) {
-      const int k = link_of_block(*model.system, b.block);
-      if (k < 0) continue;
-      if (j == 0) require_resolved(*model.system, b, links[k].name);
-      row[k].assign(b.omega.data(), b.omega.data() + b.omega.size());
-      for (int i = 0; i < b.omega.size(); ++i) {
-        links[k].omega_min[i] = std::min(links[k].omega_min[i], b.omega[i]);
-        links[k].omega_max[i] = std::max(links[k].omega_max[i], b.omega[i]);
+    const std::vector<BlockModes> blocks = frozen_modes(m, mo);  // the same blocks at every instant
+    if (j == 0)
+      for (const BlockModes& b : blocks) {
+        ModeSet set{.name = m.elements_name(b.block.offset, b.block.size),
+                    .links = m.elements_in(b.block.offset, b.block.size),
+                    .omega_min = std::vector<double>(b.omega.size(), std::numeric_limits<double>::infinity()),
+                    .omega_max = std::vector<double>(b.omega.size(), -std::numeric_limits<double>::infinity())};
+        require_resolved(m, b, set.name);
+        sets.push_back(std::move(set));
+      }
+    std::vector<std::vector<double>> row(sets.size());
+    for (std::size_t k = 0; k < blocks.size() && k < sets.size(); ++k) {
+      const Eigen::VectorXd& w = blocks[k].omega;
+      row[k].assign(w.data(), w.data() + std::min<Eigen::Index>(w.size(), sets[k].omega_min.size()));
+      for (std::size_t i = 0; i < row[k].size(); ++i) {
+        sets[k].omega_min[i] = std::min(sets[k].omega_min[i], row[k][i]);
+        sets[k].omega_max[i] = std::max(sets[k].omega_max[i], row[k][i]);
       }
     }
     table.omega.push_back(std::move(row));
-  }
-  for (LinkCycle& l : links) {  // a link with fewer DOFs than modes
-    while (!l.omega_min.empty() && !std::isfinite(l.omega_min.back())) l.omega_min.pop_back();
-    l.omega_max.resize(l.omega_min.size());
   }
   return table;
 }
@@ -385,7 +383,7 @@ CycleSummary steady_cycle(const Scene& scene, const CycleOptions& o, CycleRecord
   });
   fill_floquet(*model.system, st, s);
   for (const BlockFloquet& b : st.blocks)
-    s.floquet.push_back({.name = block_name(*model.system, b.block), .rho = b.rho, .verdict = to_string(b.verdict),
+    s.floquet.push_back({.name = model.system->elements_name(b.block.offset, b.block.size), .rho = b.rho, .verdict = to_string(b.verdict),
                          .ritz = b.krylov, .multipliers = b.multipliers});
   if (st.verdict != Verdict::resonant)
     for (std::size_t k = 0; k < s.links.size(); ++k) {
@@ -458,7 +456,7 @@ CycleSummary modes_cycle(const Scene& scene, const CycleOptions& o, ModesTable& 
   s.links = link_list(*model.system);
   s.mechanism = model.mechanism->describe();
   s.dofs = model.system->size();
-  table = frozen_cycle(model, omega, o, s.links);
+  table = frozen_cycle(model, omega, o, s.modes);
   s.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return s;
 }
@@ -473,13 +471,13 @@ CycleSummary modes_scene(const Scene& scene, const fs::path& out_dir, const Cycl
     AtomicFile f(dir.staging(), "modes.csv");
     auto out = std::back_inserter(f.buffer());
     fmt::format_to(out, "crank_deg,t");
-    for (const LinkCycle& l : s.links)
-      for (std::size_t i = 0; i < l.omega_min.size(); ++i) fmt::format_to(out, ",{}.omega{}", l.name, i + 1);
+    for (const ModeSet& set : s.modes)
+      for (std::size_t i = 0; i < set.omega_min.size(); ++i) fmt::format_to(out, ",{}.omega{}", set.name, i + 1);
     fmt::format_to(out, "\n");
     for (std::size_t j = 0; j < table.t.size(); ++j) {
       fmt::format_to(out, "{},{}", csv(table.theta_deg[j]), csv(table.t[j]));
-      for (std::size_t k = 0; k < s.links.size(); ++k)
-        for (std::size_t i = 0; i < s.links[k].omega_min.size(); ++i)
+      for (std::size_t k = 0; k < s.modes.size(); ++k)
+        for (std::size_t i = 0; i < s.modes[k].omega_min.size(); ++i)
           fmt::format_to(out, ",{}", csv(i < table.omega[j][k].size() ? table.omega[j][k][i] : NAN));
       fmt::format_to(out, "\n");
     }
@@ -492,17 +490,17 @@ CycleSummary modes_scene(const Scene& scene, const fs::path& out_dir, const Cycl
     rep.summary = cycle_lines(scene, s);
     rep.summary.emplace_back("frozen instants", std::to_string(o.angles));
     rep.crank_deg = table.theta_deg;
-    for (std::size_t k = 0; k < s.links.size(); ++k) {
-      const LinkCycle& l = s.links[k];
-      if (l.rigid || l.omega_min.empty()) continue;
-      ModesReport::Link rl{.name = l.name, .omega = {}};
-      for (std::size_t i = 0; i < l.omega_min.size(); ++i) {
+    for (std::size_t k = 0; k < s.modes.size(); ++k) {
+      const ModeSet& set = s.modes[k];
+      if (set.omega_min.empty()) continue;
+      ModesReport::Link rl{.name = set.name, .omega = {}};
+      for (std::size_t i = 0; i < set.omega_min.size(); ++i) {
         std::vector<double> w;
         for (std::size_t j = 0; j < table.t.size(); ++j) w.push_back(i < table.omega[j][k].size() ? table.omega[j][k][i] : NAN);
         rl.omega.push_back(std::move(w));
       }
-      rep.summary.emplace_back(l.name, fmt::format("omega1 {:.6g} .. {:.6g} rad/s over the revolution", l.omega_min[0],
-                                                   l.omega_max[0]));
+      rep.summary.emplace_back(set.name, fmt::format("omega1 {:.6g} .. {:.6g} rad/s over the revolution{}", set.omega_min[0],
+                                                     set.omega_max[0], set.coupled() ? " (the coupled links)" : ""));
       rep.links.push_back(std::move(rl));
     }
     files.push_back({"report.html", write_modes_report(dir.staging(), rep), -1});
@@ -547,7 +545,7 @@ CycleSummary cycle_at_speed(const Scene& scene, const CycleOptions& o) {
   fill_floquet(m, st, s);
   if (st.verdict == Verdict::resonant)
     for (LinkCycle& l : s.links) l.peak_deflection = l.peak_stress = std::numeric_limits<double>::quiet_NaN();
-  frozen_cycle(model, omega, o, s.links);
+  frozen_cycle(model, omega, o, s.modes);
   return s;
 }
 
@@ -586,15 +584,15 @@ std::vector<double> parse_speed_range(const std::string& text) {
 std::vector<CampbellCrossing> campbell_crossings(const std::vector<CycleSummary>& results, int harmonics) {
   std::vector<CampbellCrossing> out;
   if (results.empty()) return out;
-  const std::vector<LinkCycle>& links = results.front().links;
-  for (std::size_t l = 0; l < links.size(); ++l) {
-    if (links[l].rigid) continue;
+  const std::vector<ModeSet>& sets = results.front().modes;
+  for (std::size_t l = 0; l < sets.size(); ++l) {
     std::size_t modes = 0;
-    for (const CycleSummary& r : results) modes = std::max(modes, r.links[l].omega_min.size());
+    for (const CycleSummary& r : results) modes = std::max(modes, l < r.modes.size() ? r.modes[l].omega_min.size() : 0);
     for (std::size_t m = 0; m < modes; ++m)
       for (int k = 1; k <= harmonics; ++k) {
         auto at = [&](std::size_t i, double& lo, double& hi) {
-          const LinkCycle& c = results[i].links[l];
+          if (l >= results[i].modes.size()) return lo = hi = NAN;
+          const ModeSet& c = results[i].modes[l];
           lo = m < c.omega_min.size() ? c.omega_min[m] : NAN;
           hi = m < c.omega_max.size() ? c.omega_max[m] : NAN;
           return k * results[i].omega - (lo + hi) / 2;  // NaN when the mode is missing
@@ -603,7 +601,7 @@ std::vector<CampbellCrossing> campbell_crossings(const std::vector<CycleSummary>
           double lo0, hi0, lo1 = NAN, hi1 = NAN;
           const double g0 = at(i, lo0, hi0);
           const double g1 = i + 1 < results.size() ? at(i + 1, lo1, hi1) : NAN;
-          CampbellCrossing c{.link = links[l].name, .mode = static_cast<int>(m) + 1, .k = k, .omega = 0, .frequency = 0,
+          CampbellCrossing c{.link = sets[l].name, .mode = static_cast<int>(m) + 1, .k = k, .omega = 0, .frequency = 0,
                              .band_min = 0, .band_max = 0};
           if (g0 == 0) {
             c.omega = results[i].omega, c.band_min = lo0, c.band_max = hi0;
@@ -668,6 +666,36 @@ std::vector<CycleSummary> sweep_cycles(const std::function<Scene(double)>& scene
   return results;
 }
 
+std::vector<SweepColumn> sweep_columns(const CycleSummary& first) {
+  std::vector<SweepColumn> c;
+  const std::vector<int> own = own_mode_sets(first.links.size(), first.modes);
+  auto frequencies = [&c, &first](std::size_t set) {
+    for (std::size_t i = 0; i < first.modes[set].omega_min.size(); ++i)
+      for (const bool lo : {true, false})
+        c.push_back({fmt::format("{}.omega{}_{}", first.modes[set].name, i + 1, lo ? "min" : "max"),
+                     [set, i, lo](const CycleSummary& r) {
+                       if (set >= r.modes.size()) return double(NAN);
+                       const std::vector<double>& w = lo ? r.modes[set].omega_min : r.modes[set].omega_max;
+                       return i < w.size() ? w[i] : NAN;
+                     }});
+  };
+  for (std::size_t k = 0; k < first.links.size(); ++k) {
+    const LinkCycle& l = first.links[k];
+    if (l.rigid) continue;
+    c.push_back({l.name + ".max_abs_deflection", [k](const CycleSummary& r) { return r.links[k].peak_deflection; }});
+    c.push_back({l.name + ".deflection_crank_deg", [k](const CycleSummary& r) { return r.links[k].peak_deflection_deg; }});
+    if (l.has_stress) {
+      c.push_back({l.name + ".max_abs_stress", [k](const CycleSummary& r) { return r.links[k].peak_stress; }});
+      c.push_back({l.name + ".stress_crank_deg", [k](const CycleSummary& r) { return r.links[k].peak_stress_deg; }});
+    }
+    c.push_back({l.name + ".rho", [k](const CycleSummary& r) { return r.links[k].rho; }});
+    if (own[k] >= 0) frequencies(own[k]);
+  }
+  for (std::size_t set = 0; set < first.modes.size(); ++set)
+    if (first.modes[set].coupled()) frequencies(set);
+  return c;
+}
+
 std::vector<CycleSummary> sweep_scene(const std::string& scene_file, const std::vector<std::string>& overrides,
                                       const fs::path& out_dir, const SweepOptions& o,
                                       const std::function<void(int, int)>& on_done) {
@@ -692,27 +720,13 @@ std::vector<CycleSummary> sweep_scene(const std::string& scene_file, const std::
   {
     AtomicFile f(dir.staging(), "sweep.csv");
     auto out = std::back_inserter(f.buffer());
+    const std::vector<SweepColumn> columns = sweep_columns(results.front());
     fmt::format_to(out, "omega,rpm,rho,verdict");
-    for (const LinkCycle& l : links) {
-      if (l.rigid) continue;
-      fmt::format_to(out, ",{0}.max_abs_deflection,{0}.deflection_crank_deg", l.name);
-      if (l.has_stress) fmt::format_to(out, ",{0}.max_abs_stress,{0}.stress_crank_deg", l.name);
-      fmt::format_to(out, ",{}.rho", l.name);
-      for (std::size_t i = 0; i < l.omega_min.size(); ++i) fmt::format_to(out, ",{0}.omega{1}_min,{0}.omega{1}_max", l.name, i + 1);
-    }
+    for (const SweepColumn& c : columns) fmt::format_to(out, ",{}", c.name);
     fmt::format_to(out, "\n");
     for (const CycleSummary& r : results) {
       fmt::format_to(out, "{},{},{},{}", csv(r.omega), csv(r.omega * 30 / kPi), csv(r.rho), r.verdict);
-      for (std::size_t k = 0; k < r.links.size(); ++k) {
-        const LinkCycle& l = r.links[k];
-        if (l.rigid) continue;
-        fmt::format_to(out, ",{},{}", csv(l.peak_deflection), csv(l.peak_deflection_deg));
-        if (l.has_stress) fmt::format_to(out, ",{},{}", csv(l.peak_stress), csv(l.peak_stress_deg));
-        fmt::format_to(out, ",{}", csv(l.rho));
-        for (std::size_t i = 0; i < links[k].omega_min.size(); ++i)
-          fmt::format_to(out, ",{},{}", csv(i < l.omega_min.size() ? l.omega_min[i] : NAN),
-                         csv(i < l.omega_max.size() ? l.omega_max[i] : NAN));
-      }
+      for (const SweepColumn& c : columns) fmt::format_to(out, ",{}", csv(c.value(r)));
       fmt::format_to(out, "\n");
     }
     f.commit();
@@ -743,17 +757,22 @@ std::vector<CycleSummary> sweep_scene(const std::string& scene_file, const std::
       rep.unstable_zones.emplace_back(std::max(o.speeds.front(), a - half), std::min(o.speeds.back(), z + half));
     for (std::size_t k = 0; k < links.size(); ++k) {
       if (links[k].rigid) continue;
-      SweepReport::Link l{.name = links[k].name, .has_stress = links[k].has_stress, .peak = {}, .omega_min = {}, .omega_max = {}};
-      l.omega_min.resize(links[k].omega_min.size());
-      l.omega_max.resize(links[k].omega_min.size());
-      for (const CycleSummary& r : results) {
-        l.peak.push_back(l.has_stress ? r.links[k].peak_stress : r.links[k].peak_deflection);
-        for (std::size_t i = 0; i < l.omega_min.size(); ++i) {
-          l.omega_min[i].push_back(i < r.links[k].omega_min.size() ? r.links[k].omega_min[i] : NAN);
-          l.omega_max[i].push_back(i < r.links[k].omega_max.size() ? r.links[k].omega_max[i] : NAN);
-        }
-      }
+      SweepReport::Link l{.name = links[k].name, .has_stress = links[k].has_stress, .peak = {}};
+      for (const CycleSummary& r : results) l.peak.push_back(l.has_stress ? r.links[k].peak_stress : r.links[k].peak_deflection);
       rep.links.push_back(std::move(l));
+    }
+    const std::vector<ModeSet>& sets = results.front().modes;
+    for (std::size_t k = 0; k < sets.size(); ++k) {
+      SweepReport::Campbell c{.name = sets[k].name, .omega_min = {}, .omega_max = {}};
+      c.omega_min.resize(sets[k].omega_min.size());
+      c.omega_max.resize(sets[k].omega_min.size());
+      for (const CycleSummary& r : results)
+        for (std::size_t i = 0; i < c.omega_min.size(); ++i) {
+          const ModeSet* x = k < r.modes.size() ? &r.modes[k] : nullptr;
+          c.omega_min[i].push_back(x && i < x->omega_min.size() ? x->omega_min[i] : NAN);
+          c.omega_max[i].push_back(x && i < x->omega_max.size() ? x->omega_max[i] : NAN);
+        }
+      rep.campbell.push_back(std::move(c));
     }
     rep.harmonics = o.harmonics;
     rep.crossings = crossings;

@@ -43,8 +43,20 @@ struct LinkCycle {
   int peak_stress_point = 0;
   double rho = 0;
   std::string verdict;
-  std::vector<double> omega_min, omega_max;  // per mode over the revolution (rad/s)
 };
+
+// The natural frequencies of one independent diagonal block of the elastic system over a
+// revolution (modes, sweep): a link's own while the links are independent (every lumped_fd
+// mechanism), the coupled system's when links share DOFs (hermite_fe links joined at their hinges:
+// one block, its modes those of the whole coupled structure).
+struct ModeSet {
+  std::string name;        // the link's name, or the coupled links' names joined by '+'
+  std::vector<int> links;  // the links in the block (indices into CycleSummary::links)
+  std::vector<double> omega_min, omega_max;  // per mode over the revolution (rad/s)
+  bool coupled() const { return links.size() != 1; }
+};
+// Per link, the mode set that is its own (a single-link block), or -1 (rigid, or coupled).
+std::vector<int> own_mode_sets(std::size_t links, const std::vector<ModeSet>& sets);
 
 struct CycleSummary {
   double omega = 0, period = 0;  // rad/s, s
@@ -55,6 +67,7 @@ struct CycleSummary {
   long copies = 0;
   int krylov_iterations = 0;
   std::vector<LinkCycle> links;
+  std::vector<ModeSet> modes;  // modes and sweep: the frequencies per diagonal block, in DOF order
   double wall_seconds = 0;
   std::vector<std::string> files;  // the files written (out_dir/name), summary.json last
   // For the reports: the mechanism's description, the DOFs, and every diagonal block's multipliers
@@ -64,13 +77,14 @@ struct CycleSummary {
   std::vector<MultiplierSet> floquet;
 };
 
-// Frequencies of every elastic link at `angles` crank angles over one revolution (theta0 + 360 k/angles):
-// per angle, per link, the first `modes` frequencies (rad/s). Fills links[].omega_min/max.
+// Frequencies of every diagonal block at `angles` crank angles over one revolution (theta0 + 360 k/angles):
+// per angle, per block, the first `modes` frequencies (rad/s). Sets `sets` to the blocks with their
+// min/max per mode.
 struct ModesTable {
   std::vector<double> theta_deg, t;
-  std::vector<std::vector<std::vector<double>>> omega;  // [angle][link][mode]
+  std::vector<std::vector<std::vector<double>>> omega;  // [angle][mode set][mode]
 };
-ModesTable frozen_cycle(Model& model, double omega, const CycleOptions& options, std::vector<LinkCycle>& links);
+ModesTable frozen_cycle(Model& model, double omega, const CycleOptions& options, std::vector<ModeSet>& sets);
 
 // The crank angle theta0 + omega t in degrees, in [0, 360): the angle columns of the summaries.
 double crank_deg(double theta0, double omega, double t);
@@ -142,13 +156,25 @@ int sweep_jobs(int speeds, int jobs);
 std::vector<CycleSummary> sweep_cycles(const std::function<Scene(double)>& scene_at, const SweepOptions& options,
                                        const std::function<void(int, int)>& on_done = {});
 
+// The numeric columns of sweep.csv after omega, rpm, rho and verdict, from the first speed's
+// summary: per elastic link its peaks, their crank angles and rho, then its own frequencies
+// (<link>.omega<i>_min/_max); then each coupled system's frequencies (<a+b+c>.omega<i>_min/_max).
+// value() reads a speed's summary (NaN when a frequency is missing there). The Python module's
+// sweep frame has the same columns.
+struct SweepColumn {
+  std::string name;
+  std::function<double(const CycleSummary&)> value;
+};
+std::vector<SweepColumn> sweep_columns(const CycleSummary& first);
+
 // Parses FROM:TO:STEP (rad/s) or with an "rpm" suffix on the whole (e.g. 500:3000:25rpm); InputError
 // naming --speed otherwise.
 std::vector<double> parse_speed_range(const std::string& text);
 
 // Where a harmonic k omega (k = 1..harmonics) meets the middle of a mode's frequency band
 // (omega_min + omega_max) / 2 between two adjacent speeds of a sweep (linear interpolation), per
-// elastic link and mode, in order of link, mode, k, speed. Only the swept range is searched.
+// mode set (CycleSummary::modes: a link, or coupled links) and mode, in order of set, mode, k,
+// speed; CampbellCrossing::link is the set's name. Only the swept range is searched.
 std::vector<CampbellCrossing> campbell_crossings(const std::vector<CycleSummary>& results, int harmonics);
 
 // The speed ranges (first and last speed, rad/s) of consecutive swept speeds whose verdict is

@@ -107,12 +107,8 @@ std::vector<std::string> resolution_warnings(const Scene& scene, Model& model) {
     if (!(omega > 0) || !std::isfinite(omega)) continue;  // buckled or out of range: not this warning's business
     const double per_period = 2 * std::numbers::pi / (omega * dt);
     if (per_period >= kMinStepsPerPeriod) continue;
-    std::vector<std::string> names;  // the links of the block (one, unless finite-element links share hinges)
-    const DiagonalBlock& d = blocks[b].block;
-    for (int k = 0; k < sys.element_count(); ++k)
-      if (sys.element(k).dofs() > 0 && sys.offset(k) >= d.offset && sys.offset(k) < d.offset + d.size)
-        names.push_back(sys.element(k).name());
-    found.push_back({fmt::format("{}", fmt::join(names, "/")), omega, at[b], per_period});
+    // The links of the block: one, unless finite-element links share hinges.
+    found.push_back({sys.elements_name(blocks[b].block.offset, blocks[b].block.size), omega, at[b], per_period});
     omega_needed = std::max(omega_needed, omega);
   }
   if (found.empty()) return {};

@@ -239,12 +239,7 @@ void print_info(const std::string& scene_file, const Scene& scene, bool quiet) {
   ModesOptions first;
   first.count = 1;
   for (const BlockModes& b : frozen_modes(*model.system, first)) {
-    std::string names;
-    for (int k = 0; k < model.system->element_count(); ++k) {
-      const int off = model.system->offset(k), n = model.system->element(k).dofs();
-      if (n > 0 && off >= b.block.offset && off < b.block.offset + b.block.size)
-        names += (names.empty() ? "" : "+") + model.system->element(k).name();
-    }
+    const std::string names = model.system->elements_name(b.block.offset, b.block.size);
     // The stiffness of a very fine lumped link spans more than double precision holds.
     const double lambda1 = b.omega[0] * std::abs(b.omega[0]);
     const double resolution = eigenvalue_resolution(*model.system, b.block);
@@ -365,19 +360,18 @@ int main(int argc, char** argv) {
         fmt::print("{}: omega = {:.6g} rad/s ({:.6g} rpm){}\n", scene_file, r.omega, r.omega * 30 / 3.14159265358979323846,
                    *steady ? fmt::format(", {} steps/rev, rho = {:.6g} ({}), residual {:.2e}", r.steps, r.rho, r.verdict, r.residual)
                            : "");
-        for (const LinkCycle& l : r.links) {
-          if (l.rigid) continue;
-          std::string line = fmt::format("  {:<8}", l.name);
-          if (*steady)
-            line += fmt::format(" max |v| = {:.6e} m at point {} ({:.1f} deg)", l.peak_deflection, l.peak_deflection_point,
-                                l.peak_deflection_deg) +
-                    (l.has_stress ? fmt::format(", max |stress| = {:.6e} Pa at point {} ({:.1f} deg)", l.peak_stress,
-                                                l.peak_stress_point, l.peak_stress_deg)
-                                  : "");
-          if (!l.omega_min.empty())
-            line += fmt::format(" omega1 {:.6g}..{:.6g} rad/s", l.omega_min[0], l.omega_max[0]);
-          fmt::print("{}\n", line);
-        }
+        for (const LinkCycle& l : r.links)
+          if (*steady && !l.rigid)
+            fmt::print("  {:<8} max |v| = {:.6e} m at point {} ({:.1f} deg){}\n", l.name, l.peak_deflection,
+                       l.peak_deflection_point, l.peak_deflection_deg,
+                       l.has_stress ? fmt::format(", max |stress| = {:.6e} Pa at point {} ({:.1f} deg)", l.peak_stress,
+                                                  l.peak_stress_point, l.peak_stress_deg)
+                                    : "");
+        // modes: the first frequency's range of every link, or of the coupled system of links
+        // that share hinges.
+        for (const ModeSet& set : r.modes)
+          if (!set.omega_min.empty())
+            fmt::print("  {:<8} omega1 {:.6g}..{:.6g} rad/s\n", set.name, set.omega_min[0], set.omega_max[0]);
         fmt::print("  wrote {}\n", dir.string());
       }
       return 0;

@@ -1,5 +1,7 @@
 #include "model/ElasticModel.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 
 #include "core/Error.hpp"
@@ -168,6 +170,21 @@ void ElasticModel::local_values(int k, const Vector& u, Eigen::VectorXd& out) co
 void ElasticModel::add_local(int k, const Eigen::VectorXd& local, Vector& global) const {
   const std::vector<int>& idx = dofs_.indices(k);
   for (Eigen::Index i = 0; i < local.size(); ++i) global[idx[i]] += local[i];
+}
+
+std::vector<int> ElasticModel::elements_in(int first, int count) const {
+  std::vector<int> out;
+  for (int k = 0; k < element_count(); ++k) {
+    const std::vector<int>& g = dofs_.indices(k);
+    if (!g.empty() && g.front() >= first && g.front() < first + count) out.push_back(k);
+  }
+  return out;
+}
+
+std::string ElasticModel::elements_name(int first, int count) const {
+  std::string names;
+  for (int k : elements_in(first, count)) names += (names.empty() ? "" : "+") + element(k).name();
+  return names.empty() ? fmt::format("DOFs {}..{}", first + 1, first + count) : names;
 }
 
 }  // namespace flexlink

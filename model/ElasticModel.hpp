@@ -13,6 +13,7 @@
 // set_time(t) asks the mechanism for the rigid state at t and hands every element its link's
 // motion and coupling (element k is link k of the mechanism).
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "core/DofMap.hpp"
@@ -60,6 +61,12 @@ class ElasticModel final : public SecondOrderSystem {
   const LinkElement& element(int k) const { return *elements_[k]; }
   // First global DOF of element k when its DOFs are consecutive and its own (no sharing), else -1.
   int offset(int k) const { return first_[k]; }
+  // The elements with DOFs whose global DOFs lie in [first, first + count), in element order: the
+  // links of one diagonal block of the pattern (core/DiagonalBlocks), one unless links share DOFs.
+  std::vector<int> elements_in(int first, int count) const;
+  // Their names joined by '+' ("crank+coupler+rocker" for finite-element links sharing hinges),
+  // or "DOFs a..b" (1-based) when no element's DOFs are there.
+  std::string elements_name(int first, int count) const;
   // Element k's local DOF values out of a global vector u (size()).
   void local_values(int k, const Vector& u, Eigen::VectorXd& out) const;
 

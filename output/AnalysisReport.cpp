@@ -226,7 +226,7 @@ std::size_t write_sweep_report(const std::filesystem::path& dir, const SweepRepo
                       "band (min..max over the revolution) against speed and the crank harmonics k ω, k = 1..{}; a circle "
                       "marks where a harmonic meets a band's middle, labelled k·mode.</p><div class=\"plots\">\n",
                  r.harmonics);
-  for (const SweepReport::Link& l : r.links) {
+  for (const SweepReport::Campbell& l : r.campbell) {
     Chart c;
     c.cls = "campbell";
     c.title = l.name + ": Campbell diagram";

@@ -53,7 +53,7 @@ struct ModesReport {
   std::string scene_name;
   ReportLines summary;
   std::vector<double> crank_deg;  // per frozen instant
-  struct Link {
+  struct Link {  // a link's own frequencies, or a coupled system's (links sharing hinges)
     std::string name;
     std::vector<std::vector<double>> omega;  // [mode][instant], rad/s
   };
@@ -63,7 +63,7 @@ struct ModesReport {
 // A harmonic k omega of the crank speed meeting a natural frequency: k omega = (omega_min +
 // omega_max) / 2 of that mode, interpolated linearly between the two swept speeds around it.
 struct CampbellCrossing {
-  std::string link;
+  std::string link;  // the mode set's name: a link, or coupled links joined by '+'
   int mode = 0;  // 1-based
   int k = 0;     // harmonic
   double omega = 0;      // crank speed (rad/s)
@@ -81,9 +81,14 @@ struct SweepReport {
     std::string name;
     bool has_stress = false;
     std::vector<double> peak;  // max |stress| (Pa) or max |deflection| (m) per speed
-    std::vector<std::vector<double>> omega_min, omega_max;  // [mode][speed], rad/s
   };
   std::vector<Link> links;
+  // One Campbell diagram per mode set (a link's own frequencies, or a coupled system's).
+  struct Campbell {
+    std::string name;
+    std::vector<std::vector<double>> omega_min, omega_max;  // [mode][speed], rad/s
+  };
+  std::vector<Campbell> campbell;
   int harmonics = 0;
   std::vector<CampbellCrossing> crossings;
 };

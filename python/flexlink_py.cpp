@@ -431,7 +431,9 @@ py::dict cycle_summary_dict(const std::string& scene_file, const CycleSummary& s
   }
   d["wall_seconds"] = s.wall_seconds;
   py::dict links;
-  for (const LinkCycle& l : s.links) {
+  const std::vector<int> own = own_mode_sets(s.links.size(), s.modes);
+  for (std::size_t k = 0; k < s.links.size(); ++k) {
+    const LinkCycle& l = s.links[k];
     py::dict x;
     if (l.rigid) {
       x["rigid"] = true;
@@ -448,14 +450,26 @@ py::dict cycle_summary_dict(const std::string& scene_file, const CycleSummary& s
         x["rho"] = l.rho;
         x["verdict"] = l.verdict;
       }
-      if (!l.omega_min.empty()) {
-        x["omega_min"] = l.omega_min;
-        x["omega_max"] = l.omega_max;
+      if (own[k] >= 0) {
+        x["omega_min"] = s.modes[own[k]].omega_min;
+        x["omega_max"] = s.modes[own[k]].omega_max;
       }
     }
     links[py::str(l.name)] = x;
   }
   d["links"] = links;
+  py::dict coupled;  // the coupled systems' frequencies (links sharing hinges), as summary.json has them
+  for (const ModeSet& set : s.modes) {
+    if (!set.coupled()) continue;
+    py::dict x;
+    std::vector<std::string> names;
+    for (int k : set.links) names.push_back(s.links[k].name);
+    x["links"] = names;
+    x["omega_min"] = set.omega_min;
+    x["omega_max"] = set.omega_max;
+    coupled[py::str(set.name)] = x;
+  }
+  if (!coupled.empty()) d["coupled"] = coupled;
   return d;
 }
 
@@ -508,14 +522,14 @@ py::dict modes(const PyScene& ps, int modes, int angles) {
     s = modes_cycle(scene, cycle_options(0, modes, angles), t);
   }
   std::vector<std::string> names{"crank_deg", "t"};
-  for (const LinkCycle& l : s.links)
-    for (std::size_t i = 0; i < l.omega_min.size(); ++i) names.push_back(fmt::format("{}.omega{}", l.name, i + 1));
+  for (const ModeSet& set : s.modes)
+    for (std::size_t i = 0; i < set.omega_min.size(); ++i) names.push_back(fmt::format("{}.omega{}", set.name, i + 1));
   std::vector<double> values;
   for (std::size_t j = 0; j < t.t.size(); ++j) {
     values.push_back(t.theta_deg[j]);
     values.push_back(t.t[j]);
-    for (std::size_t k = 0; k < s.links.size(); ++k)
-      for (std::size_t i = 0; i < s.links[k].omega_min.size(); ++i)
+    for (std::size_t k = 0; k < s.modes.size(); ++k)
+      for (std::size_t i = 0; i < s.modes[k].omega_min.size(); ++i)
         values.push_back(i < t.omega[j][k].size() ? t.omega[j][k][i] : NAN);
   }
   py::dict d;
@@ -550,16 +564,8 @@ py::dict sweep(const PyScene& ps, const std::vector<double>& speeds, int jobs, l
   }
   // The columns of sweep.csv (analyses/SteadyRun.cpp, sweep_scene), verdict apart.
   std::vector<std::string> names{"omega", "rpm", "rho"};
-  const std::vector<LinkCycle>& links = results.front().links;
-  for (const LinkCycle& l : links) {
-    if (l.rigid) continue;
-    names.push_back(l.name + ".max_abs_deflection");
-    names.push_back(l.name + ".deflection_crank_deg");
-    if (l.has_stress) names.push_back(l.name + ".max_abs_stress"), names.push_back(l.name + ".stress_crank_deg");
-    names.push_back(l.name + ".rho");
-    for (std::size_t i = 0; i < l.omega_min.size(); ++i)
-      names.push_back(fmt::format("{}.omega{}_min", l.name, i + 1)), names.push_back(fmt::format("{}.omega{}_max", l.name, i + 1));
-  }
+  const std::vector<SweepColumn> columns = sweep_columns(results.front());
+  for (const SweepColumn& c : columns) names.push_back(c.name);
   std::vector<double> values;
   std::vector<std::string> verdicts;
   for (const CycleSummary& r : results) {
@@ -567,18 +573,7 @@ py::dict sweep(const PyScene& ps, const std::vector<double>& speeds, int jobs, l
     values.push_back(r.omega * 30 / kPi);
     values.push_back(r.rho);
     verdicts.push_back(r.verdict);
-    for (std::size_t k = 0; k < r.links.size(); ++k) {
-      const LinkCycle& l = r.links[k];
-      if (l.rigid) continue;
-      values.push_back(l.peak_deflection);
-      values.push_back(l.peak_deflection_deg);
-      if (l.has_stress) values.push_back(l.peak_stress), values.push_back(l.peak_stress_deg);
-      values.push_back(l.rho);
-      for (std::size_t i = 0; i < links[k].omega_min.size(); ++i) {
-        values.push_back(i < l.omega_min.size() ? l.omega_min[i] : NAN);
-        values.push_back(i < l.omega_max.size() ? l.omega_max[i] : NAN);
-      }
-    }
+    for (const SweepColumn& c : columns) values.push_back(c.value(r));
   }
   py::dict d;
   d["columns"] = names;

@@ -7,6 +7,8 @@
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
+#include <Eigen/Eigenvalues>
+
 #include <filesystem>
 #include <cmath>
 #include <fstream>
@@ -196,9 +198,8 @@ std::vector<CycleSummary> constant_band(const std::vector<double>& speeds) {
     crank.rigid = true;
     LinkCycle rod;
     rod.name = "rod";
-    rod.omega_min = {90};
-    rod.omega_max = {110};
     s.links = {crank, rod};
+    s.modes = {ModeSet{.name = "rod", .links = {1}, .omega_min = {90}, .omega_max = {110}}};
     r.push_back(s);
   }
   return r;
@@ -297,16 +298,87 @@ TEST(AnalysesSweep, ModesRefuseAFrequencyBeyondDoublePrecision) {
                                              "mechanism.drive.omega=1e-3"});
   const CycleSummary s = modes_cycle(resolved, o, table);
   ASSERT_EQ(s.links.size(), 2u);
+  ASSERT_EQ(s.modes.size(), 1u);
+  EXPECT_EQ(s.modes[0].name, "rod");
   const double pi = std::numbers::pi, d = 6e-3, L = 0.3;
   const double EI = 2.0e11 * pi * std::pow(d, 4) / 64, rhoA = 7870 * pi * d * d / 4;
   const double exact = std::pow(pi / L, 2) * std::sqrt(EI / rhoA);
-  EXPECT_NEAR(s.links[1].omega_min.at(0) / exact - 1, -pi * pi / (12.0 * 501 * 501), 2e-6);
+  EXPECT_NEAR(s.modes[0].omega_min.at(0) / exact - 1, -pi * pi / (12.0 * 501 * 501), 2e-6);
   // A consistent mass has no Gershgorin bound: the check is not made, the frequencies are written.
   const Scene fe = load_scene(FLEXLINK_SOURCE_DIR "/input/slider_crank_ellenbroek_fe.yaml");
   const CycleSummary f = modes_cycle(fe, o, table);
   ASSERT_EQ(f.links.size(), 2u);
-  ASSERT_FALSE(f.links[1].omega_min.empty());
-  EXPECT_GT(f.links[1].omega_min[0], 0.0);
+  ASSERT_EQ(f.modes.size(), 1u);
+  ASSERT_FALSE(f.modes[0].omega_min.empty());
+  EXPECT_GT(f.modes[0].omega_min[0], 0.0);
+}
+
+// Finite-element links joined at their hinges form one coupled system: modes and sweep give its
+// frequencies (named by its links), equal to the eigenvalues of the whole assembled M, K, where
+// independent links would each have their own.
+TEST(AnalysesSweep, CoupledLinksGiveTheWholeSystemsFrequencies) {
+  const std::string fe = FLEXLINK_SOURCE_DIR "/input/vesal_fourbar_fe.yaml";
+  const std::vector<std::string> at_speed = {"mechanism.drive={law: constant_speed, theta0_deg: 30, omega: 20}"};
+  const Scene scene = load_scene(fe, at_speed);
+  CycleOptions o;
+  o.angles = 4;
+  o.modes = 3;
+  ModesTable table;
+  const CycleSummary s = modes_cycle(scene, o, table);
+  ASSERT_EQ(s.modes.size(), 1u);
+  EXPECT_EQ(s.modes[0].name, "crank+coupler+rocker");
+  EXPECT_EQ(s.modes[0].links, (std::vector<int>{0, 1, 2}));
+  EXPECT_TRUE(s.modes[0].coupled());
+  ASSERT_EQ(s.modes[0].omega_min.size(), 3u);
+  Model model = build_model(scene);
+  ASSERT_EQ(table.t.size(), 4u);
+  for (std::size_t j = 0; j < table.t.size(); ++j) {
+    model.system->set_time(table.t[j]);
+    SparseMatrix M = model.system->pattern(), K = model.system->pattern();
+    model.system->assemble(1.0, 0.0, 0.0, M);
+    model.system->assemble(0.0, 0.0, 1.0, K);
+    Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(Eigen::MatrixXd(K), Eigen::MatrixXd(M),
+                                                                  Eigen::EigenvaluesOnly);
+    ASSERT_EQ(table.omega[j][0].size(), 3u);
+    for (int i = 0; i < 3; ++i) {
+      const double w = table.omega[j][0][i], lambda = es.eigenvalues()[i];
+      EXPECT_NEAR(w * std::abs(w), lambda, 1e-10 * std::abs(lambda)) << "instant " << j << " mode " << i + 1;
+      EXPECT_LE(s.modes[0].omega_min[i], w);
+      EXPECT_GE(s.modes[0].omega_max[i], w);
+    }
+  }
+  // The files name the coupled system: modes.csv's columns and summary.json's "coupled".
+  const fs::path dir = test::fresh_dir("out");
+  o.report = true;
+  modes_scene(scene, dir / "modes", o);
+  const std::string csv = read_file(dir / "modes" / "modes.csv");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "crank_deg,t,crank+coupler+rocker.omega1,crank+coupler+rocker.omega2,crank+coupler+rocker.omega3");
+  const YAML::Node summary = YAML::LoadFile((dir / "modes" / "summary.json").string());
+  const YAML::Node coupled = summary["coupled"]["crank+coupler+rocker"];
+  ASSERT_TRUE(coupled) << read_file(dir / "modes" / "summary.json");
+  EXPECT_EQ(coupled["links"].size(), 3u);
+  EXPECT_DOUBLE_EQ(coupled["omega_min"][0].as<double>(), s.modes[0].omega_min[0]);
+  EXPECT_FALSE(summary["links"]["crank"]["omega_min"]);  // no frequency of its own
+  EXPECT_NE(read_file(dir / "modes" / "report.html").find("crank+coupler+rocker"), std::string::npos);
+  // A sweep: the coupled system's frequency columns and its Campbell crossings.
+  SweepOptions w;
+  w.speeds = {10, 20, 40};
+  w.jobs = 1;
+  w.cycle.angles = 4;
+  w.cycle.modes = 2;
+  w.cycle.steps_per_revolution = 64;
+  w.cycle.report = true;
+  const std::vector<CycleSummary> r = sweep_scene(fe, at_speed, dir / "sweep", w);
+  ASSERT_EQ(r.size(), 3u);
+  const std::string sweep = read_file(dir / "sweep" / "sweep.csv");
+  const std::string header = sweep.substr(0, sweep.find('\n'));
+  EXPECT_NE(header.find(",crank+coupler+rocker.omega1_min,crank+coupler+rocker.omega1_max,"), std::string::npos) << header;
+  EXPECT_NE(header.find(",coupler.max_abs_stress,"), std::string::npos) << header;
+  EXPECT_EQ(r[1].modes[0].omega_min[0], s.modes[0].omega_min[0]);  // the same speed, the same instants
+  const auto crossings = campbell_crossings(r, 40);
+  ASSERT_FALSE(crossings.empty());  // 40 x 40 rad/s is far above the first frequency
+  EXPECT_EQ(crossings.front().link, "crank+coupler+rocker");
 }
 
 }  // namespace

@@ -278,10 +278,13 @@ def _frame(columns, values, fixed: int, extra=None):
 def modes(scene: Scene, modes: int = 3, angles: int = 72):
     """Natural frequencies of every elastic link frozen at `angles` crank angles over one
     revolution, like `flexlink modes` (docs/analyses.md): a DataFrame equal to modes.csv (crank_deg,
-    t, then "<link>.omega<i>" in rad/s; nullable Float64, missing where the CSV has an empty field).
+    t, then "<link>.omega<i>" in rad/s, or "<a+b+c>.omega<i>" for the coupled system of
+    finite-element links that share hinges; nullable Float64, missing where the CSV has an empty
+    field).
 
     frame.attrs["limits"]: a DataFrame indexed by those columns with omega_min and omega_max over
-    the revolution (summary.json's per-link lists); frame.attrs["summary"]: summary.json's keys.
+    the revolution (summary.json's per-link and "coupled" lists); frame.attrs["summary"]:
+    summary.json's keys.
     modes: frequencies per link (1 to 1000); angles: 1 to 100000. The GIL is released."""
     import pandas as pd
 
@@ -290,7 +293,7 @@ def modes(scene: Scene, modes: int = 3, angles: int = 72):
     frame = _frame(d["columns"], d["values"], 2)
     summary = d["summary"]
     limits = {}
-    for link, x in summary["links"].items():
+    for link, x in [*summary["links"].items(), *summary.get("coupled", {}).items()]:
         for i, (lo, hi) in enumerate(zip(x.get("omega_min", []), x.get("omega_max", []))):
             limits[f"{link}.omega{i + 1}"] = {"omega_min": lo, "omega_max": hi}
     frame.attrs["limits"] = pd.DataFrame.from_dict(limits, orient="index", columns=["omega_min", "omega_max"])

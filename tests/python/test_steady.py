@@ -113,6 +113,29 @@ def test_modes_equals_modes_csv(cli, tmp_path):
     assert frame.attrs["summary"]["steps_per_revolution"] == summary["steps_per_revolution"] == 36
 
 
+def test_modes_and_sweep_of_coupled_links_equal_the_cli(cli, tmp_path):
+    """Finite-element links sharing hinges: one coupled system, named by its links."""
+    scene_file = SEED.parent / "vesal_fourbar_fe.yaml"
+    drive = "mechanism.drive={law: constant_speed, theta0_deg: 30, omega: 20}"
+    scene = flexlink.load(scene_file).update({"mechanism.drive": CONSTANT["mechanism.drive"]})
+    subprocess.run([cli, "modes", str(scene_file), "--set", drive, "--out", str(tmp_path / "m"), "-q", "--angles", "6"],
+                   check=True)
+    frame = flexlink.modes(scene, modes=3, angles=6)
+    pd.testing.assert_frame_equal(frame, frame_from_csv(tmp_path / "m" / "modes.csv", 2), check_exact=True)
+    system = "crank+coupler+rocker"
+    assert list(frame.columns[2:]) == [f"{system}.omega{i}" for i in (1, 2, 3)]
+    summary = json.loads((tmp_path / "m" / "summary.json").read_text())
+    assert frame.attrs["summary"]["coupled"] == summary["coupled"]
+    assert summary["coupled"][system]["links"] == ["crank", "coupler", "rocker"]
+    assert frame.attrs["limits"].loc[f"{system}.omega1", "omega_min"] == frame[f"{system}.omega1"].min()
+    subprocess.run([cli, "sweep", str(scene_file), "--set", drive, "--out", str(tmp_path / "s"), "-q", "--speed", "10:20:10",
+                    "--steps-per-rev", "32", "--angles", "4", "--modes", "2", "--jobs", "1"], check=True)
+    sweep = flexlink.sweep(scene, [10, 20], jobs=1, steps_per_rev=32, modes=2, angles=4)
+    pd.testing.assert_frame_equal(sweep, frame_from_csv(tmp_path / "s" / "sweep.csv", 2), check_exact=True)
+    assert list(sweep.columns[-4:]) == [f"{system}.omega1_min", f"{system}.omega1_max", f"{system}.omega2_min",
+                                        f"{system}.omega2_max"]
+
+
 def test_sweep_equals_sweep_csv_and_does_not_depend_on_jobs(cli, tmp_path):
     cli_run(cli, "sweep", tmp_path, "--speed", "10:30:5", "--steps-per-rev", "64", "--angles", "12", "--jobs", "2")
     expected = frame_from_csv(tmp_path / "sweep.csv", 2)
