@@ -806,10 +806,11 @@ std::vector<CycleSummary> sweep_scene(const std::string& scene_file, const std::
   bool first_link = true;
   for (std::size_t k = 0; k < links.size(); ++k) {
     if (links[k].rigid) continue;
-    double peak = -1, at = 0;
+    // NaN (written null) when no speed has a steady peak: every one resonant.
+    double peak = NAN, at = NAN;
     for (const CycleSummary& r : results) {
       const double v = links[k].has_stress ? r.links[k].peak_stress : r.links[k].peak_deflection;
-      if (std::isfinite(v) && v > peak) peak = v, at = r.omega;
+      if (std::isfinite(v) && !(v <= peak)) peak = v, at = r.omega;
     }
     fmt::format_to(j, "{}\n    \"{}\": {{\"{}\": {}, \"omega\": {}}}", first_link ? "" : ",", json_escape(links[k].name),
                    links[k].has_stress ? "max_abs_stress" : "max_abs_deflection", num(peak), num(at));
