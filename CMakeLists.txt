@@ -32,16 +32,29 @@ endif()
 option(FLEXLINK_BUILD_PYTHON "Build the Python module (needs pybind11-dev and python3-dev)" ${_flexlink_python_default})
 include(GNUInstallDirs)
 
+# Sanitizers check flexlink's own code: the library, the CLI and the fuzz targets are compiled with
+# AddressSanitizer and UndefinedBehaviorSanitizer (FLEXLINK_CHECKED_FLAGS), the library also with the
+# fuzzers' coverage instrumentation. The test suite's own sources get AddressSanitizer only
+# (tests/CMakeLists.txt): what they call is checked in full, and UBSan's and the coverage
+# instrumentation's code in 35 test sources would nearly double the sanitizer build's compile time.
+set(FLEXLINK_CHECKED_FLAGS)
+if(FLEXLINK_SANITIZE OR FLEXLINK_BUILD_FUZZER)
+  set(FLEXLINK_INSTRUMENTED ON)  # tests/CMakeLists.txt sizes its two longest CLI checks by it
+else()
+  set(FLEXLINK_INSTRUMENTED OFF)
+endif()
 if(FLEXLINK_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  set(FLEXLINK_CHECKED_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
+set(FLEXLINK_COVERAGE_FLAGS)
 if(FLEXLINK_BUILD_FUZZER)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "FLEXLINK_BUILD_FUZZER needs clang (CXX=clang++)")
   endif()
-  # The library is instrumented for coverage-guided fuzzing; the fuzzer target links libFuzzer.
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined)
+  # The library is instrumented for coverage-guided fuzzing; the fuzzer targets link libFuzzer.
+  set(FLEXLINK_CHECKED_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  set(FLEXLINK_COVERAGE_FLAGS -fsanitize=fuzzer-no-link)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -85,11 +98,12 @@ target_include_directories(flexlink PUBLIC
 target_link_libraries(flexlink PUBLIC Eigen3::Eigen yaml-cpp fmt::fmt
   $<BUILD_INTERFACE:${SUITESPARSE_LIBRARIES}> LAPACK::LAPACK BLAS::BLAS)
 target_compile_definitions(flexlink PUBLIC FLEXLINK_VERSION="${PROJECT_VERSION}")
-target_compile_options(flexlink PRIVATE -Wall -Wextra)
+target_compile_options(flexlink PRIVATE -Wall -Wextra ${FLEXLINK_CHECKED_FLAGS} ${FLEXLINK_COVERAGE_FLAGS})
 
 add_executable(flexlink_cli app/main.cpp)
 set_target_properties(flexlink_cli PROPERTIES OUTPUT_NAME flexlink)
 target_link_libraries(flexlink_cli PRIVATE flexlink CLI11::CLI11)
+target_compile_options(flexlink_cli PRIVATE ${FLEXLINK_CHECKED_FLAGS})
 # Process start: the CLI takes yaml-cpp, SuiteSparse, reference LAPACK/BLAS and libgfortran from
 # Debian's static archives when they are installed. Placed before the shared libraries on the link
 # line, they resolve every symbol, and --as-needed then drops the 13 shared objects that would
@@ -122,10 +136,12 @@ endif()
 if(FLEXLINK_BUILD_FUZZER)
   add_executable(fuzz_scene_loader tests/fuzz/fuzz_scene_loader.cpp)
   target_link_libraries(fuzz_scene_loader PRIVATE flexlink)
+  target_compile_options(fuzz_scene_loader PRIVATE ${FLEXLINK_CHECKED_FLAGS} ${FLEXLINK_COVERAGE_FLAGS})
   target_link_options(fuzz_scene_loader PRIVATE -fsanitize=fuzzer)
   # The whole `run` path: scene, step check, integration, CSV, report, summary.
   add_executable(fuzz_run tests/fuzz/fuzz_run.cpp)
   target_link_libraries(fuzz_run PRIVATE flexlink)
+  target_compile_options(fuzz_run PRIVATE ${FLEXLINK_CHECKED_FLAGS} ${FLEXLINK_COVERAGE_FLAGS})
   target_link_options(fuzz_run PRIVATE -fsanitize=fuzzer)
 endif()
 

@@ -9,9 +9,9 @@
 #      fuzzers' coverage instrumentation (one compile serves both): its ctest, then every scene of
 #      input/ through run --report, validate and info (scripts/sanitize_scenes.sh); then the same
 #      scenes with build/flexlink under valgrind memcheck
-#   4. two fuzzers (libFuzzer) from build-asan/, FLEXLINK_FUZZ_SECONDS (>= 60) each, with a seed
-#      corpus from input/ and tests/bad_inputs/: the scene loader, and the whole run path with the
-#      report on (small step counts and mass points)
+#   4. two fuzzers (libFuzzer) from build-asan/, side by side, FLEXLINK_FUZZ_SECONDS (>= 60) each,
+#      with a seed corpus from input/ and tests/bad_inputs/: the scene loader, and the whole run
+#      path with the report on (small step counts and mass points)
 #   scripts/test.sh           # everything
 #   scripts/test.sh --quick   # parts 1 and 2 only
 set -euo pipefail
@@ -45,8 +45,12 @@ if ! $quick; then
       -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -gline-tables-only -DNDEBUG" >/dev/null
     cmake --build build-asan --parallel "$jobs"
     export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-    # The browser and packaging tests exercise Chromium and CMake, not flexlink's code paths.
-    ctest --test-dir build-asan --output-on-failure --parallel "$jobs" -LE 'browser|package'
+    # The browser and packaging tests exercise Chromium and CMake, not flexlink's code paths. Three
+    # convergence studies repeat the seed run at up to 120 000 steps (or stiffness ratios across
+    # every integrator): the same code paths as the tests around them, 260 s under the sanitizers;
+    # they run in build/ only.
+    ctest --test-dir build-asan --output-on-failure --parallel "$jobs" -LE 'browser|package' \
+      -E '^(SeedStatements\.DivisionsAgreeAndConverge|SeedStatements\.StifferLinksDeflectLess|StressTest\.StiffAndSoftMaterialAgreeAcrossIntegrators)$'
     # Every shipped scene through run (with the report), validate and info at a small step count.
     scripts/sanitize_scenes.sh build-asan/flexlink
     unset ASAN_OPTIONS UBSAN_OPTIONS
@@ -66,8 +70,18 @@ if ! $quick; then
     if compgen -G "$dir/crashes/*" >/dev/null; then echo "fuzz: crash files in $dir/crashes/"; return 1; fi
     echo "fuzz $target: passed"
   }
-  part "fuzz scene loader" fuzz fuzz_scene_loader 4096
-  part "fuzz run (with report)" fuzz fuzz_run 4096
+  fuzz_both() {  # one core each
+    local a=0 b=0
+    fuzz fuzz_scene_loader 4096 >build-asan/fuzz-loader.out 2>&1 &
+    local pa=$!
+    fuzz fuzz_run 4096 >build-asan/fuzz-run.out 2>&1 &
+    local pb=$!
+    wait "$pa" || a=$?
+    wait "$pb" || b=$?
+    cat build-asan/fuzz-loader.out build-asan/fuzz-run.out
+    [ "$a" -eq 0 ] && [ "$b" -eq 0 ]
+  }
+  part "fuzz loader + run, at once" fuzz_both
 fi
 
 echo "=== timing"

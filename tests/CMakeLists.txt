@@ -5,6 +5,10 @@ file(GLOB FLEXLINK_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/te
 add_executable(flexlink_tests ${FLEXLINK_TEST_SOURCES})
 target_link_libraries(flexlink_tests PRIVATE flexlink GTest::gtest_main)
 target_compile_definitions(flexlink_tests PRIVATE FLEXLINK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(FLEXLINK_CHECKED_FLAGS)
+  # The tests' own code: AddressSanitizer only (the top-level CMakeLists.txt says why).
+  target_compile_options(flexlink_tests PRIVATE -fsanitize=address -fno-omit-frame-pointer)
+endif()
 gtest_discover_tests(flexlink_tests DISCOVERY_TIMEOUT 60)
 
 # The independent NumPy implementation of the seed's equations against deflection.csv.
@@ -33,13 +37,23 @@ add_test(NAME package.consumer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer
 set_tests_properties(package.consumer PROPERTIES TIMEOUT 300 LABELS package)
 # info describes a linkage that cannot start or cannot make its motion; a 20 000-point link is
 # quick; Ctrl-C in info, validate and run before the time stepping: exit 130.
+# The instrumented (sanitizer) build runs the CLI 10 to 20 times slower: there its two longest
+# checks take a tenth of the size (the same code paths; 160 and 210 s otherwise), the release
+# build the full one.
+if(FLEXLINK_INSTRUMENTED)
+  set(_info_points 2000)
+  set(_progress_steps 150000)
+else()
+  set(_info_points 20000)
+  set(_progress_steps 1500000)
+endif()
 add_test(NAME cli.info COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_info.sh
          $<TARGET_FILE:flexlink_cli> ${PROJECT_SOURCE_DIR}/input/vesal_fourbar.yaml
-         ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs)
+         ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs ${_info_points})
 set_tests_properties(cli.info PROPERTIES TIMEOUT 300)
 # Progress line on a terminal only (script(1) provides the pseudo-terminal).
 add_test(NAME cli.progress COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_progress.sh
-         $<TARGET_FILE:flexlink_cli> ${PROJECT_SOURCE_DIR}/input/vesal_fourbar.yaml)
+         $<TARGET_FILE:flexlink_cli> ${PROJECT_SOURCE_DIR}/input/vesal_fourbar.yaml ${_progress_steps})
 # The output directory: one run's complete set (summary.json listing it) or the previous one; a busy
 # directory refused; failed writes and a vanished directory exit 3 naming the file and the reason.
 add_test(NAME cli.output_integrity COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_output_integrity.sh

@@ -6,12 +6,13 @@
 #  - a non-Grashof four-bar started outside its crank range, and one that starts inside but is
 #    driven past its limit: the range 250.5288 .. 469.4712 deg, the start or motion line, and for
 #    the second the stability lines over the part of the motion that assembles;
-#  - a 20 000-point link: info finishes (banded omega_max, no dense eigensolve), timed;
+#  - a 20 000-point link (POINTS, default 20000): info finishes (banded omega_max, no dense
+#    eigensolve), timed;
 #  - SIGINT during info, validate and run of that scene before any step: exit 130, one line naming
 #    the phase, nothing written.
-#   tests/cli/check_info.sh build/flexlink input/vesal_fourbar.yaml tests/bad_inputs
+#   tests/cli/check_info.sh build/flexlink input/vesal_fourbar.yaml tests/bad_inputs [POINTS]
 set -uo pipefail
-bin=$(realpath "$1") scene=$(realpath "$2") bad=$(realpath "$3")
+bin=$(realpath "$1") scene=$(realpath "$2") bad=$(realpath "$3") points=${4:-20000}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 passed=0 failed=0
@@ -45,15 +46,15 @@ check "driven past the limit: stable_dt" has "stable_dt    central_difference"
 check "driven past the limit: frequencies" has "frequency    coupler"
 
 # A 20 000-point coupler over 2000 steps: 2001 instants of omega_max.
-long=(--set mechanism.links.coupler.mass_points=20000 --set time.steps=2000)
+long=(--set mechanism.links.coupler.mass_points="$points" --set time.steps=2000)
 start=$(date +%s%N)
 "$bin" info "$scene" "${long[@]}" >"$work/stdout" 2>"$work/stderr"
 code=$?
 ms=$(( ($(date +%s%N) - start) / 1000000 ))
-check "20000 points: exit 0" test "$code" -eq 0
-check "20000 points: 2001 samples" has "2001 samples)"
-check "20000 points: frequency" has "frequency    coupler"
-echo "info, 20000-point coupler, 2001 instants: ${ms} ms"
+check "$points points: exit 0" test "$code" -eq 0
+check "$points points: 2001 samples" has "2001 samples)"
+check "$points points: frequency" has "frequency    coupler"
+echo "info, $points-point coupler, 2001 instants: ${ms} ms"
 
 interrupt() {  # name, seconds to wait, command...
   local name=$1 wait=$2; shift 2
@@ -70,7 +71,7 @@ interrupt() {  # name, seconds to wait, command...
   echo "$name: ${lines[0]:-}"
 }
 # rk4 makes validate and run check the stable step (the stability analysis over 2001 instants).
-explicit=(--set "integrator={type: rk4}" --set time.steps=2000 --set mechanism.links.coupler.mass_points=20000)
+explicit=(--set "integrator={type: rk4}" --set time.steps=2000 --set mechanism.links.coupler.mass_points="$points")
 interrupt "info" 1.0 "$bin" info "$scene" "${long[@]}"
 interrupt "validate" 1.0 "$bin" validate "$scene" "${explicit[@]}"
 interrupt "run" 1.0 "$bin" run "$scene" "${explicit[@]}" --out "$work/out"
