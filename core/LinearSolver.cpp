@@ -60,6 +60,41 @@ void pentadiagonal_solve(int n, const double* ab, const double* inv_diag, double
   for (int j = n - 3; j >= 0; --j) x[j] = (x[j] - ab[3 * j + 1] * x[j + 1] - ab[3 * j + 2] * x[j + 2]) * inv_diag[j];
 }
 
+// pentadiagonal_solve for m right-hand sides stored row by row (x[j m + c]): the same operations in
+// the same order for every column, with the columns of one row in the innermost loop (independent,
+// contiguous) instead of one column's chain of dependent rows.
+void pentadiagonal_solve_many(int n, const double* ab, const double* inv_diag, double* x, int m) {
+  auto row = [x, m](int j) { return x + static_cast<std::ptrdiff_t>(j) * m; };
+  {
+    double* x0 = row(0);
+    double* x1 = row(1);
+    const double i0 = inv_diag[0], i1 = inv_diag[1], l = ab[1];
+    for (int c = 0; c < m; ++c) x0[c] *= i0;
+    for (int c = 0; c < m; ++c) x1[c] = (x1[c] - l * x0[c]) * i1;
+  }
+  for (int j = 2; j < n; ++j) {
+    double* __restrict xj = row(j);
+    const double* __restrict x1 = row(j - 1);
+    const double* __restrict x2 = row(j - 2);
+    const double l1 = ab[3 * j - 2], l2 = ab[3 * j - 4], inv = inv_diag[j];
+    for (int c = 0; c < m; ++c) xj[c] = (xj[c] - l1 * x1[c] - l2 * x2[c]) * inv;
+  }
+  {
+    double* xl = row(n - 1);
+    double* xp = row(n - 2);
+    const double il = inv_diag[n - 1], ip = inv_diag[n - 2], l = ab[3 * (n - 2) + 1];
+    for (int c = 0; c < m; ++c) xl[c] *= il;
+    for (int c = 0; c < m; ++c) xp[c] = (xp[c] - l * xl[c]) * ip;
+  }
+  for (int j = n - 3; j >= 0; --j) {
+    double* __restrict xj = row(j);
+    const double* __restrict x1 = row(j + 1);
+    const double* __restrict x2 = row(j + 2);
+    const double l1 = ab[3 * j + 1], l2 = ab[3 * j + 2], inv = inv_diag[j];
+    for (int c = 0; c < m; ++c) xj[c] = (xj[c] - l1 * x1[c] - l2 * x2[c]) * inv;
+  }
+}
+
 // Banded factorization of each diagonal block; see the header.
 class BandedSolver final : public LinearSolver {
  public:
@@ -117,6 +152,28 @@ class BandedSolver final : public LinearSolver {
       else
         dgbtrs_("N", &k.b.size, &k.b.lower, &k.b.upper, &one, k.band.data(), &k.ld, k.pivots.data(), xb,
                 &k.b.size, &info);
+    }
+  }
+
+  void solve_many(const Eigen::Ref<const RowMajorMatrix>& B, Eigen::Ref<RowMajorMatrix> X) override {
+    const int m = static_cast<int>(B.cols());
+    X = B;
+    for (const Block& k : blocks_) {
+      double* xb = X.data() + static_cast<std::ptrdiff_t>(k.b.offset) * m;
+      if (k.cholesky && k.kernel) {
+        pentadiagonal_solve_many(k.b.size, k.band.data(), k.inv_diag.data(), xb, m);
+        continue;
+      }
+      // LAPACK wants the right-hand sides column by column: through a transposed copy.
+      Eigen::Map<RowMajorMatrix> rows(xb, k.b.size, m);
+      columns_ = rows;
+      int info = 0;
+      if (k.cholesky)
+        dpbtrs_("L", &k.b.size, &k.b.lower, &m, k.band.data(), &k.ld, columns_.data(), &k.b.size, &info);
+      else
+        dgbtrs_("N", &k.b.size, &k.b.lower, &k.b.upper, &m, k.band.data(), &k.ld, k.pivots.data(),
+                columns_.data(), &k.b.size, &info);
+      rows = columns_;
     }
   }
 
@@ -187,6 +244,7 @@ class BandedSolver final : public LinearSolver {
 
   bool symmetric_;
   std::vector<Block> blocks_;
+  Eigen::MatrixXd columns_;  // solve_many's column-major scratch for LAPACK
 };
 
 // Adapts one of Eigen's sparse factorizations (analyzePattern / factorize / solve / info).
@@ -273,6 +331,9 @@ class AutoSolver final : public LinearSolver {
     if (active_->factorizations() != before) ++factorizations_;
   }
   void solve(const Vector& b, Vector& x) override { active_->solve(b, x); }
+  void solve_many(const Eigen::Ref<const RowMajorMatrix>& B, Eigen::Ref<RowMajorMatrix> X) override {
+    active_->solve_many(B, X);
+  }
 
  private:
   bool symmetric_;
@@ -282,6 +343,15 @@ class AutoSolver final : public LinearSolver {
 };
 
 }  // namespace
+
+void LinearSolver::solve_many(const Eigen::Ref<const RowMajorMatrix>& B, Eigen::Ref<RowMajorMatrix> X) {
+  Vector b(B.rows()), x;
+  for (Eigen::Index c = 0; c < B.cols(); ++c) {
+    b = B.col(c);
+    solve(b, x);
+    X.col(c) = x;
+  }
+}
 
 std::unique_ptr<LinearSolver> make_linear_solver(const std::string& type, bool symmetric) {
   if (type == "auto") return std::make_unique<AutoSolver>(symmetric);

@@ -20,6 +20,10 @@
 
 namespace flexlink {
 
+// m right-hand sides side by side, entry i of right-hand side c at i m + c: the layout of a
+// ReplicatedSystem's vectors, where every row is one contiguous run over the copies.
+using RowMajorMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
 class LinearSolver {
  public:
   virtual ~LinearSolver() = default;
@@ -29,6 +33,9 @@ class LinearSolver {
   // Throws NumericalError when A is singular (or not positive definite for needs_spd()).
   virtual void factorize(const SparseMatrix& A) = 0;
   virtual void solve(const Vector& b, Vector& x) = 0;
+  // A X = B for the m columns of B (n x m) at once, each column as solve() would give it. The default
+  // solves column by column; the banded solver runs its kernels over all columns together.
+  virtual void solve_many(const Eigen::Ref<const RowMajorMatrix>& B, Eigen::Ref<RowMajorMatrix> X);
   // A fresh, unanalyzed and unfactored solver of the same kind and options. Every FactoredOperator
   // and MassSolver factors its own matrix in a clone of the solver it is handed, so two operators on
   // one system never solve with each other's factors.
