@@ -10,17 +10,26 @@ ReplicatedSystem::ReplicatedSystem(SecondOrderSystem& base, int copies, bool for
   if (copies < 1) throw std::invalid_argument("ReplicatedSystem: copies must be at least 1");
   const SparseMatrix& P = base.pattern();
   const Eigen::Index nnz = P.nonZeros();
+  const int* base_outer = P.outerIndexPtr();
+  const int* base_inner = P.innerIndexPtr();
   pattern_.resize(n_ * copies, n_ * copies);
   pattern_.resizeNonZeros(nnz * copies);
   int* outer = pattern_.outerIndexPtr();
   int* inner = pattern_.innerIndexPtr();
-  for (int c = 0; c < copies; ++c) {
-    for (Eigen::Index j = 0; j < n_; ++j) outer[c * n_ + j] = static_cast<int>(c * nnz + P.outerIndexPtr()[j]);
-    for (Eigen::Index q = 0; q < nnz; ++q) inner[c * nnz + q] = static_cast<int>(P.innerIndexPtr()[q] + c * n_);
+  for (Eigen::Index j = 0; j < n_; ++j) {
+    const int length = base_outer[j + 1] - base_outer[j];
+    for (int c = 0; c < copies; ++c) {
+      const int at = copies * base_outer[j] + c * length;
+      outer[j * copies + c] = at;
+      for (int q = 0; q < length; ++q) inner[at + q] = base_inner[base_outer[j] + q] * copies + c;
+    }
   }
-  outer[copies * n_] = static_cast<int>(copies * nnz);
+  outer[n_ * copies] = static_cast<int>(nnz * copies);
   std::fill(pattern_.valuePtr(), pattern_.valuePtr() + nnz * copies, 0.0);
   scratch_ = P;
+  nz_start_.resize(n_ + 1);
+  nz_row_.resize(nnz);
+  nz_value_.resize(nnz);
 }
 
 void ReplicatedSystem::base_matrix(double cM, double cC, double cK) const {
@@ -29,29 +38,54 @@ void ReplicatedSystem::base_matrix(double cM, double cC, double cK) const {
   cM_ = cM, cC_ = cC, cK_ = cK;
   revision_ = base_.matrix_revision();
   cached_ = true;
+  // A zero entry adds nothing to a finite product: a diagonal mass in a banded pattern costs its
+  // diagonal only.
+  const int* outer = scratch_.outerIndexPtr();
+  const int* inner = scratch_.innerIndexPtr();
+  const double* value = scratch_.valuePtr();
+  int count = 0;
+  for (Eigen::Index j = 0; j < n_; ++j) {
+    nz_start_[j] = count;
+    for (int q = outer[j]; q < outer[j + 1]; ++q)
+      if (value[q] != 0.0) {
+        nz_row_[count] = inner[q] * copies_;
+        nz_value_[count] = value[q];
+        ++count;
+      }
+  }
+  nz_start_[n_] = count;
 }
 
 void ReplicatedSystem::assemble(double cM, double cC, double cK, SparseMatrix& H) const {
   base_matrix(cM, cC, cK);
-  const Eigen::Index nnz = scratch_.nonZeros();
-  for (int c = 0; c < copies_; ++c) std::copy(scratch_.valuePtr(), scratch_.valuePtr() + nnz, H.valuePtr() + c * nnz);
+  // Base column j's values, once per copy: the run of H's values of columns j m .. j m + m - 1.
+  const int* outer = scratch_.outerIndexPtr();
+  const double* value = scratch_.valuePtr();
+  double* out = H.valuePtr();
+  // A plain loop: the runs are a few entries long, too short for a library copy per run.
+  for (Eigen::Index j = 0; j < n_; ++j) {
+    const int length = outer[j + 1] - outer[j];
+    const double* __restrict column = value + outer[j];
+    double* __restrict at = out + static_cast<std::ptrdiff_t>(copies_) * outer[j];
+    for (int c = 0; c < copies_; ++c, at += length)
+      for (int q = 0; q < length; ++q) at[q] = column[q];
+  }
 }
 
 void ReplicatedSystem::apply(double cM, double cC, double cK, const Vector& x, Vector& y) const {
   base_matrix(cM, cC, cK);
-  // Compressed-column product copy by copy: each copy's slice stays in cache (measured 2x faster
-  // than Eigen's generic sparse-times-dense product at the seed's sizes, bench/bench_steady).
-  y.resize(size());
-  const int* outer = scratch_.outerIndexPtr();
-  const int* inner = scratch_.innerIndexPtr();
-  const double* value = scratch_.valuePtr();
-  for (int c = 0; c < copies_; ++c) {
-    const double* xc = x.data() + c * n_;
-    double* yc = y.data() + c * n_;
-    std::fill(yc, yc + n_, 0.0);
-    for (Eigen::Index j = 0; j < n_; ++j) {
-      const double xj = xc[j];
-      for (int q = outer[j]; q < outer[j + 1]; ++q) yc[inner[q]] += value[q] * xj;
+  // Compressed-column product, every entry applied to all copies at once (contiguous rows of the
+  // n x m matrix of copies). Per copy the sums are formed in the same order as copy by copy.
+  const int m = copies_;
+  y.setZero(size());
+  const double* xd = x.data();
+  double* yd = y.data();
+  for (Eigen::Index j = 0; j < n_; ++j) {
+    const double* __restrict xj = xd + j * m;
+    for (int q = nz_start_[j]; q < nz_start_[j + 1]; ++q) {
+      double* __restrict yi = yd + nz_row_[q];
+      const double v = nz_value_[q];
+      for (int c = 0; c < m; ++c) yi[c] += v * xj[c];
     }
   }
 }
@@ -60,31 +94,42 @@ void ReplicatedSystem::load(Vector& F) const {
   F.setZero(size());
   if (!forced_) return;
   base_.load(base_vector_);
-  F.head(n_) = base_vector_;
+  for (Eigen::Index i = 0; i < n_; ++i) F[i * copies_] = base_vector_[i];
 }
 
 void ReplicatedSystem::mass_diagonal(Vector& d) const {
   base_.mass_diagonal(base_vector_);
   d.resize(size());
-  for (int c = 0; c < copies_; ++c) d.segment(c * n_, n_) = base_vector_;
+  for (Eigen::Index i = 0; i < n_; ++i) d.segment(i * copies_, copies_).setConstant(base_vector_[i]);
 }
 
 ReplicatedSolver::ReplicatedSolver(std::unique_ptr<LinearSolver> inner, int copies)
     : inner_(std::move(inner)), copies_(copies) {}
 
 void ReplicatedSolver::analyze(const SparseMatrix& A) {
+  // Copy 0's block: columns j m of A, rows i m.
   const Eigen::Index n = A.cols() / copies_;
-  const int nnz = A.outerIndexPtr()[n];
+  const int* outer = A.outerIndexPtr();
+  const int* inner = A.innerIndexPtr();
+  std::vector<int> base_outer(n + 1, 0);
+  base_values_.clear();
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const int first = outer[j * copies_], last = outer[j * copies_ + 1];
+    for (int q = first; q < last; ++q) base_values_.push_back(q);
+    base_outer[j + 1] = base_outer[j] + (last - first);
+  }
   base_.resize(n, n);
-  base_.resizeNonZeros(nnz);
-  std::copy(A.outerIndexPtr(), A.outerIndexPtr() + n + 1, base_.outerIndexPtr());
-  std::copy(A.innerIndexPtr(), A.innerIndexPtr() + nnz, base_.innerIndexPtr());
-  std::copy(A.valuePtr(), A.valuePtr() + nnz, base_.valuePtr());
+  base_.resizeNonZeros(static_cast<Eigen::Index>(base_values_.size()));
+  std::copy(base_outer.begin(), base_outer.end(), base_.outerIndexPtr());
+  for (std::size_t q = 0; q < base_values_.size(); ++q) {
+    base_.innerIndexPtr()[q] = inner[base_values_[q]] / copies_;
+    base_.valuePtr()[q] = A.valuePtr()[base_values_[q]];
+  }
   inner_->analyze(base_);
 }
 
 void ReplicatedSolver::factorize(const SparseMatrix& A) {
-  std::copy(A.valuePtr(), A.valuePtr() + base_.nonZeros(), base_.valuePtr());
+  for (std::size_t q = 0; q < base_values_.size(); ++q) base_.valuePtr()[q] = A.valuePtr()[base_values_[q]];
   const long before = inner_->factorizations();
   inner_->factorize(base_);
   if (inner_->factorizations() != before) ++factorizations_;
@@ -93,11 +138,9 @@ void ReplicatedSolver::factorize(const SparseMatrix& A) {
 void ReplicatedSolver::solve(const Vector& b, Vector& x) {
   const Eigen::Index n = base_.cols();
   x.resize(b.size());
-  for (int c = 0; c < copies_; ++c) {
-    b_ = b.segment(c * n, n);
-    inner_->solve(b_, x_);
-    x.segment(c * n, n) = x_;
-  }
+  const Eigen::Map<const RowMajorMatrix> B(b.data(), n, copies_);
+  Eigen::Map<RowMajorMatrix> X(x.data(), n, copies_);
+  inner_->solve_many(B, X);
 }
 
 }  // namespace flexlink

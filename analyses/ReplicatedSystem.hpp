@@ -4,12 +4,15 @@
 // solution, docs/analyses.md). All copies share the base system's coefficients: one set_time()
 // evaluates the mechanism once for all of them.
 //
-// Layout: copy c occupies indices [c n, (c + 1) n) (n = base size), so a vector of the replicated
-// system read column-major is the n x m matrix of the copies' vectors. The pattern is block-diagonal
-// with one copy of the base pattern per copy, copy c's values at [c nnz, (c + 1) nnz) of valuePtr.
+// Layout: entry i of copy c is at index i m + c (m = copies), so a vector of the replicated system
+// read row-major is the n x m matrix of the copies' vectors (n = base size), row i holding entry i
+// of every copy contiguously: every product and solve then runs over the copies in its innermost,
+// contiguous loop. The pattern is the base pattern with every entry (i, j) repeated as (i m + c,
+// j m + c) for every copy c; the values of column j m + c are those of the base's column j.
 // Copy 0 carries the base load F(t) when `forced`; every other copy (and copy 0 when not forced) is
 // homogeneous, F = 0, so it propagates the linear part of the map only.
 #include <memory>
+#include <vector>
 
 #include "core/LinearSolver.hpp"
 #include "core/SecondOrderSystem.hpp"
@@ -30,7 +33,7 @@ class ReplicatedSystem final : public SecondOrderSystem {
   double time() const override { return base_.time(); }
   const SparseMatrix& pattern() const override { return pattern_; }
   void assemble(double cM, double cC, double cK, SparseMatrix& H) const override;
-  // One sparse-times-dense product with the assembled base H over all copies.
+  // One product with the assembled base matrix for all copies (its zero entries skipped).
   void apply(double cM, double cC, double cK, const Vector& x, Vector& y) const override;
   void load(Vector& F) const override;
   std::uint64_t matrix_revision() const override { return base_.matrix_revision(); }
@@ -39,7 +42,8 @@ class ReplicatedSystem final : public SecondOrderSystem {
   void mass_diagonal(Vector& d) const override;
 
  private:
-  // scratch_ = cM M + cC C + cK K of the base at its current matrices (cached).
+  // scratch_ = cM M + cC C + cK K of the base at its current matrices (cached), and its non-zero
+  // entries column by column in nz_start_ / nz_row_ / nz_value_ (rows scaled by the copies).
   void base_matrix(double cM, double cC, double cK) const;
 
   SecondOrderSystem& base_;
@@ -52,11 +56,14 @@ class ReplicatedSystem final : public SecondOrderSystem {
   mutable double cM_ = 0, cC_ = 0, cK_ = 0;
   mutable std::uint64_t revision_ = 0;
   mutable Vector base_vector_;
+  mutable std::vector<int> nz_start_, nz_row_;
+  mutable std::vector<double> nz_value_;
 };
 
 // The solver to pair with a ReplicatedSystem: it factors only copy 0's block of H (all copies are
-// equal by construction) with the inner solver and solves every copy's slice with that one
-// factorization. Contract: every matrix it is given has a ReplicatedSystem's layout for `copies`.
+// equal by construction) with the inner solver and solves every copy with that one factorization,
+// in one multi-right-hand-side solve (LinearSolver::solve_many). Contract: every matrix it is given
+// has a ReplicatedSystem's layout for `copies`.
 class ReplicatedSolver final : public LinearSolver {
  public:
   ReplicatedSolver(std::unique_ptr<LinearSolver> inner, int copies);
@@ -73,7 +80,7 @@ class ReplicatedSolver final : public LinearSolver {
   std::unique_ptr<LinearSolver> inner_;
   int copies_;
   SparseMatrix base_;
-  Vector b_, x_;
+  std::vector<int> base_values_;  // per value of base_: its index in the replicated matrix's values
 };
 
 }  // namespace flexlink

@@ -72,7 +72,6 @@ Pass replicated_pass(SecondOrderSystem& sys, const Propagator& propagator, const
   const int first = forced ? 1 : 0;  // copy 0 is the particular solution when forced
   const int copies = std::max(1, first + parts * nmax);
   pass.copies = copies;
-  const Eigen::Index n = sys.size();
 
   ReplicatedSystem rep(sys, copies, forced);
   ReplicatedSolver solver(propagator.solver(), copies);
@@ -89,7 +88,7 @@ Pass replicated_pass(SecondOrderSystem& sys, const Propagator& propagator, const
       const Eigen::Index c = first + kind * nmax + j;
       Vector& part = kind == 0 ? s.u : kind == 1 ? s.v : s.a;
       for (std::size_t k = 0; k < pass.blocks.size(); ++k)
-        if (pass.dense[k] && j < pass.blocks[k].size) part[c * n + pass.blocks[k].offset + j] = 1.0;
+        if (pass.dense[k] && j < pass.blocks[k].size) part[(pass.blocks[k].offset + j) * copies + c] = 1.0;
     }
   if (parts == 2) consistent_acceleration(rep, solver, s);  // at t0, every copy at once
   integrate(rep, *integrator, solver, s, o.t0, o.t0 + o.period, o.steps);
@@ -99,6 +98,11 @@ Pass replicated_pass(SecondOrderSystem& sys, const Propagator& propagator, const
         "one-revolution map; use a fixed-step integrator for the steady state",
         integrator->name(), integrator->statistics().steps, o.steps));
 
+  // Block b of copy c: entries (b.offset + i) m + c of the replicated state (ReplicatedSystem's layout).
+  using Strided = Eigen::Map<const Vector, 0, Eigen::InnerStride<>>;
+  auto slice = [copies](const Vector& x, Eigen::Index c, const DiagonalBlock& b) {
+    return Strided(x.data() + b.offset * copies + c, b.size, Eigen::InnerStride<>(copies));
+  };
   for (std::size_t k = 0; k < pass.blocks.size(); ++k) {
     const DiagonalBlock& b = pass.blocks[k];
     const int m = b.size;
@@ -107,11 +111,11 @@ Pass replicated_pass(SecondOrderSystem& sys, const Propagator& propagator, const
       phi.resize(parts * m, parts * m);
       for (int kind = 0; kind < parts; ++kind)
         for (int j = 0; j < m; ++j) {
-          const Eigen::Index at = (first + kind * nmax + j) * n + b.offset;
+          const Eigen::Index c = first + kind * nmax + j;
           if (parts == 3)
-            phi.col(kind * m + j) << s.u.segment(at, m), s.v.segment(at, m), s.a.segment(at, m);
+            phi.col(kind * m + j) << slice(s.u, c, b), slice(s.v, c, b), slice(s.a, c, b);
           else
-            phi.col(kind * m + j) << s.u.segment(at, m), s.v.segment(at, m);
+            phi.col(kind * m + j) << slice(s.u, c, b), slice(s.v, c, b);
         }
     }
     pass.phi.push_back(std::move(phi));
@@ -120,9 +124,9 @@ Pass replicated_pass(SecondOrderSystem& sys, const Propagator& propagator, const
       const int p = pass.dense[k] ? parts : 3;
       Vector xp(p * m);
       if (p == 3)
-        xp << s.u.segment(b.offset, m), s.v.segment(b.offset, m), s.a.segment(b.offset, m);
+        xp << slice(s.u, 0, b), slice(s.v, 0, b), slice(s.a, 0, b);
       else
-        xp << s.u.segment(b.offset, m), s.v.segment(b.offset, m);
+        xp << slice(s.u, 0, b), slice(s.v, 0, b);
       pass.particular.push_back(std::move(xp));
     }
   }
