@@ -27,8 +27,22 @@ ReplicatedSystem::ReplicatedSystem(SecondOrderSystem& base, int copies, bool for
   outer[n_ * copies] = static_cast<int>(nnz * copies);
   std::fill(pattern_.valuePtr(), pattern_.valuePtr() + nnz * copies, 0.0);
   scratch_ = P;
+  // The base pattern by rows: for row i, its entries' columns (scaled by the copies) and their
+  // indices in the value array, in increasing column order.
+  row_start_.assign(n_ + 1, 0);
+  for (Eigen::Index q = 0; q < nnz; ++q) ++row_start_[base_inner[q] + 1];
+  for (Eigen::Index i = 0; i < n_; ++i) row_start_[i + 1] += row_start_[i];
+  row_column_.resize(nnz);
+  row_value_.resize(nnz);
+  std::vector<int> next(row_start_.begin(), row_start_.end() - 1);
+  for (Eigen::Index j = 0; j < n_; ++j)
+    for (int q = base_outer[j]; q < base_outer[j + 1]; ++q) {
+      const int p = next[base_inner[q]]++;
+      row_column_[p] = static_cast<int>(j * copies);
+      row_value_[p] = q;
+    }
   nz_start_.resize(n_ + 1);
-  nz_row_.resize(nnz);
+  nz_column_.resize(nnz);
   nz_value_.resize(nnz);
 }
 
@@ -38,18 +52,16 @@ void ReplicatedSystem::base_matrix(double cM, double cC, double cK) const {
   cM_ = cM, cC_ = cC, cK_ = cK;
   revision_ = base_.matrix_revision();
   cached_ = true;
-  // A zero entry adds nothing to a finite product: a diagonal mass in a banded pattern costs its
-  // diagonal only.
-  const int* outer = scratch_.outerIndexPtr();
-  const int* inner = scratch_.innerIndexPtr();
+  // Row by row, without the zeros: a zero entry adds nothing to a finite product (a diagonal mass
+  // in a banded pattern costs its diagonal only).
   const double* value = scratch_.valuePtr();
   int count = 0;
-  for (Eigen::Index j = 0; j < n_; ++j) {
-    nz_start_[j] = count;
-    for (int q = outer[j]; q < outer[j + 1]; ++q)
-      if (value[q] != 0.0) {
-        nz_row_[count] = inner[q] * copies_;
-        nz_value_[count] = value[q];
+  for (Eigen::Index i = 0; i < n_; ++i) {
+    nz_start_[i] = count;
+    for (int p = row_start_[i]; p < row_start_[i + 1]; ++p)
+      if (const double v = value[row_value_[p]]; v != 0.0) {
+        nz_column_[count] = row_column_[p];
+        nz_value_[count] = v;
         ++count;
       }
   }
@@ -72,21 +84,40 @@ void ReplicatedSystem::assemble(double cM, double cC, double cK, SparseMatrix& H
   }
 }
 
+namespace {
+
+// y_i = sum over the row's entries of v x_j for W consecutive copies, the sums kept in registers.
+template <int W>
+void row_product(const int* column, const double* value, int entries, const double* x, double* y) {
+  double sum[W] = {};
+  for (int p = 0; p < entries; ++p) {
+    const double v = value[p];
+    const double* xj = x + column[p];
+    for (int c = 0; c < W; ++c) sum[c] += v * xj[c];
+  }
+  for (int c = 0; c < W; ++c) y[c] = sum[c];
+}
+
+}  // namespace
+
 void ReplicatedSystem::apply(double cM, double cC, double cK, const Vector& x, Vector& y) const {
   base_matrix(cM, cC, cK);
-  // Compressed-column product, every entry applied to all copies at once (contiguous rows of the
-  // n x m matrix of copies). Per copy the sums are formed in the same order as copy by copy.
+  // Row by row over all copies at once (the rows of the n x m matrix of copies are contiguous).
+  // Every y entry is 0 + its row's products in increasing column order: the sums of the
+  // compressed-column product copy by copy, bit for bit.
   const int m = copies_;
-  y.setZero(size());
+  y.resize(size());
   const double* xd = x.data();
   double* yd = y.data();
-  for (Eigen::Index j = 0; j < n_; ++j) {
-    const double* __restrict xj = xd + j * m;
-    for (int q = nz_start_[j]; q < nz_start_[j + 1]; ++q) {
-      double* __restrict yi = yd + nz_row_[q];
-      const double v = nz_value_[q];
-      for (int c = 0; c < m; ++c) yi[c] += v * xj[c];
-    }
+  for (Eigen::Index i = 0; i < n_; ++i) {
+    const int first = nz_start_[i], entries = nz_start_[i + 1] - first;
+    const int* column = nz_column_.data() + first;
+    const double* value = nz_value_.data() + first;
+    double* yi = yd + i * m;
+    int c = 0;
+    for (; c + 8 <= m; c += 8) row_product<8>(column, value, entries, xd + c, yi + c);
+    for (; c + 2 <= m; c += 2) row_product<2>(column, value, entries, xd + c, yi + c);
+    for (; c < m; ++c) row_product<1>(column, value, entries, xd + c, yi + c);
   }
 }
 

@@ -43,7 +43,7 @@ class ReplicatedSystem final : public SecondOrderSystem {
 
  private:
   // scratch_ = cM M + cC C + cK K of the base at its current matrices (cached), and its non-zero
-  // entries column by column in nz_start_ / nz_row_ / nz_value_ (rows scaled by the copies).
+  // entries row by row in nz_start_ / nz_column_ / nz_value_ (columns scaled by the copies).
   void base_matrix(double cM, double cC, double cK) const;
 
   SecondOrderSystem& base_;
@@ -56,7 +56,8 @@ class ReplicatedSystem final : public SecondOrderSystem {
   mutable double cM_ = 0, cC_ = 0, cK_ = 0;
   mutable std::uint64_t revision_ = 0;
   mutable Vector base_vector_;
-  mutable std::vector<int> nz_start_, nz_row_;
+  std::vector<int> row_start_, row_column_, row_value_;  // the base pattern by rows
+  mutable std::vector<int> nz_start_, nz_column_;
   mutable std::vector<double> nz_value_;
 };
 
