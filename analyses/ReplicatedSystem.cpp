@@ -52,6 +52,12 @@ void ReplicatedSystem::base_matrix(double cM, double cC, double cK) const {
   cM_ = cM, cC_ = cC, cK_ = cK;
   revision_ = base_.matrix_revision();
   cached_ = true;
+  compact_ = false;
+}
+
+void ReplicatedSystem::compact_rows() const {
+  if (compact_) return;
+  compact_ = true;
   // Row by row, without the zeros: a zero entry adds nothing to a finite product (a diagonal mass
   // in a banded pattern costs its diagonal only).
   const double* value = scratch_.valuePtr();
@@ -102,6 +108,7 @@ void row_product(const int* column, const double* value, int entries, const doub
 
 void ReplicatedSystem::apply(double cM, double cC, double cK, const Vector& x, Vector& y) const {
   base_matrix(cM, cC, cK);
+  compact_rows();
   // Row by row over all copies at once (the rows of the n x m matrix of copies are contiguous).
   // Every y entry is 0 + its row's products in increasing column order: the sums of the
   // compressed-column product copy by copy, bit for bit.

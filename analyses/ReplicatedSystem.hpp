@@ -42,9 +42,11 @@ class ReplicatedSystem final : public SecondOrderSystem {
   void mass_diagonal(Vector& d) const override;
 
  private:
-  // scratch_ = cM M + cC C + cK K of the base at its current matrices (cached), and its non-zero
-  // entries row by row in nz_start_ / nz_column_ / nz_value_ (columns scaled by the copies).
+  // scratch_ = cM M + cC C + cK K of the base at its current matrices (cached).
   void base_matrix(double cM, double cC, double cK) const;
+  // scratch_'s non-zero entries row by row in nz_start_ / nz_column_ / nz_value_ (columns scaled by
+  // the copies), for apply(); assemble() does not need them.
+  void compact_rows() const;
 
   SecondOrderSystem& base_;
   int copies_;
@@ -52,7 +54,7 @@ class ReplicatedSystem final : public SecondOrderSystem {
   Eigen::Index n_;
   SparseMatrix pattern_;
   mutable SparseMatrix scratch_;
-  mutable bool cached_ = false;
+  mutable bool cached_ = false, compact_ = false;
   mutable double cM_ = 0, cC_ = 0, cK_ = 0;
   mutable std::uint64_t revision_ = 0;
   mutable Vector base_vector_;

@@ -60,24 +60,29 @@ void pentadiagonal_solve(int n, const double* ab, const double* inv_diag, double
   for (int j = n - 3; j >= 0; --j) x[j] = (x[j] - ab[3 * j + 1] * x[j + 1] - ab[3 * j + 2] * x[j + 2]) * inv_diag[j];
 }
 
-// pentadiagonal_solve for m right-hand sides stored row by row (x[j m + c]): the same operations in
-// the same order for every column, with the columns of one row in the innermost loop (independent,
-// contiguous) instead of one column's chain of dependent rows.
-void pentadiagonal_solve_many(int n, const double* ab, const double* inv_diag, double* x, int m) {
+// pentadiagonal_solve for m right-hand sides stored row by row (b[j m + c], x likewise; x may be
+// b): the same operations in the same order for every column, with the columns of one row in the
+// innermost loop (independent, contiguous) instead of one column's chain of dependent rows. The
+// forward sweep reads b, so x needs no copy of it first.
+void pentadiagonal_solve_many(int n, const double* ab, const double* inv_diag, const double* b, double* x, int m) {
   auto row = [x, m](int j) { return x + static_cast<std::ptrdiff_t>(j) * m; };
+  auto rhs = [b, m](int j) { return b + static_cast<std::ptrdiff_t>(j) * m; };
   {
     double* x0 = row(0);
     double* x1 = row(1);
+    const double* b0 = rhs(0);
+    const double* b1 = rhs(1);
     const double i0 = inv_diag[0], i1 = inv_diag[1], l = ab[1];
-    for (int c = 0; c < m; ++c) x0[c] *= i0;
-    for (int c = 0; c < m; ++c) x1[c] = (x1[c] - l * x0[c]) * i1;
+    for (int c = 0; c < m; ++c) x0[c] = b0[c] * i0;
+    for (int c = 0; c < m; ++c) x1[c] = (b1[c] - l * x0[c]) * i1;
   }
   for (int j = 2; j < n; ++j) {
-    double* __restrict xj = row(j);
-    const double* __restrict x1 = row(j - 1);
-    const double* __restrict x2 = row(j - 2);
+    double* xj = row(j);
+    const double* bj = rhs(j);
+    const double* x1 = row(j - 1);
+    const double* x2 = row(j - 2);
     const double l1 = ab[3 * j - 2], l2 = ab[3 * j - 4], inv = inv_diag[j];
-    for (int c = 0; c < m; ++c) xj[c] = (xj[c] - l1 * x1[c] - l2 * x2[c]) * inv;
+    for (int c = 0; c < m; ++c) xj[c] = (bj[c] - l1 * x1[c] - l2 * x2[c]) * inv;
   }
   {
     double* xl = row(n - 1);
@@ -157,16 +162,16 @@ class BandedSolver final : public LinearSolver {
 
   void solve_many(const Eigen::Ref<const RowMajorMatrix>& B, Eigen::Ref<RowMajorMatrix> X) override {
     const int m = static_cast<int>(B.cols());
-    X = B;
     for (const Block& k : blocks_) {
-      double* xb = X.data() + static_cast<std::ptrdiff_t>(k.b.offset) * m;
+      const std::ptrdiff_t at = static_cast<std::ptrdiff_t>(k.b.offset) * m;
+      double* xb = X.data() + at;
       if (k.cholesky && k.kernel) {
-        pentadiagonal_solve_many(k.b.size, k.band.data(), k.inv_diag.data(), xb, m);
+        pentadiagonal_solve_many(k.b.size, k.band.data(), k.inv_diag.data(), B.data() + at, xb, m);
         continue;
       }
       // LAPACK wants the right-hand sides column by column: through a transposed copy.
       Eigen::Map<RowMajorMatrix> rows(xb, k.b.size, m);
-      columns_ = rows;
+      columns_ = Eigen::Map<const RowMajorMatrix>(B.data() + at, k.b.size, m);
       int info = 0;
       if (k.cholesky)
         dpbtrs_("L", &k.b.size, &k.b.lower, &m, k.band.data(), &k.ld, columns_.data(), &k.b.size, &info);
