@@ -5,6 +5,31 @@
 
 namespace flexlink {
 
+namespace {
+
+// y_i = sum over the row's entries of v x_j for W consecutive copies, the sums kept in registers.
+template <int W>
+void row_product(const int* column, const double* value, int entries, const double* x, double* y) {
+  double sum[W] = {};
+  for (int p = 0; p < entries; ++p) {
+    const double v = value[p];
+    const double* xj = x + column[p];
+    for (int c = 0; c < W; ++c) sum[c] += v * xj[c];
+  }
+  for (int c = 0; c < W; ++c) y[c] = sum[c];
+}
+
+// `copies` copies of the L values at `run`, back to back from `out`.
+template <int L>
+void repeat_run(const double* run, int copies, double* out) {
+  double v[L];
+  for (int q = 0; q < L; ++q) v[q] = run[q];
+  for (int c = 0; c < copies; ++c, out += L)
+    for (int q = 0; q < L; ++q) out[q] = v[q];
+}
+
+}  // namespace
+
 ReplicatedSystem::ReplicatedSystem(SecondOrderSystem& base, int copies, bool forced)
     : base_(base), copies_(copies), forced_(forced), n_(base.size()) {
   if (copies < 1) throw std::invalid_argument("ReplicatedSystem: copies must be at least 1");
@@ -80,31 +105,24 @@ void ReplicatedSystem::assemble(double cM, double cC, double cK, SparseMatrix& H
   const int* outer = scratch_.outerIndexPtr();
   const double* value = scratch_.valuePtr();
   double* out = H.valuePtr();
-  // A plain loop: the runs are a few entries long, too short for a library copy per run.
+  // The runs are a few entries long, too short for a library copy per run: the usual lengths of a
+  // banded pattern's columns are copied with their length known at compile time.
   for (Eigen::Index j = 0; j < n_; ++j) {
     const int length = outer[j + 1] - outer[j];
-    const double* __restrict column = value + outer[j];
-    double* __restrict at = out + static_cast<std::ptrdiff_t>(copies_) * outer[j];
-    for (int c = 0; c < copies_; ++c, at += length)
-      for (int q = 0; q < length; ++q) at[q] = column[q];
+    const double* column = value + outer[j];
+    double* at = out + static_cast<std::ptrdiff_t>(copies_) * outer[j];
+    switch (length) {
+      case 3: repeat_run<3>(column, copies_, at); break;
+      case 4: repeat_run<4>(column, copies_, at); break;
+      case 5: repeat_run<5>(column, copies_, at); break;
+      case 6: repeat_run<6>(column, copies_, at); break;
+      case 7: repeat_run<7>(column, copies_, at); break;
+      default:
+        for (int c = 0; c < copies_; ++c, at += length)
+          for (int q = 0; q < length; ++q) at[q] = column[q];
+    }
   }
 }
-
-namespace {
-
-// y_i = sum over the row's entries of v x_j for W consecutive copies, the sums kept in registers.
-template <int W>
-void row_product(const int* column, const double* value, int entries, const double* x, double* y) {
-  double sum[W] = {};
-  for (int p = 0; p < entries; ++p) {
-    const double v = value[p];
-    const double* xj = x + column[p];
-    for (int c = 0; c < W; ++c) sum[c] += v * xj[c];
-  }
-  for (int c = 0; c < W; ++c) y[c] = sum[c];
-}
-
-}  // namespace
 
 void ReplicatedSystem::apply(double cM, double cC, double cK, const Vector& x, Vector& y) const {
   base_matrix(cM, cC, cK);
