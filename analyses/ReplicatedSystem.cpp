@@ -30,30 +30,46 @@ void repeat_run(const double* run, int copies, double* out) {
 
 }  // namespace
 
-ReplicatedSystem::ReplicatedSystem(SecondOrderSystem& base, int copies, bool forced)
-    : base_(base), copies_(copies), forced_(forced), n_(base.size()) {
+ReplicatedSystem::ReplicatedSystem(SecondOrderSystem& base, int copies, bool forced, std::vector<int> widths)
+    : base_(base), copies_(copies), forced_(forced), n_(base.size()), widths_(std::move(widths)) {
   if (copies < 1) throw std::invalid_argument("ReplicatedSystem: copies must be at least 1");
+  if (widths_.empty()) widths_.assign(n_, copies);
+  if (static_cast<Eigen::Index>(widths_.size()) != n_)
+    throw std::invalid_argument("ReplicatedSystem: one width per row of the base");
+  for (int w : widths_)
+    if (w < 1 || w > copies) throw std::invalid_argument("ReplicatedSystem: a width outside 1 .. copies");
   const SparseMatrix& P = base.pattern();
   const Eigen::Index nnz = P.nonZeros();
   const int* base_outer = P.outerIndexPtr();
   const int* base_inner = P.innerIndexPtr();
-  pattern_.resize(n_ * copies, n_ * copies);
-  pattern_.resizeNonZeros(nnz * copies);
+  for (Eigen::Index j = 0; j < n_; ++j)
+    for (int q = base_outer[j]; q < base_outer[j + 1]; ++q)
+      if (widths_[base_inner[q]] != widths_[j])
+        throw std::invalid_argument("ReplicatedSystem: coupled rows with different widths");
+  start_.assign(n_ + 1, 0);
+  value_start_.assign(n_ + 1, 0);
+  for (Eigen::Index j = 0; j < n_; ++j) {
+    start_[j + 1] = start_[j] + widths_[j];
+    value_start_[j + 1] = value_start_[j] + widths_[j] * (base_outer[j + 1] - base_outer[j]);
+  }
+  const Eigen::Index size = start_[n_];
+  pattern_.resize(size, size);
+  pattern_.resizeNonZeros(value_start_[n_]);
   int* outer = pattern_.outerIndexPtr();
   int* inner = pattern_.innerIndexPtr();
   for (Eigen::Index j = 0; j < n_; ++j) {
     const int length = base_outer[j + 1] - base_outer[j];
-    for (int c = 0; c < copies; ++c) {
-      const int at = copies * base_outer[j] + c * length;
-      outer[j * copies + c] = at;
-      for (int q = 0; q < length; ++q) inner[at + q] = base_inner[base_outer[j] + q] * copies + c;
+    for (int c = 0; c < widths_[j]; ++c) {
+      const int at = value_start_[j] + c * length;
+      outer[start_[j] + c] = at;
+      for (int q = 0; q < length; ++q) inner[at + q] = start_[base_inner[base_outer[j] + q]] + c;
     }
   }
-  outer[n_ * copies] = static_cast<int>(nnz * copies);
-  std::fill(pattern_.valuePtr(), pattern_.valuePtr() + nnz * copies, 0.0);
+  outer[size] = value_start_[n_];
+  std::fill(pattern_.valuePtr(), pattern_.valuePtr() + value_start_[n_], 0.0);
   scratch_ = P;
-  // The base pattern by rows: for row i, its entries' columns (scaled by the copies) and their
-  // indices in the value array, in increasing column order.
+  // The base pattern by rows: for row i, its entries' columns (as start_j) and their indices in the
+  // value array, in increasing column order.
   row_start_.assign(n_ + 1, 0);
   for (Eigen::Index q = 0; q < nnz; ++q) ++row_start_[base_inner[q] + 1];
   for (Eigen::Index i = 0; i < n_; ++i) row_start_[i + 1] += row_start_[i];
@@ -63,7 +79,7 @@ ReplicatedSystem::ReplicatedSystem(SecondOrderSystem& base, int copies, bool for
   for (Eigen::Index j = 0; j < n_; ++j)
     for (int q = base_outer[j]; q < base_outer[j + 1]; ++q) {
       const int p = next[base_inner[q]]++;
-      row_column_[p] = static_cast<int>(j * copies);
+      row_column_[p] = start_[j];
       row_value_[p] = q;
     }
   nz_start_.resize(n_ + 1);
@@ -101,24 +117,24 @@ void ReplicatedSystem::compact_rows() const {
 
 void ReplicatedSystem::assemble(double cM, double cC, double cK, SparseMatrix& H) const {
   base_matrix(cM, cC, cK);
-  // Base column j's values, once per copy: the run of H's values of columns j m .. j m + m - 1.
+  // Base column j's values, once per copy: the run of H's values of columns index(j, 0 .. w_j - 1).
   const int* outer = scratch_.outerIndexPtr();
   const double* value = scratch_.valuePtr();
   double* out = H.valuePtr();
   // The runs are a few entries long, too short for a library copy per run: the usual lengths of a
   // banded pattern's columns are copied with their length known at compile time.
   for (Eigen::Index j = 0; j < n_; ++j) {
-    const int length = outer[j + 1] - outer[j];
+    const int length = outer[j + 1] - outer[j], w = widths_[j];
     const double* column = value + outer[j];
-    double* at = out + static_cast<std::ptrdiff_t>(copies_) * outer[j];
+    double* at = out + value_start_[j];
     switch (length) {
-      case 3: repeat_run<3>(column, copies_, at); break;
-      case 4: repeat_run<4>(column, copies_, at); break;
-      case 5: repeat_run<5>(column, copies_, at); break;
-      case 6: repeat_run<6>(column, copies_, at); break;
-      case 7: repeat_run<7>(column, copies_, at); break;
+      case 3: repeat_run<3>(column, w, at); break;
+      case 4: repeat_run<4>(column, w, at); break;
+      case 5: repeat_run<5>(column, w, at); break;
+      case 6: repeat_run<6>(column, w, at); break;
+      case 7: repeat_run<7>(column, w, at); break;
       default:
-        for (int c = 0; c < copies_; ++c, at += length)
+        for (int c = 0; c < w; ++c, at += length)
           for (int q = 0; q < length; ++q) at[q] = column[q];
     }
   }
@@ -127,18 +143,17 @@ void ReplicatedSystem::assemble(double cM, double cC, double cK, SparseMatrix& H
 void ReplicatedSystem::apply(double cM, double cC, double cK, const Vector& x, Vector& y) const {
   base_matrix(cM, cC, cK);
   compact_rows();
-  // Row by row over all copies at once (the rows of the n x m matrix of copies are contiguous).
-  // Every y entry is 0 + its row's products in increasing column order: the sums of the
-  // compressed-column product copy by copy, bit for bit.
-  const int m = copies_;
+  // Row by row over all copies of the row at once (contiguous; the row's entries are in columns of
+  // the same width). Every y entry is 0 + its row's products in increasing column order: the sums
+  // of the compressed-column product copy by copy, bit for bit.
   y.resize(size());
   const double* xd = x.data();
   double* yd = y.data();
   for (Eigen::Index i = 0; i < n_; ++i) {
-    const int first = nz_start_[i], entries = nz_start_[i + 1] - first;
+    const int first = nz_start_[i], entries = nz_start_[i + 1] - first, m = widths_[i];
     const int* column = nz_column_.data() + first;
     const double* value = nz_value_.data() + first;
-    double* yi = yd + i * m;
+    double* yi = yd + start_[i];
     int c = 0;
     for (; c + 8 <= m; c += 8) row_product<8>(column, value, entries, xd + c, yi + c);
     for (; c + 2 <= m; c += 2) row_product<2>(column, value, entries, xd + c, yi + c);
@@ -150,27 +165,31 @@ void ReplicatedSystem::load(Vector& F) const {
   F.setZero(size());
   if (!forced_) return;
   base_.load(base_vector_);
-  for (Eigen::Index i = 0; i < n_; ++i) F[i * copies_] = base_vector_[i];
+  for (Eigen::Index i = 0; i < n_; ++i) F[start_[i]] = base_vector_[i];
 }
 
 void ReplicatedSystem::mass_diagonal(Vector& d) const {
   base_.mass_diagonal(base_vector_);
   d.resize(size());
-  for (Eigen::Index i = 0; i < n_; ++i) d.segment(i * copies_, copies_).setConstant(base_vector_[i]);
+  for (Eigen::Index i = 0; i < n_; ++i) d.segment(start_[i], widths_[i]).setConstant(base_vector_[i]);
 }
 
-ReplicatedSolver::ReplicatedSolver(std::unique_ptr<LinearSolver> inner, int copies)
-    : inner_(std::move(inner)), copies_(copies) {}
+ReplicatedSolver::ReplicatedSolver(std::unique_ptr<LinearSolver> inner, int copies, std::vector<int> widths)
+    : inner_(std::move(inner)), copies_(copies), widths_(std::move(widths)) {}
 
 void ReplicatedSolver::analyze(const SparseMatrix& A) {
-  // Copy 0's block: columns j m of A, rows i m.
-  const Eigen::Index n = A.cols() / copies_;
+  // Copy 0's block: columns index(j, 0) of A, rows index(i, 0).
+  const Eigen::Index n = widths_.empty() ? A.cols() / copies_ : static_cast<Eigen::Index>(widths_.size());
+  start_.assign(n + 1, 0);
+  for (Eigen::Index i = 0; i < n; ++i) start_[i + 1] = start_[i] + (widths_.empty() ? copies_ : widths_[i]);
+  std::vector<int> row(A.rows(), -1);  // base row of each copy-0 index
+  for (Eigen::Index i = 0; i < n; ++i) row[start_[i]] = static_cast<int>(i);
   const int* outer = A.outerIndexPtr();
   const int* inner = A.innerIndexPtr();
   std::vector<int> base_outer(n + 1, 0);
   base_values_.clear();
   for (Eigen::Index j = 0; j < n; ++j) {
-    const int first = outer[j * copies_], last = outer[j * copies_ + 1];
+    const int first = outer[start_[j]], last = outer[start_[j] + 1];
     for (int q = first; q < last; ++q) base_values_.push_back(q);
     base_outer[j + 1] = base_outer[j] + (last - first);
   }
@@ -178,7 +197,7 @@ void ReplicatedSolver::analyze(const SparseMatrix& A) {
   base_.resizeNonZeros(static_cast<Eigen::Index>(base_values_.size()));
   std::copy(base_outer.begin(), base_outer.end(), base_.outerIndexPtr());
   for (std::size_t q = 0; q < base_values_.size(); ++q) {
-    base_.innerIndexPtr()[q] = inner[base_values_[q]] / copies_;
+    base_.innerIndexPtr()[q] = row[inner[base_values_[q]]];
     base_.valuePtr()[q] = A.valuePtr()[base_values_[q]];
   }
   inner_->analyze(base_);
@@ -192,11 +211,8 @@ void ReplicatedSolver::factorize(const SparseMatrix& A) {
 }
 
 void ReplicatedSolver::solve(const Vector& b, Vector& x) {
-  const Eigen::Index n = base_.cols();
   x.resize(b.size());
-  const Eigen::Map<const RowMajorMatrix> B(b.data(), n, copies_);
-  Eigen::Map<RowMajorMatrix> X(x.data(), n, copies_);
-  inner_->solve_many(B, X);
+  inner_->solve_rows(b.data(), x.data(), start_);
 }
 
 }  // namespace flexlink

@@ -73,22 +73,30 @@ Pass replicated_pass(SecondOrderSystem& sys, const Propagator& propagator, const
   const int copies = std::max(1, first + parts * nmax);
   pass.copies = copies;
 
-  ReplicatedSystem rep(sys, copies, forced);
-  ReplicatedSolver solver(propagator.solver(), copies);
+  // Copy first + parts j + kind starts from the unit vector of local index j of every dense block
+  // in part `kind` (0: u, 1: v, 2: a); blocks do not interact, so the columns do not mix. A block
+  // of size n_b so needs the first first + parts n_b copies only: the rest would carry it as zeros,
+  // and are not held (ReplicatedSystem's widths). A block solved matrix-free needs copy 0 only.
+  auto column_copy = [&](int kind, int j) { return first + parts * j + kind; };
+  std::vector<int> widths(sys.size(), 1);
+  for (std::size_t k = 0; k < pass.blocks.size(); ++k)
+    if (pass.dense[k])
+      std::fill_n(widths.begin() + pass.blocks[k].offset, pass.blocks[k].size,
+                  std::max(1, first + parts * pass.blocks[k].size));
+  ReplicatedSystem rep(sys, copies, forced, widths);
+  ReplicatedSolver solver(propagator.solver(), copies, widths);
   State s;
   s.t = o.t0;
   s.u = Vector::Zero(rep.size());
   s.v = Vector::Zero(rep.size());
   integrator->start(rep, solver, s, false);
   s.a = Vector::Zero(rep.size());
-  // Copy first + kind * nmax + j starts from the unit vector of local index j of every dense block
-  // in part `kind` (0: u, 1: v, 2: a); blocks do not interact, so the columns do not mix.
   for (int kind = 0; kind < parts; ++kind)
     for (int j = 0; j < nmax; ++j) {
-      const Eigen::Index c = first + kind * nmax + j;
       Vector& part = kind == 0 ? s.u : kind == 1 ? s.v : s.a;
       for (std::size_t k = 0; k < pass.blocks.size(); ++k)
-        if (pass.dense[k] && j < pass.blocks[k].size) part[(pass.blocks[k].offset + j) * copies + c] = 1.0;
+        if (pass.dense[k] && j < pass.blocks[k].size)
+          part[rep.index(pass.blocks[k].offset + j, column_copy(kind, j))] = 1.0;
     }
   if (parts == 2) consistent_acceleration(rep, solver, s);  // at t0, every copy at once
   integrate(rep, *integrator, solver, s, o.t0, o.t0 + o.period, o.steps);
@@ -98,10 +106,11 @@ Pass replicated_pass(SecondOrderSystem& sys, const Propagator& propagator, const
         "one-revolution map; use a fixed-step integrator for the steady state",
         integrator->name(), integrator->statistics().steps, o.steps));
 
-  // Block b of copy c: entries (b.offset + i) m + c of the replicated state (ReplicatedSystem's layout).
+  // Block b of copy c: entries index(b.offset + i, c) of the replicated state, i < b.size (the
+  // block's rows all have one width, the stride).
   using Strided = Eigen::Map<const Vector, 0, Eigen::InnerStride<>>;
-  auto slice = [copies](const Vector& x, Eigen::Index c, const DiagonalBlock& b) {
-    return Strided(x.data() + b.offset * copies + c, b.size, Eigen::InnerStride<>(copies));
+  auto slice = [&rep](const Vector& x, int c, const DiagonalBlock& b) {
+    return Strided(x.data() + rep.index(b.offset, c), b.size, Eigen::InnerStride<>(rep.widths()[b.offset]));
   };
   for (std::size_t k = 0; k < pass.blocks.size(); ++k) {
     const DiagonalBlock& b = pass.blocks[k];
@@ -111,7 +120,7 @@ Pass replicated_pass(SecondOrderSystem& sys, const Propagator& propagator, const
       phi.resize(parts * m, parts * m);
       for (int kind = 0; kind < parts; ++kind)
         for (int j = 0; j < m; ++j) {
-          const Eigen::Index c = first + kind * nmax + j;
+          const int c = column_copy(kind, j);
           if (parts == 3)
             phi.col(kind * m + j) << slice(s.u, c, b), slice(s.v, c, b), slice(s.a, c, b);
           else

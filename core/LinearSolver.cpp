@@ -160,18 +160,20 @@ class BandedSolver final : public LinearSolver {
     }
   }
 
-  void solve_many(const Eigen::Ref<const RowMajorMatrix>& B, Eigen::Ref<RowMajorMatrix> X) override {
-    const int m = static_cast<int>(B.cols());
+  // Every row of a block has the same width (the contract), so a block is a size x m row-major
+  // matrix at start[offset].
+  void solve_rows(const double* b, double* x, const std::vector<int>& start) override {
+    using RowMajorMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
     for (const Block& k : blocks_) {
-      const std::ptrdiff_t at = static_cast<std::ptrdiff_t>(k.b.offset) * m;
-      double* xb = X.data() + at;
+      const int at = start[k.b.offset], m = start[k.b.offset + 1] - at;
+      double* xb = x + at;
       if (k.cholesky && k.kernel) {
-        pentadiagonal_solve_many(k.b.size, k.band.data(), k.inv_diag.data(), B.data() + at, xb, m);
+        pentadiagonal_solve_many(k.b.size, k.band.data(), k.inv_diag.data(), b + at, xb, m);
         continue;
       }
       // LAPACK wants the right-hand sides column by column: through a transposed copy.
       Eigen::Map<RowMajorMatrix> rows(xb, k.b.size, m);
-      columns_ = Eigen::Map<const RowMajorMatrix>(B.data() + at, k.b.size, m);
+      columns_ = Eigen::Map<const RowMajorMatrix>(b + at, k.b.size, m);
       int info = 0;
       if (k.cholesky)
         dpbtrs_("L", &k.b.size, &k.b.lower, &m, k.band.data(), &k.ld, columns_.data(), &k.b.size, &info);
@@ -249,7 +251,7 @@ class BandedSolver final : public LinearSolver {
 
   bool symmetric_;
   std::vector<Block> blocks_;
-  Eigen::MatrixXd columns_;  // solve_many's column-major scratch for LAPACK
+  Eigen::MatrixXd columns_;  // solve_rows' column-major scratch for LAPACK
 };
 
 // Adapts one of Eigen's sparse factorizations (analyzePattern / factorize / solve / info).
@@ -336,8 +338,8 @@ class AutoSolver final : public LinearSolver {
     if (active_->factorizations() != before) ++factorizations_;
   }
   void solve(const Vector& b, Vector& x) override { active_->solve(b, x); }
-  void solve_many(const Eigen::Ref<const RowMajorMatrix>& B, Eigen::Ref<RowMajorMatrix> X) override {
-    active_->solve_many(B, X);
+  void solve_rows(const double* b, double* x, const std::vector<int>& start) override {
+    active_->solve_rows(b, x, start);
   }
 
  private:
@@ -349,12 +351,16 @@ class AutoSolver final : public LinearSolver {
 
 }  // namespace
 
-void LinearSolver::solve_many(const Eigen::Ref<const RowMajorMatrix>& B, Eigen::Ref<RowMajorMatrix> X) {
-  Vector b(B.rows()), x;
-  for (Eigen::Index c = 0; c < B.cols(); ++c) {
-    b = B.col(c);
-    solve(b, x);
-    X.col(c) = x;
+void LinearSolver::solve_rows(const double* b, double* x, const std::vector<int>& start) {
+  const Eigen::Index n = static_cast<Eigen::Index>(start.size()) - 1;
+  int copies = 0;
+  for (Eigen::Index i = 0; i < n; ++i) copies = std::max(copies, start[i + 1] - start[i]);
+  Vector bc(n), xc;
+  for (int c = 0; c < copies; ++c) {
+    for (Eigen::Index i = 0; i < n; ++i) bc[i] = c < start[i + 1] - start[i] ? b[start[i] + c] : 0.0;
+    solve(bc, xc);
+    for (Eigen::Index i = 0; i < n; ++i)
+      if (c < start[i + 1] - start[i]) x[start[i] + c] = xc[i];
   }
 }
 

@@ -20,10 +20,6 @@
 
 namespace flexlink {
 
-// m right-hand sides side by side, entry i of right-hand side c at i m + c: the layout of a
-// ReplicatedSystem's vectors, where every row is one contiguous run over the copies.
-using RowMajorMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-
 class LinearSolver {
  public:
   virtual ~LinearSolver() = default;
@@ -33,9 +29,14 @@ class LinearSolver {
   // Throws NumericalError when A is singular (or not positive definite for needs_spd()).
   virtual void factorize(const SparseMatrix& A) = 0;
   virtual void solve(const Vector& b, Vector& x) = 0;
-  // A X = B for the m columns of B (n x m) at once, each column as solve() would give it. The default
-  // solves column by column; the banded solver runs its kernels over all columns together.
-  virtual void solve_many(const Eigen::Ref<const RowMajorMatrix>& B, Eigen::Ref<RowMajorMatrix> X);
+  // A x_c = b_c for several right-hand sides at once, stored row by row (a ReplicatedSystem's
+  // layout): row i holds entry i of right-hand sides 0 .. w_i - 1 at [start[i], start[i + 1])
+  // (w_i = start[i + 1] - start[i] >= 1, start has n + 1 entries; w_i = m for all i is the n x m
+  // row-major matrix). Right-hand side c is zero, and its solution left out, on the rows with
+  // w_i <= c, which must be a union of A's independent diagonal blocks (its solution is zero there).
+  // Each solution as solve() would give it. The default solves one right-hand side after the other;
+  // the banded solver runs its kernels over all of them together.
+  virtual void solve_rows(const double* b, double* x, const std::vector<int>& start);
   // A fresh, unanalyzed and unfactored solver of the same kind and options. Every FactoredOperator
   // and MassSolver factors its own matrix in a clone of the solver it is handed, so two operators on
   // one system never solve with each other's factors.
