@@ -295,8 +295,8 @@ int severity(Verdict v) {
   return 3;
 }
 
-double relative_change(const Vector& now, const Vector& before) {
-  const double scale = before.norm();
+// ||now - before|| / scale, or the absolute difference when scale is 0 (a part that is 0 all along).
+double closing_error(const Vector& now, const Vector& before, double scale) {
   const double d = (now - before).norm();
   return scale > 0 ? d / scale : d;
 }
@@ -414,10 +414,20 @@ SteadyState shoot(SecondOrderSystem& sys, const Propagator& propagator, const Sh
   State s = out.start;
   integrator->start(sys, *solver, s, false);
   s.u = out.start.u, s.v = out.start.v, s.a = out.start.a;
-  if (visit) visit(0, s);
-  integrate(sys, *integrator, *solver, s, o.t0, o.t0 + o.period, o.steps, visit);
-  out.residual = std::max({relative_change(s.u, out.start.u), relative_change(s.v, out.start.v),
-                           relative_change(s.a, out.start.a)});
+  // The residual of each of u, v, a relative to its largest norm over the cycle, not to its norm at
+  // t0 alone: a part that vanishes at t0 by symmetry (u of a centred slider-crank at dead centre,
+  // an odd function of t) would otherwise divide the closing error by rounding noise.
+  double scale_u = 0, scale_v = 0, scale_a = 0;
+  auto watch = [&](long k, const State& x) {
+    scale_u = std::max(scale_u, x.u.norm());
+    scale_v = std::max(scale_v, x.v.norm());
+    scale_a = std::max(scale_a, x.a.norm());
+    if (visit) visit(k, x);
+  };
+  watch(0, s);
+  integrate(sys, *integrator, *solver, s, o.t0, o.t0 + o.period, o.steps, watch);
+  out.residual = std::max({closing_error(s.u, out.start.u, scale_u), closing_error(s.v, out.start.v, scale_v),
+                           closing_error(s.a, out.start.a, scale_a)});
   return out;
 }
 

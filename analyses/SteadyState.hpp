@@ -83,7 +83,9 @@ struct SteadyState {
   double rho = 0;            // max over blocks
   Verdict verdict = Verdict::stable;  // worst block: resonant > unstable > neutral > stable
   std::vector<BlockFloquet> blocks;
-  double residual = 0;       // ||x(t0 + T) - x0|| / ||x0|| of the closing pass (0 when x0 = 0)
+  // Of the closing pass: the largest over u, v and a of ||x(t0 + T) - x0|| / max_t ||x(t)|| (that
+  // part's largest norm over the cycle; the absolute difference when the part is 0 throughout).
+  double residual = 0;
   long copies = 0;           // systems propagated side by side in the replicated pass
   int krylov_iterations = 0; // homogeneous revolutions of the matrix-free solve (0: all blocks dense)
 };

@@ -57,6 +57,26 @@ TEST(AnalysesSweep, SteadyWritesTheCycleWithRunsColumns) {
   EXPECT_GT(s.links[1].peak_deflection, 0.0);
 }
 
+// The undamped centred slider-crank started at dead centre: its periodic deflection is odd in t, so
+// u(0) is 0 to rounding. The closing residual is measured against each part's size over the cycle,
+// not against that vanishing u(0) (which gave 3.6 for a cycle that closes to 1e-15 m).
+TEST(AnalysesSweep, ClosingResidualOfACycleThatStartsAtZeroDeflection) {
+  const fs::path dir = test::fresh_dir("out");
+  const CycleSummary s = steady_scene(load_scene(kScene), dir, {});
+  EXPECT_EQ(s.verdict, "undamped-neutral");
+  EXPECT_LT(s.residual, 1e-10);
+  std::istringstream csv(read_file(dir / "deflection.csv"));
+  std::string header, first;
+  std::getline(csv, header);
+  std::getline(csv, first);
+  double u0 = 0;
+  std::stringstream fields(first);
+  std::string f;
+  std::getline(fields, f, ',');  // t
+  while (std::getline(fields, f, ',')) u0 = std::max(u0, std::abs(std::stod(f)));
+  EXPECT_LT(u0, 1e-12 * s.links[1].peak_deflection) << "u(0) " << u0;
+}
+
 TEST(AnalysesSweep, ParallelSweepEqualsSerial) {
   SweepOptions o;
   o.speeds = parse_speed_range("100:160:20");
