@@ -5,8 +5,9 @@
 // bug. After an Error the output directory must hold no file; after a success it must hold
 // summary.json and no hidden (temporary) file.
 //
-// To keep each input fast, scenes above kMaxPoints mass points in all run with their steps capped
-// at kMaxSteps (the step count enters the run like any other input below the cap).
+// To keep each input fast, scenes above kMaxPoints mass points in all or kMaxRevolutions crank
+// revolutions are left out (tests/fuzz/FuzzLimits.hpp), and runs have their steps capped at
+// kMaxSteps (the step count enters the run like any other input below the cap).
 //   build-fuzz/fuzz_run -max_total_time=60 build-fuzz/corpus-run input tests/bad_inputs
 #include <unistd.h>
 
@@ -20,6 +21,7 @@
 #include "analyses/Simulation.hpp"
 #include "analyses/Stability.hpp"
 #include "core/Error.hpp"
+#include "tests/fuzz/FuzzLimits.hpp"
 
 namespace {
 
@@ -35,17 +37,8 @@ const fs::path& scratch() {
 }
 
 constexpr double kMaxPoints = 120;
+constexpr double kMaxRevolutions = 200;
 constexpr long kMaxSteps = 120;
-
-double total_mass_points(const flexlink::Scene& scene) {
-  double total = 0;
-  if (auto links = scene.mechanism.find("links"); links && links->is_map())
-    for (const auto& name : links->keys()) {
-      const flexlink::SceneNode link = links->at(name);
-      if (link.is_map() && link.has("mass_points")) total += link.at("mass_points").number();
-    }
-  return total;
-}
 
 void check_empty(const fs::path& out) {
   std::error_code ec;
@@ -81,7 +74,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   bool ran = false;
   try {
     flexlink::Scene scene = flexlink::load_scene(scene_file.string());
-    if (total_mass_points(scene) > kMaxPoints) return 0;
+    if (flexlink::fuzz::total_mass_points(scene) > kMaxPoints) return 0;
+    if (!(flexlink::fuzz::crank_revolutions(scene) <= kMaxRevolutions)) return 0;
     scene.steps = std::min(scene.steps, kMaxSteps);
     scene.dt_ = scene.t_end / static_cast<double>(scene.steps);
     flexlink::require_stable_step(scene);

@@ -13,6 +13,7 @@
 
 #include "core/Error.hpp"
 #include "analyses/Simulation.hpp"
+#include "tests/fuzz/FuzzLimits.hpp"
 
 namespace {
 
@@ -26,19 +27,11 @@ const std::string& scratch_file() {
   return path;
 }
 
-// Models with many mass points are valid but slow to build; the fuzzer looks for crashes in the
-// checks, so it builds only models below this many points in total.
+// Models with many mass points are valid but slow to build, motions of many revolutions slow to
+// evaluate (tests/fuzz/FuzzLimits.hpp): the fuzzer builds only models below this many points in
+// total and evaluates them only over at most this many crank revolutions.
 constexpr double kMaxPointsBuilt = 20000;
-
-double total_mass_points(const flexlink::Scene& scene) {
-  double total = 0;
-  if (auto links = scene.mechanism.find("links"); links && links->is_map())
-    for (const auto& name : links->keys()) {
-      const flexlink::SceneNode link = links->at(name);
-      if (link.is_map() && link.has("mass_points")) total += link.at("mass_points").number();
-    }
-  return total;
-}
+constexpr double kMaxRevolutions = 200;
 
 }  // namespace
 
@@ -50,8 +43,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::fclose(f);
   try {
     const flexlink::Scene scene = flexlink::load_scene(path);
-    if (total_mass_points(scene) > kMaxPointsBuilt) return 0;
+    if (flexlink::fuzz::total_mass_points(scene) > kMaxPointsBuilt) return 0;
     flexlink::Model model = flexlink::build_model(scene);
+    if (!(flexlink::fuzz::crank_revolutions(scene) <= kMaxRevolutions)) return 0;
     model.system->set_time(0.0);
     model.system->set_time(scene.t_end);
   } catch (const flexlink::Error&) {
