@@ -38,24 +38,20 @@ include(GNUInstallDirs)
 # (tests/CMakeLists.txt): what they call is checked in full, and UBSan's and the coverage
 # instrumentation's code in 35 test sources would nearly double the sanitizer build's compile time.
 set(FLEXLINK_CHECKED_FLAGS)
+set(FLEXLINK_COVERAGE_FLAGS)
 if(FLEXLINK_SANITIZE OR FLEXLINK_BUILD_FUZZER)
   set(FLEXLINK_INSTRUMENTED ON)  # tests/CMakeLists.txt sizes its two longest CLI checks by it
+  set(FLEXLINK_CHECKED_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
 else()
   set(FLEXLINK_INSTRUMENTED OFF)
 endif()
-if(FLEXLINK_SANITIZE)
-  set(FLEXLINK_CHECKED_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=address,undefined)
-endif()
-set(FLEXLINK_COVERAGE_FLAGS)
 if(FLEXLINK_BUILD_FUZZER)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "FLEXLINK_BUILD_FUZZER needs clang (CXX=clang++)")
   endif()
   # The library is instrumented for coverage-guided fuzzing; the fuzzer targets link libFuzzer.
-  set(FLEXLINK_CHECKED_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   set(FLEXLINK_COVERAGE_FLAGS -fsanitize=fuzzer-no-link)
-  add_link_options(-fsanitize=address,undefined)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
