@@ -355,12 +355,12 @@ void LinearSolver::solve_rows(const double* b, double* x, const std::vector<int>
   const Eigen::Index n = static_cast<Eigen::Index>(start.size()) - 1;
   int copies = 0;
   for (Eigen::Index i = 0; i < n; ++i) copies = std::max(copies, start[i + 1] - start[i]);
-  Vector bc(n), xc;
+  rows_b_.resize(n);
   for (int c = 0; c < copies; ++c) {
-    for (Eigen::Index i = 0; i < n; ++i) bc[i] = c < start[i + 1] - start[i] ? b[start[i] + c] : 0.0;
-    solve(bc, xc);
+    for (Eigen::Index i = 0; i < n; ++i) rows_b_[i] = c < start[i + 1] - start[i] ? b[start[i] + c] : 0.0;
+    solve(rows_b_, rows_x_);
     for (Eigen::Index i = 0; i < n; ++i)
-      if (c < start[i + 1] - start[i]) x[start[i] + c] = xc[i];
+      if (c < start[i + 1] - start[i]) x[start[i] + c] = rows_x_[i];
   }
 }
 

@@ -58,6 +58,7 @@ class LinearSolver {
 
  private:
   std::string used_name_;
+  Vector rows_b_, rows_x_;  // solve_rows' default: one right-hand side at a time, kept between calls
 };
 
 // type: auto | banded | cholmod | umfpack | sparse_lu | dense. `symmetric` is the system's promise.
