@@ -141,12 +141,25 @@ void ReplicatedSystem::assemble(double cM, double cC, double cK, SparseMatrix& H
 }
 
 void ReplicatedSystem::apply(double cM, double cC, double cK, const Vector& x, Vector& y) const {
+  y.resize(size());
+  if (cC == 0.0 && cK == 0.0 && base_.mass_is_diagonal()) {
+    // The mass alone, diagonal (Newmark's M product every step): y = (cM d_i) x row by row, without
+    // assembling and compacting the base matrix. The product the general path forms is the same
+    // number: the row's one non-zero entry, cM d_i, times x.
+    base_.mass_diagonal(base_vector_);
+    for (Eigen::Index i = 0; i < n_; ++i) {
+      const double v = cM * base_vector_[i];
+      const double* xi = x.data() + start_[i];
+      double* yi = y.data() + start_[i];
+      for (int c = 0; c < widths_[i]; ++c) yi[c] = v * xi[c];
+    }
+    return;
+  }
   base_matrix(cM, cC, cK);
   compact_rows();
   // Row by row over all copies of the row at once (contiguous; the row's entries are in columns of
   // the same width). Every y entry is 0 + its row's products in increasing column order: the sums
   // of the compressed-column product copy by copy, bit for bit.
-  y.resize(size());
   const double* xd = x.data();
   double* yd = y.data();
   for (Eigen::Index i = 0; i < n_; ++i) {

@@ -1,13 +1,18 @@
 // Several right-hand sides stored row by row with a width per row (LinearSolver::solve_rows, the
 // layout of a ReplicatedSystem's vectors): every solver gives each one what solve() gives it, and
-// ReplicatedSystem refuses widths that differ on coupled rows.
+// ReplicatedSystem refuses widths that differ on coupled rows; its products are the assembled base
+// matrix's for every copy.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <stdexcept>
+#include <tuple>
 #include <vector>
 
 #include "DenseTestSystem.hpp"
+#include "TestSupport.hpp"
+#include "analyses/Simulation.hpp"
+#include "core/DiagonalBlocks.hpp"
 #include "analyses/ReplicatedSystem.hpp"
 #include "core/LinearSolver.hpp"
 
@@ -80,6 +85,38 @@ TEST(ReplicatedSolve, WidthsMustAgreeOnCoupledRows) {
     sys.apply(0.0, 0.0, 1.0, xc, yc);
     EXPECT_EQ(y[rep.index(0, c)], yc[0]);
     EXPECT_EQ(y[rep.index(1, c)], yc[1]);
+  }
+}
+
+// The seed model (diagonal mass in a pentadiagonal pattern): a mass-only product takes the diagonal
+// shortcut, the others the compacted rows; each copy's result is the assembled base matrix's
+// product, to the bit, for copies of different widths.
+TEST(ReplicatedSystem, ProductsAreTheAssembledBaseMatrixs) {
+  Model model = build_model(load_scene(test::seed_scene_path()));
+  SecondOrderSystem& sys = *model.system;
+  ASSERT_TRUE(sys.mass_is_diagonal());
+  sys.set_time(0.013);
+  const auto n = sys.size();
+  std::vector<int> widths(n);
+  for (const DiagonalBlock& b : diagonal_blocks(sys.pattern()))
+    std::fill_n(widths.begin() + b.offset, b.size, 1 + b.offset % 4);
+  const ReplicatedSystem rep(sys, 4, false, widths);
+  Vector x(rep.size());
+  for (Eigen::Index q = 0; q < x.size(); ++q) x[q] = std::sin(0.7 + 1.3 * q);
+  for (const auto& [cM, cC, cK] : std::vector<std::tuple<double, double, double>>{
+           {1, 0, 0}, {2.5, 0, 0}, {0, 0, 1}, {0, 1, 0}, {3, 0.5, 1}}) {
+    Vector y;
+    rep.apply(cM, cC, cK, x, y);
+    SparseMatrix H = sys.pattern();
+    sys.assemble(cM, cC, cK, H);
+    for (int c = 0; c < 4; ++c) {
+      Vector xc = Vector::Zero(n);
+      for (Eigen::Index i = 0; i < n; ++i)
+        if (c < widths[i]) xc[i] = x[rep.index(i, c)];
+      const Vector yc = H * xc;
+      for (Eigen::Index i = 0; i < n; ++i)
+        if (c < widths[i]) EXPECT_EQ(y[rep.index(i, c)], yc[i]) << cM << " " << cC << " " << cK << " copy " << c << " row " << i;
+    }
   }
 }
 
