@@ -54,6 +54,43 @@ if(FLEXLINK_BUILD_FUZZER)
   set(FLEXLINK_COVERAGE_FLAGS -fsanitize=fuzzer-no-link)
 endif()
 
+# Instruction set. The copies of the steady state's replicated pass are rows of independent
+# numbers, which the compiler and Eigen process 4 at a time with AVX2 against 2 with the x86-64
+# baseline's SSE2 (docs/performance.md, "Instruction set"). AUTO targets x86-64-v3 when the machine
+# that builds can run it, as the set-up command builds where flexlink runs; NONE keeps the
+# compiler's default, for a binary that is to run on older processors. Without fused multiply-add
+# (-mno-fma): a·b + c rounded once instead of twice would change results in their last bits, and
+# with it off the seed scene's outputs are the same to the bit in both builds (SeedReference.*).
+# Not x86-64-v4: valgrind, which CI runs over the scenes, does not decode AVX-512. The flags are part
+# of the library's interface (Eigen's object layout depends on them), so everything linking
+# flexlink, installed consumers included, is compiled with them.
+set(FLEXLINK_SIMD AUTO CACHE STRING "Instruction set: AUTO (x86-64-v3 where this machine runs it), x86-64-v3 or NONE")
+set_property(CACHE FLEXLINK_SIMD PROPERTY STRINGS AUTO x86-64-v3 NONE)
+set(_flexlink_v3_flags -march=x86-64-v3 -mno-fma)
+set(FLEXLINK_ARCH_FLAGS)
+if(FLEXLINK_SIMD STREQUAL "AUTO")
+  include(CheckCXXSourceRuns)
+  list(JOIN _flexlink_v3_flags " " CMAKE_REQUIRED_FLAGS)
+  check_cxx_source_runs([[
+#include <immintrin.h>
+int main() {
+  if (!__builtin_cpu_supports("avx2") || !__builtin_cpu_supports("bmi2")) return 1;
+  volatile long long x = 3;
+  const __m256i a = _mm256_set1_epi64x(x);
+  const __m256i b = _mm256_add_epi64(a, a);
+  return _mm256_extract_epi64(b, 3) == 6 ? 0 : 1;
+}]] FLEXLINK_HOST_RUNS_X86_64_V3)
+  unset(CMAKE_REQUIRED_FLAGS)
+  if(FLEXLINK_HOST_RUNS_X86_64_V3)
+    set(FLEXLINK_ARCH_FLAGS ${_flexlink_v3_flags})
+  endif()
+elseif(FLEXLINK_SIMD STREQUAL "x86-64-v3")
+  set(FLEXLINK_ARCH_FLAGS ${_flexlink_v3_flags})
+elseif(NOT FLEXLINK_SIMD STREQUAL "NONE")
+  message(FATAL_ERROR "FLEXLINK_SIMD must be AUTO, x86-64-v3 or NONE, not '${FLEXLINK_SIMD}'")
+endif()
+message(STATUS "flexlink instruction set: ${FLEXLINK_SIMD} -> ${FLEXLINK_ARCH_FLAGS}")
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -94,6 +131,7 @@ target_include_directories(flexlink PUBLIC
 target_link_libraries(flexlink PUBLIC Eigen3::Eigen yaml-cpp fmt::fmt
   $<BUILD_INTERFACE:${SUITESPARSE_LIBRARIES}> LAPACK::LAPACK BLAS::BLAS)
 target_compile_definitions(flexlink PUBLIC FLEXLINK_VERSION="${PROJECT_VERSION}")
+target_compile_options(flexlink PUBLIC ${FLEXLINK_ARCH_FLAGS})
 target_compile_options(flexlink PRIVATE -Wall -Wextra ${FLEXLINK_CHECKED_FLAGS} ${FLEXLINK_COVERAGE_FLAGS})
 
 add_executable(flexlink_cli app/main.cpp)
