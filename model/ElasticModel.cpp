@@ -140,6 +140,11 @@ void ElasticModel::apply(double cM, double cC, double cK, const Vector& x, Vecto
   }
 }
 
+void ElasticModel::mass_diagonal(Vector& d) const {
+  if (ones_.size() != size()) ones_ = Vector::Ones(size());
+  apply(1.0, 0.0, 0.0, ones_, d);
+}
+
 void ElasticModel::load(Vector& F) const {
   F.resize(size());
   if (!all_simple_) F.setZero();

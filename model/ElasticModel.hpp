@@ -45,6 +45,9 @@ class ElasticModel final : public SecondOrderSystem {
   std::uint64_t matrix_revision() const override { return revision_; }
   bool has_damping() const override { return damped_; }
   bool mass_is_diagonal() const override { return mass_diagonal_; }
+  // M times a vector of ones, as the default, with the ones kept: explicit schemes and the steady
+  // state's mass product ask for it every step.
+  void mass_diagonal(Vector& d) const override;
   // M, C = a M + b K_e and K_e as assembled at construction, before any element's first update()
   // (every element's time-varying part is zero until then).
   bool constant_part(double cM, double cC, double cK, SparseMatrix& H) const override;
@@ -82,6 +85,7 @@ class ElasticModel final : public SecondOrderSystem {
   bool symmetric_ = true, damped_ = false, mass_diagonal_ = true;
   std::uint64_t revision_ = 0;
   SparseMatrix pattern_;
+  mutable Vector ones_;  // mass_diagonal()'s
   std::vector<std::vector<int>> position_;  // per element: index into valuePtr per pattern entry
   std::vector<int> contiguous_;             // per element: first index if its entries are
                                             // consecutive in valuePtr and its own, else -1
