@@ -134,7 +134,7 @@ target_compile_definitions(flexlink PUBLIC FLEXLINK_VERSION="${PROJECT_VERSION}"
 target_compile_options(flexlink PUBLIC ${FLEXLINK_ARCH_FLAGS})
 target_compile_options(flexlink PRIVATE -Wall -Wextra ${FLEXLINK_CHECKED_FLAGS} ${FLEXLINK_COVERAGE_FLAGS})
 
-add_executable(flexlink_cli app/main.cpp)
+add_executable(flexlink_cli app/main.cpp app/SpeedRange.cpp)
 set_target_properties(flexlink_cli PROPERTIES OUTPUT_NAME flexlink)
 target_link_libraries(flexlink_cli PRIVATE flexlink CLI11::CLI11)
 target_compile_options(flexlink_cli PRIVATE ${FLEXLINK_CHECKED_FLAGS})

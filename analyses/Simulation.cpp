@@ -15,7 +15,6 @@
 #include "output/OutputDirectory.hpp"
 #include "output/Report.hpp"
 #include "integrators/IntegratorRegistry.hpp"
-#include "integrators/Newmark.hpp"
 #include "mechanisms/MechanismRegistry.hpp"
 #include "model/HingeCoupling.hpp"
 
@@ -48,8 +47,7 @@ Model build_model(const Scene& scene) {
     m.system = std::make_unique<ElasticModel>(m.mechanism, std::move(parts->elements), scene.damping.mass,
                                               scene.damping.stiffness, scene.model.geometric_stiffness);
   }
-  m.integrator = scene.integrator ? integrators().make(*scene.integrator)
-                                  : std::make_unique<Newmark>(0.25, 0.5);
+  m.integrator = make_integrator(scene.integrator);
   m.solver = make_linear_solver(scene.solver, m.system->symmetric());
   bool any_stress = false;
   for (int k = 0; k < m.system->element_count(); ++k) any_stress |= (m.system->element(k).output_fields() & kStress) != 0;
@@ -141,72 +139,71 @@ void check_rigid(const RigidState& r, long step) {
                                      step, r.t, r.drive_torque));
 }
 
-// The shortest text that reads back as exactly x; -0 as 0 (JSON has no inf or nan: the run stops
-// before one could reach the summary).
+// The shortest text that reads back as exactly x; -0 as 0 (the report's time line).
 std::string num(double x) { return fmt::format("{}", x == 0 ? 0.0 : x); }
 
-struct FileEntry {
-  std::string name;
-  std::size_t bytes = 0;
-  long rows = -1;  // data rows of a CSV file (lines after the header); -1: not a table
-};
-
-// The extremes of one set as JSON members (no braces): value, 1-based point and time per field.
-template <typename Out>
-void extremes_json(Out out, const ExtremeSet& x, const LinkExtremes& link) {
-  fmt::format_to(out, "\"max_abs_deflection\": {}, \"point\": {}, \"t\": {}", num(x.max_deflection),
-                 x.max_deflection_point, num(x.max_deflection_t));
-  if (link.has_moment)
-    fmt::format_to(out, ", \"max_abs_moment\": {}, \"moment_point\": {}, \"moment_t\": {}", num(x.max_moment),
-                   x.max_moment_point, num(x.max_moment_t));
-  if (link.has_stress)
-    fmt::format_to(out, ", \"max_abs_stress\": {}, \"stress_point\": {}, \"stress_t\": {}", num(x.max_stress),
-                   x.max_stress_point, num(x.max_stress_t));
-}
-
-void write_summary(const RunSummary& r, const std::vector<FileEntry>& files, const fs::path& dir) {
-  AtomicFile f(dir, "summary.json");
-  auto out = std::back_inserter(f.buffer());
-  fmt::format_to(out, "{{\n  \"scene\": \"{}\",\n  \"mechanism\": \"{}\",\n", json_escape(r.scene), json_escape(r.mechanism));
-  fmt::format_to(out, "  \"integrator\": \"{}\",\n  \"solver\": \"{}\",\n", json_escape(r.integrator), json_escape(r.solver));
-  fmt::format_to(out, "  \"dofs\": {},\n  \"steps\": {},\n  \"dt\": {},\n  \"t_end\": {},\n", r.dofs, r.steps,
-                 num(r.dt), num(r.t_end));
-  fmt::format_to(out, "  \"integrator_steps\": {},\n  \"rejected_steps\": {},\n", r.integrator_steps, r.rejected_steps);
-  fmt::format_to(out, "  \"recorded_steps\": {},\n  \"factorizations\": {},\n  \"wall_seconds\": {:.6g},\n",
-                 r.recorded, r.factorizations, r.wall_seconds);
-  if (r.extremes_after) fmt::format_to(out, "  \"extremes_after\": {},\n", num(*r.extremes_after));
-  fmt::format_to(out, "  \"links\": {{");
-  for (std::size_t k = 0; k < r.links.size(); ++k) {
-    const LinkExtremes& x = r.links[k];
-    if (x.rigid) {
-      fmt::format_to(out, "{}\n    \"{}\": {{\"rigid\": true}}", k ? "," : "", json_escape(x.name));
-      continue;
-    }
-    fmt::format_to(out, "{}\n    \"{}\": {{", k ? "," : "", json_escape(x.name));
-    extremes_json(out, x, x);
-    if (x.has_settled) {
-      fmt::format_to(out, ", \"settled\": {{");
-      extremes_json(out, x.settled, x);
-      fmt::format_to(out, "}}");
-    }
-    fmt::format_to(out, "}}");
+// The extremes of one set as members of `l`: value, 1-based point and time per field.
+void extremes_doc(ResultDoc& l, const ExtremeSet& x, const LinkExtremes& link) {
+  l["max_abs_deflection"] = x.max_deflection;
+  l["point"] = x.max_deflection_point;
+  l["t"] = x.max_deflection_t;
+  if (link.has_moment) {
+    l["max_abs_moment"] = x.max_moment;
+    l["moment_point"] = x.max_moment_point;
+    l["moment_t"] = x.max_moment_t;
   }
-  // Every other file of this run: a directory with this summary.json holds exactly these.
-  fmt::format_to(out, "\n  }},\n  \"files\": [");
-  for (std::size_t i = 0; i < files.size(); ++i) {
-    fmt::format_to(out, "{}\n    {{\"name\": \"{}\", \"bytes\": {}", i ? "," : "", json_escape(files[i].name),
-                   files[i].bytes);
-    if (files[i].rows >= 0) fmt::format_to(out, ", \"rows\": {}", files[i].rows);
-    fmt::format_to(out, "}}");
+  if (link.has_stress) {
+    l["max_abs_stress"] = x.max_stress;
+    l["stress_point"] = x.max_stress_point;
+    l["stress_t"] = x.max_stress_t;
   }
-  fmt::format_to(out, "\n  ],\n  \"warnings\": [");
-  for (std::size_t i = 0; i < r.warnings.size(); ++i)
-    fmt::format_to(out, "{}\n    \"{}\"", i ? "," : "", json_escape(r.warnings[i]));
-  fmt::format_to(out, "{}]\n}}\n", r.warnings.empty() ? "" : "\n  ");
-  f.commit();
 }
 
 }  // namespace
+
+ResultDoc run_document(const RunSummary& r) {
+  ResultDoc d = ResultDoc::object();
+  d["scene"] = r.scene;
+  d["mechanism"] = r.mechanism;
+  d["integrator"] = r.integrator;
+  d["solver"] = r.solver;
+  d["dofs"] = r.dofs;
+  d["steps"] = r.steps;
+  d["dt"] = r.dt;
+  d["t_end"] = r.t_end;
+  d["integrator_steps"] = r.integrator_steps;
+  d["rejected_steps"] = r.rejected_steps;
+  d["recorded_steps"] = r.recorded;
+  d["factorizations"] = r.factorizations;
+  d["wall_seconds"] = std::stod(fmt::format("{:.6g}", r.wall_seconds));
+  if (r.extremes_after) d["extremes_after"] = *r.extremes_after;
+  ResultDoc& links = d["links"] = ResultDoc::object();
+  for (const LinkExtremes& x : r.links) {
+    ResultDoc& l = links[x.name] = ResultDoc::object();
+    if (x.rigid) {
+      l["rigid"] = true;
+      continue;
+    }
+    extremes_doc(l, x, x);
+    if (x.has_settled) extremes_doc(l["settled"] = ResultDoc::object(), x.settled, x);
+  }
+  d["warnings"] = r.warnings;
+  return d;
+}
+
+std::vector<std::string> run_warnings(const Scene& scene, Model& model, const std::vector<LinkExtremes>& links) {
+  std::vector<std::string> w = input_warnings(scene);
+  // A conditionally stable scheme past its stable step gets here only when the caller chose to
+  // (run --force, or the API without require_stable_step): say so in the results; and a step too
+  // coarse for a link's lowest frequency. The stability walk of require_stable_step is reused.
+  for (const std::string& x : model_warnings(scene, model)) w.push_back(x);
+  std::vector<LinkDeflection> deflections;
+  for (int k = 0; k < model.system->element_count(); ++k)
+    deflections.push_back({links[k].name, model.system->element(k).length(), links[k].max_deflection,
+                           links[k].max_deflection_t});
+  for (std::string& x : result_warnings(deflections)) w.push_back(std::move(x));
+  return w;
+}
 
 void simulate(const Scene& scene, Model& model,
               const std::function<void(const State&, const RigidState&)>& visit) {
@@ -254,11 +251,9 @@ RunSummary run_scene(const Scene& scene, Model& model, const fs::path& out_dir,
   r.steps = scene.steps;
   r.t_end = scene.t_end;
   r.dt = scene.dt();
-  r.warnings = input_warnings(scene);
-  // A conditionally stable scheme past its stable step gets here only when the caller chose to
-  // (run --force, or the API without require_stable_step): say so in the results; and a step too
-  // coarse for a link's lowest frequency. The stability walk of require_stable_step is reused.
-  for (const std::string& w : model_warnings(scene, model)) r.warnings.push_back(w);
+  // The warnings about the model are found before the run (kept in the model: run_warnings()
+  // after the run reuses them), those about the results after it.
+  model_warnings(scene, model);
   r.extremes_after = scene.output.extremes_after;
   long step = 0;
   simulate(scene, model, [&](const State& s, const RigidState& rigid) {
@@ -277,16 +272,10 @@ RunSummary run_scene(const Scene& scene, Model& model, const fs::path& out_dir,
   r.integrator_steps = model.integrator->statistics().steps;
   r.rejected_steps = model.integrator->statistics().rejected;
   r.links = recorder.extremes();
-  std::vector<LinkDeflection> deflections;
-  for (int k = 0; k < model.system->element_count(); ++k)
-    deflections.push_back({r.links[k].name, model.system->element(k).length(), r.links[k].max_deflection,
-                           r.links[k].max_deflection_t});
-  for (std::string& w : result_warnings(deflections)) r.warnings.push_back(std::move(w));
-  std::vector<FileEntry> files;
-  for (const std::string& path : recorder.files()) {
-    const std::string name = fs::path(path).filename().string();
-    files.push_back({name, static_cast<std::size_t>(fs::file_size(path)), r.recorded});
-  }
+  r.warnings = run_warnings(scene, model, r.links);
+  OutputSet files(dir);
+  for (const std::string& path : recorder.files())
+    files.add({fs::path(path).filename().string(), static_cast<std::size_t>(fs::file_size(path)), r.recorded});
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (html) {
     std::vector<std::pair<std::string, std::string>> lines{
@@ -304,14 +293,10 @@ RunSummary run_scene(const Scene& scene, Model& model, const fs::path& out_dir,
                                                                                   l.max_stress * 1e-6, l.max_stress_t)
                                                                     : ""));
     html->commit(lines);
-    files.push_back({"report.html", static_cast<std::size_t>(fs::file_size(dir.staging() / "report.html")), -1});
+    files.add({"report.html", static_cast<std::size_t>(fs::file_size(dir.staging() / "report.html")), -1});
   }
-  write_summary(r, files, dir.staging());
-  std::vector<std::string> names;
-  for (const FileEntry& f : files) names.push_back(f.name);
-  dir.publish(names, "summary.json");
-  for (const FileEntry& f : files) r.files.push_back((out_dir / f.name).string());
-  r.files.push_back((out_dir / "summary.json").string());
+  const std::vector<std::string> published = files.publish(run_document(r));
+  for (const std::string& p : published) r.files.push_back((out_dir / fs::path(p).filename()).string());
   return r;
 }
 

@@ -12,6 +12,7 @@
 #include "core/LinearSolver.hpp"
 #include "analyses/Stability.hpp"
 #include "output/Recorder.hpp"
+#include "output/ResultDoc.hpp"
 #include "core/Scene.hpp"
 #include "integrators/Integrator.hpp"
 #include "mechanisms/Mechanism.hpp"
@@ -60,6 +61,13 @@ RunSummary run_scene(const Scene& scene, const std::filesystem::path& out_dir,
 // The same on a model already built from the scene (build_model(scene)); the run starts it at t = 0.
 RunSummary run_scene(const Scene& scene, Model& model, const std::filesystem::path& out_dir,
                      const std::function<void(long)>& on_step = {}, bool report = false);
+
+// The run's result document: summary.json's members but "files" (OutputSet adds them), and the
+// Python module's run summary — the same keys and values.
+ResultDoc run_document(const RunSummary& r);
+// The warnings of a run (analyses/Warnings): about the input, the model (a forced step, a step too
+// coarse for a link's vibration) and the results (deflections large against the link), in that order.
+std::vector<std::string> run_warnings(const Scene& scene, Model& model, const std::vector<LinkExtremes>& links);
 
 // Steps the model through the scene's motion without writing anything; calls visit(state, rigid)
 // at t = 0 and after every step. Used by tests to read trajectories in memory.

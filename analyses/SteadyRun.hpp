@@ -16,6 +16,7 @@
 #include "core/Scene.hpp"
 #include "output/AnalysisReport.hpp"
 #include "output/Recorder.hpp"
+#include "output/ResultDoc.hpp"
 
 namespace flexlink {
 
@@ -29,8 +30,11 @@ struct CycleOptions {
   std::function<void()> between_steps;
 };
 
-// The crank speed of a constant_speed scene (rad/s); InputError naming drive.law otherwise.
+// The crank speed of a constant_speed scene (rad/s, Scene::drive: omega or omega_rpm); InputError
+// naming drive.law otherwise.
 double constant_speed(const Scene& scene);
+// The --set overrides that put the scene's constant-speed drive at omega (rad/s): a sweep's speeds.
+std::vector<std::string> at_speed(const Scene& scene, double omega);
 long steps_per_revolution(const Scene& scene, const CycleOptions& options);
 
 struct LinkCycle {
@@ -113,6 +117,10 @@ class CycleRecording {
 // the model's set-up and both revolutions.
 CycleSummary steady_cycle(const Scene& scene, const CycleOptions& options, CycleRecording& recording);
 
+// summary.json of `flexlink steady` or `modes` ("analysis") but its "files", and the Python
+// module's summary of the same analysis: the same keys and values.
+ResultDoc cycle_document(const std::string& scene_file, const CycleSummary& s, const std::string& analysis);
+
 // The reason there is no steady state at a resonant speed (the first part of steady's error).
 std::string resonance_message(double omega);
 
@@ -166,10 +174,6 @@ struct SweepColumn {
   std::function<double(const CycleSummary&)> value;
 };
 std::vector<SweepColumn> sweep_columns(const CycleSummary& first);
-
-// Parses FROM:TO:STEP (rad/s) or with an "rpm" suffix on the whole (e.g. 500:3000:25rpm); InputError
-// naming --speed otherwise.
-std::vector<double> parse_speed_range(const std::string& text);
 
 // Where a harmonic k omega (k = 1..harmonics) meets the middle of a mode's frequency band
 // (omega_min + omega_max) / 2 between two adjacent speeds of a sweep (linear interpolation), per

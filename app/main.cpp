@@ -28,7 +28,9 @@
 #include "analyses/FrozenModes.hpp"
 #include "analyses/Stability.hpp"
 #include "analyses/Warnings.hpp"
+#include "analyses/Analysis.hpp"
 #include "analyses/SteadyRun.hpp"
+#include "app/SpeedRange.hpp"
 
 namespace {
 
@@ -283,7 +285,7 @@ int main(int argc, char** argv) {
   validate->add_flag("--force", force, "accept an explicit integrator's dt above its stable step, as run --force does");
   CLI::App* info = app.add_subcommand("info", "describe a scene: mechanism, Grashof class, DOFs, time step, solver");
   add_scene_args(info);
-  // The constant-speed analyses (analyses/SteadyRun, docs/analyses.md).
+  // The constant-speed analyses: the entries of analyses() (analyses/Analysis, docs/analyses.md).
   CycleOptions cycle;
   SweepOptions sweep_options;
   std::string speed_range;
@@ -297,12 +299,13 @@ int main(int argc, char** argv) {
     sub->add_option("--angles", cycle.angles, "frozen crank angles per revolution (default 72)")->check(CLI::Range(1, 100000));
     sub->add_flag("--report", cycle.report, "also write report.html (plots) into the output directory");
   };
-  CLI::App* steady = app.add_subcommand("steady", "periodic steady state at the scene's constant speed, Floquet stability");
-  add_cycle_args(steady, true);
-  CLI::App* modes = app.add_subcommand("modes", "natural frequencies frozen at crank angles over one revolution");
-  add_cycle_args(modes, false);
-  CLI::App* sweep = app.add_subcommand("sweep", "steady state, stability and frequencies over a range of speeds");
-  add_cycle_args(sweep, true);
+  std::vector<std::pair<const Analysis*, CLI::App*>> commands;
+  for (const auto& a : analyses()) {
+    CLI::App* sub = app.add_subcommand(a->name(), a->help());
+    add_cycle_args(sub, a->shooting());
+    commands.emplace_back(a.get(), sub);
+  }
+  CLI::App* sweep = app.get_subcommand("sweep");
   sweep->add_option("--speed", speed_range, "FROM:TO:STEP in rad/s, or FROM:TO:STEPrpm")->required();
   sweep->add_option("--jobs", sweep_options.jobs, "parallel speeds (default: every core)")->check(CLI::NonNegativeNumber);
   sweep->add_option("--harmonics", sweep_options.harmonics,
@@ -316,9 +319,12 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "flexlink: %s (see flexlink --help)\n", printable(e.what(), 400).c_str());
     return 2;
   }
-  if ((*run || *steady || *modes || *sweep) && out_dir.empty() &&
-      ((*run && run->count("--out")) || (*steady && steady->count("--out")) || (*modes && modes->count("--out")) ||
-       (*sweep && sweep->count("--out")))) {
+  const Analysis* chosen = nullptr;
+  CLI::App* chosen_command = nullptr;
+  for (const auto& [a, sub] : commands)
+    if (*sub) chosen = a, chosen_command = sub;
+  if ((*run || chosen) && out_dir.empty() &&
+      ((*run && run->count("--out")) || (chosen && chosen_command->count("--out")))) {
     std::fprintf(stderr, "flexlink: --out: the output directory name is empty\n");
     return 2;
   }
@@ -328,52 +334,35 @@ int main(int argc, char** argv) {
   try {
     const Scene scene = load_scene(scene_file, overrides);
     check_interrupt("while reading the scene");
-    if (*steady || *modes || *sweep) {
-      const std::string what = *steady ? "steady" : *modes ? "modes" : "sweep";
+    if (chosen) {
+      const std::string what = chosen->name();
       const std::filesystem::path dir =
           out_dir.empty() ? std::filesystem::path("out") / scene.name / what : std::filesystem::path(out_dir);
       // Ctrl-C between the time steps of every revolution (the first, which builds the one-revolution
-      // map, can take minutes); nothing of this run is published (output/OutputDirectory).
-      cycle.between_steps = [what] {
-        if (g_stop_signal) check_interrupt(fmt::format("during the {} analysis", what));
-      };
-      if (*sweep) {
-        sweep_options.speeds = parse_speed_range(speed_range);
-        sweep_options.cycle = cycle;
-        const bool tty = !quiet && isatty(STDERR_FILENO);
-        const auto results = sweep_scene(scene_file, overrides, dir, sweep_options, [&](int done, int total) {
+      // map, can take minutes) and between the frozen instants; nothing of this run is published
+      // (output/OutputDirectory).
+      AnalysisContext context{.scene = scene,
+                              .scene_file = scene_file,
+                              .overrides = overrides,
+                              .out_dir = dir,
+                              .cycle = cycle,
+                              .sweep = sweep_options,
+                              .cancel = CancelToken([] { return g_stop_signal != 0; },
+                                                    [](const std::string& where) { check_interrupt(where); }),
+                              .progress = {}};
+      const bool tty = what == "sweep" && !quiet && isatty(STDERR_FILENO);
+      if (what == "sweep") {
+        context.sweep.speeds = parse_speed_range(speed_range);
+        context.progress = [tty](int done, int total) {
           if (g_stop_signal) check_interrupt(fmt::format("during the sweep ({} of {} speeds done)", done, total));
           if (tty) fmt::print(stderr, "\rsweep: {}/{} speeds", done, total), std::fflush(stderr);
-        });
-        if (tty) fmt::print(stderr, "\r{:40}\r", "");
-        if (!quiet) {
-          int unstable = 0;
-          for (const auto& r : results) unstable += r.verdict != "stable";
-          const auto crossings = campbell_crossings(results, sweep_options.harmonics);
-          fmt::print("{}: {} speeds, {} not stable, {} Campbell crossings (k = 1..{}); wrote {}\n", scene_file,
-                     results.size(), unstable, crossings.size(), sweep_options.harmonics, dir.string());
-        }
-        return 0;
+        };
       }
-      const CycleSummary r = *steady ? steady_scene(scene, dir, cycle) : modes_scene(scene, dir, cycle);
-      if (!quiet) {
-        fmt::print("{}: omega = {:.6g} rad/s ({:.6g} rpm){}\n", scene_file, r.omega, r.omega * 30 / 3.14159265358979323846,
-                   *steady ? fmt::format(", {} steps/rev, rho = {:.6g} ({}), residual {:.2e}", r.steps, r.rho, r.verdict, r.residual)
-                           : "");
-        for (const LinkCycle& l : r.links)
-          if (*steady && !l.rigid)
-            fmt::print("  {:<8} max |v| = {:.6e} m at point {} ({:.1f} deg){}\n", l.name, l.peak_deflection,
-                       l.peak_deflection_point, l.peak_deflection_deg,
-                       l.has_stress ? fmt::format(", max |stress| = {:.6e} Pa at point {} ({:.1f} deg)", l.peak_stress,
-                                                  l.peak_stress_point, l.peak_stress_deg)
-                                    : "");
-        // modes: the first frequency's range of every link, or of the coupled system of links
-        // that share hinges.
-        for (const ModeSet& set : r.modes)
-          if (!set.omega_min.empty())
-            fmt::print("  {:<8} omega1 {:.6g}..{:.6g} rad/s\n", set.name, set.omega_min[0], set.omega_max[0]);
-        fmt::print("  wrote {}\n", dir.string());
-      }
+      chosen->check(context);
+      const AnalysisResult r = chosen->run(context);
+      if (tty) fmt::print(stderr, "\r{:40}\r", "");
+      if (!quiet)
+        for (const std::string& line : r.lines) fmt::print("{}\n", line);
       return 0;
     }
     if (*info) {

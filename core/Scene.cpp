@@ -45,18 +45,52 @@ SectionProps parse_section(const SceneNode& s) {
   return p;
 }
 
-// |omega| (rad/s) of a constant-speed drive (mechanism.drive, law constant_speed, omega or
-// omega_rpm), for time given in revolutions; `asker` names the key that needs it.
-double constant_drive_speed(const SceneNode& mechanism, const SceneNode& asker,
-                            const char* otherwise = "give time.end and time.steps otherwise") {
+// mechanism.drive as DriveSpec: read leniently, every complaint about the drive's keys is the
+// mechanism's (make_drive_law), which reads the same keys with the same rules.
+void read_drive_keys(const SceneNode& drive, DriveSpec& d);
+DriveSpec read_drive(const SceneNode& mechanism) {
+  DriveSpec d;
   const auto drive = mechanism.is_map() ? mechanism.find("drive") : std::nullopt;
-  const bool constant = drive && drive->is_map() && drive->has("law") && drive->at("law").text() == "constant_speed";
-  if (!constant)
+  if (!drive || !drive->is_map()) return d;
+  d.node = drive;
+  try {
+    read_drive_keys(*drive, d);
+  } catch (const InputError&) {
+    // A value of the wrong type: the mechanism says so with its own message, when it reads the drive.
+  }
+  return d;
+}
+
+void read_drive_keys(const SceneNode& drive_node, DriveSpec& d) {
+  const SceneNode* drive = &drive_node;
+  if (drive->has("law")) {
+    d.law_node = drive->at("law");
+    d.law = d.law_node->text();
+  }
+  if (drive->has("theta0_deg")) d.theta0_deg = drive->at("theta0_deg").number();
+  if (d.law != "constant_speed") return;
+  if (drive->has("omega_rpm") && !drive->has("omega")) {
+    d.omega_node = drive->at("omega_rpm");
+    d.omega = d.omega_node->number() * 2 * std::numbers::pi / 60.0;
+    d.omega_in_rpm = true;
+  } else if (drive->has("omega")) {
+    d.omega_node = drive->at("omega");
+    d.omega = d.omega_node->number();
+  }
+}
+
+// |omega| (rad/s) of a constant-speed drive, for time given in revolutions; `asker` names the key
+// that needs it.
+double constant_drive_speed(const DriveSpec& drive, const SceneNode& asker,
+                            const char* otherwise = "give time.end and time.steps otherwise") {
+  if (drive.law != "constant_speed" || !drive.law_node)
     asker.fail(fmt::format("time in revolutions needs a constant-speed drive (mechanism.drive.law: constant_speed); {}",
                            otherwise));
-  double omega = 0;
-  if (drive->has("omega_rpm")) omega = drive->at("omega_rpm").number() * 2 * std::numbers::pi / 60.0;
-  else omega = drive->at("omega").number();
+  if (!drive.omega) {  // the reader's own error: a value that is not a number, or the missing key
+    if (drive.node->has("omega_rpm")) drive.node->at("omega_rpm").number();
+    drive.node->at("omega").number();
+  }
+  const double omega = *drive.omega;
   if (omega == 0) asker.fail("the drive does not turn (omega = 0): a revolution never ends");
   return std::abs(omega);
 }
@@ -149,10 +183,12 @@ Scene load_scene(const SceneNode& root, const std::string& file) {
           .root = root,
           .mechanism = root.at("mechanism"),
           .integrator = root.find("integrator"),
+          .drive = {},
           .model = {},
           .damping = {},
           .output = {}};
   if (!s.mechanism.is_map()) s.mechanism.fail("expected a map with a 'type'");
+  s.drive = read_drive(s.mechanism);
 
   if (auto m = root.find("model")) {
     m->allow({"form", "coriolis", "initial_acceleration", "torque_coupling", "geometric_stiffness", "element",
@@ -200,7 +236,7 @@ Scene load_scene(const SceneNode& root, const std::string& file) {
     const SceneNode revolutions = time.at("revolutions");
     const double revs = revolutions.positive();
     const long per = time.at("steps_per_revolution").integer(1, 2000000000L);
-    const double omega = constant_drive_speed(s.mechanism, revolutions);
+    const double omega = constant_drive_speed(s.drive, revolutions);
     s.t_end = revs * 2 * std::numbers::pi / omega;
     const double steps = revs * static_cast<double>(per);
     if (std::abs(steps - std::round(steps)) > 1e-9 * steps)
@@ -246,7 +282,7 @@ Scene load_scene(const SceneNode& root, const std::string& file) {
         const SceneNode revolutions = after->at("revolutions");
         const double revs = revolutions.non_negative();
         t = revs * 2 * std::numbers::pi /
-            constant_drive_speed(s.mechanism, revolutions, "give output.extremes_after in seconds otherwise");
+            constant_drive_speed(s.drive, revolutions, "give output.extremes_after in seconds otherwise");
       } else {
         t = after->non_negative();
       }

@@ -60,12 +60,25 @@ struct OutputSpec {
   std::optional<SceneNode> links, points;
 };
 
+// The drive as the analyses need it (typed once, when the scene is read): its law and, for a
+// constant-speed crank, the speed from `omega` (rad/s) or `omega_rpm` (rev/min). The mechanism
+// reads every key of the drive itself (mechanisms/DriveLaw: make_drive_law), with the same rules;
+// a drive whose keys it refuses never reaches an analysis.
+struct DriveSpec {
+  std::string law = "constant_acceleration";  // constant_acceleration | constant_speed | spin_up | table
+  std::optional<double> omega;                // constant_speed: rad/s, when given (omega or omega_rpm)
+  bool omega_in_rpm = false;                  // given as omega_rpm
+  std::optional<double> theta0_deg;           // when given
+  std::optional<SceneNode> node, law_node, omega_node;  // for errors at file:line:col
+};
+
 struct Scene {
   std::string file;
   std::string name;  // file stem: default output directory out/<name>/
   SceneNode root;
   SceneNode mechanism;
   std::optional<SceneNode> integrator;  // absent: Newmark average acceleration
+  DriveSpec drive;                      // mechanism.drive, typed (the analyses read this)
   ModelOptions model;
   DampingSpec damping;
   double t_end = 0;

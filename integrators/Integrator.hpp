@@ -85,6 +85,10 @@ class Integrator {
   // u'' + omega^2 u = 0 (the scheme's published bound); infinity when it is unconditionally
   // stable or chooses its own internal steps. A run compares it with omega_max * dt.
   virtual double stability_limit() const { return std::numeric_limits<double>::infinity(); }
+  // Whether every step ends on the equation of motion at its end time (M a = F - C v - K u), so
+  // that (u, v) alone determine the next step: the steady state's shooting then propagates two
+  // parts of the state instead of three (analyses/SteadyState). Newmark's family does.
+  virtual bool ends_on_equilibrium() const { return false; }
   const IntegratorStats& statistics() const { return stats_; }
 
  protected:

@@ -39,4 +39,8 @@ const IntegratorRegistry& integrators() {
   return registry;
 }
 
+std::unique_ptr<Integrator> make_integrator(const std::optional<SceneNode>& integrator) {
+  return integrator ? integrators().make(*integrator) : std::make_unique<Newmark>(0.25, 0.5);
+}
+
 }  // namespace flexlink

@@ -20,6 +20,7 @@ class Newmark final : public Integrator {
   // Unconditionally stable when 2 beta >= gamma >= 1/2; otherwise omega dt <= 1 / sqrt(gamma/2 - beta)
   // (undamped): sqrt(12) for linear acceleration, sqrt(6) for Fox-Goodwin, 2 for beta = 0.
   double stability_limit() const override;
+  bool ends_on_equilibrium() const override { return true; }
 
   double beta() const { return beta_; }
   double gamma() const { return gamma_; }

@@ -1,4 +1,5 @@
 #include "output/Recorder.hpp"
+#include "output/Fields.hpp"
 
 #include <unistd.h>
 
@@ -94,38 +95,26 @@ const fs::path& checked_directory(const fs::path& dir) {
 }
 }  // namespace
 
-RecordRows::RecordRows(const Scene& scene, const ElasticModel& model) : model_(model), spec_(scene.output) {
+RecordRows::RecordRows(const Scene& scene, const ElasticModel& model)
+    : model_(model), spec_(scene.output), extremes_(scene, model) {
   const int links = model.element_count();
-  extremes_.resize(links);
   values_.resize(links);
-  for (int k = 0; k < links; ++k) {
-    extremes_[k].name = model.element(k).name();
-    extremes_[k].rigid = model.element(k).dofs() == 0;
-  }
   select_columns(scene.output);
   for (const Column& c : columns_)
     if (model.element(c.link).output_fields() & kStress) stress_columns_.push_back(c);
   if (spec_.stress && stress_columns_.empty())
     throw InputError(scene.file, "output.fields asks for stress, but no selected link's section gives the "
                                  "outer-fibre distance (section.fibre_distance, or a circle/rectangle section)");
-  const bool need_moment = spec_.moment || spec_.stress;
   std::vector<bool> selected(links, false);
   for (const Column& c : columns_) selected[c.link] = true;
   fields_.assign(links, 0u);
-  extreme_fields_.assign(links, 0u);
-  extreme_values_.resize(links);
   for (int k = 0; k < links; ++k) {
     const unsigned has = model.element(k).output_fields();
-    const unsigned moment = need_moment ? (has & kMoment) : 0u, stress = spec_.stress ? (has & kStress) : 0u;
-    // The rows: the selected links' fields. The extremes: every link's, whatever is written.
+    const LinkElement& e = model.element(k);
+    const unsigned moment = reports_moment(spec_, e) ? kMoment : 0u, stress = reports_stress(spec_, e) ? kStress : 0u;
+    // The rows: the selected links' fields (the extremes are every link's, whatever is written).
     if (selected[k]) fields_[k] = (has & kDeflection) | moment | stress;
-    extreme_fields_[k] = (has & kDeflection) | moment | stress;
-    extremes_[k].has_moment = moment != 0;
-    extremes_[k].has_stress = stress != 0;
-    extremes_[k].has_settled = spec_.extremes_after.has_value();
   }
-  // A step counts as settled from extremes_after on, to rounding of the step times.
-  if (spec_.extremes_after) settled_from_ = *spec_.extremes_after - 1e-9 * scene.dt();
   select_extra_columns(scene);
   if (spec_.deflection) deflection_.resize(columns_.size());
   if (spec_.moment) moment_.resize(columns_.size());
@@ -206,42 +195,7 @@ std::vector<std::string> RecordRows::reaction_columns() const {
   return out;
 }
 
-namespace {
-// The largest |value| per field of one step at t (stations 1-based), strictly larger wins: the
-// earliest step and station of a tie.
-void update_extremes(ExtremeSet& x, const StationOutput& out, unsigned fields, int n, double t) {
-  if (fields & kDeflection)
-    for (int p = 0; p < n; ++p) {
-      const double d = std::abs(out.deflection[p]);
-      if (d > x.max_deflection) x.max_deflection = d, x.max_deflection_point = p + 1, x.max_deflection_t = t;
-    }
-  if (fields & kMoment)
-    for (int p = 0; p < n; ++p) {
-      const double m = std::abs(out.moment[p]);
-      if (m > x.max_moment) x.max_moment = m, x.max_moment_point = p + 1, x.max_moment_t = t;
-    }
-  if (fields & kStress)
-    for (int p = 0; p < n; ++p) {
-      const double s = std::abs(out.stress[p]);
-      if (s > x.max_stress) x.max_stress = s, x.max_stress_point = p + 1, x.max_stress_t = t;
-    }
-}
-}  // namespace
-
-void RecordRows::observe(double t, const Vector& u) {
-  const bool settled = spec_.extremes_after && t >= settled_from_;
-  for (int k = 0; k < model_.element_count(); ++k) {
-    const unsigned fields = extreme_fields_[k];
-    if (!fields) continue;
-    const LinkElement& e = model_.element(k);
-    model_.local_values(k, u, local_);
-    StationOutput& out = extreme_values_[k];
-    e.output(local_, fields, out);
-    const int n = e.station_count();
-    update_extremes(extremes_[k], out, fields, n, t);
-    if (settled) update_extremes(extremes_[k].settled, out, fields, n, t);
-  }
-}
+void RecordRows::observe(double t, const Vector& u) { extremes_.observe(t, u); }
 
 void RecordRows::compute(const RigidState& rigid, const Vector& u) {
   t_ = rigid.t;

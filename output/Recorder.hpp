@@ -11,6 +11,7 @@
 #include "core/Scene.hpp"
 #include "core/SecondOrderSystem.hpp"
 #include "model/ElasticModel.hpp"
+#include "output/Extremes.hpp"
 
 namespace flexlink {
 
@@ -40,28 +41,6 @@ class AtomicFile {
   std::FILE* file_ = nullptr;
   fmt::memory_buffer buffer_;
   std::size_t bytes_ = 0, lines_ = 0;
-};
-
-// The largest |value| of each field a link's summary reports, with where (1-based station) and
-// when it occurs.
-struct ExtremeSet {
-  double max_deflection = 0, max_deflection_t = 0;
-  int max_deflection_point = 0;  // 1-based
-  double max_moment = 0, max_moment_t = 0;
-  int max_moment_point = 0;
-  double max_stress = 0, max_stress_t = 0;
-  int max_stress_point = 0;
-};
-
-// Per-link extremes over every computed step (RecordRows::observe), whatever output.every,
-// output.links or output.points write: over the whole run (the ExtremeSet base) and, with
-// output.extremes_after, over the settled part t >= extremes_after (`settled`).
-struct LinkExtremes : ExtremeSet {
-  std::string name;
-  bool rigid = false;  // no DOFs: no columns in the CSV files, nothing but the name in the summary
-  bool has_moment = false, has_stress = false;  // computed: moment or stress was asked for
-  bool has_settled = false;  // output.extremes_after given: `settled` holds the steps from then on
-  ExtremeSet settled;
 };
 
 // The numbers of one recorded step, column by column as the CSV files hold them, and the per-link
@@ -104,7 +83,7 @@ class RecordRows {
   const std::vector<double>& moment() const { return moment_; }
   const std::vector<double>& stress() const { return stress_; }
   const std::vector<double>& reactions() const { return reactions_; }
-  const std::vector<LinkExtremes>& extremes() const { return extremes_; }
+  const std::vector<LinkExtremes>& extremes() const { return extremes_.links(); }
 
  private:
   struct Column {
@@ -119,10 +98,7 @@ class RecordRows {
   std::vector<Column> columns_;         // field columns, in file order
   std::vector<Column> stress_columns_;  // the columns of links that give stress
   std::vector<unsigned> fields_;        // per link: the fields computed at recorded steps
-  std::vector<LinkExtremes> extremes_;
-  std::vector<unsigned> extreme_fields_;  // per link: the fields observe() computes
-  double settled_from_ = 0;               // output.extremes_after (s), when given
-  std::vector<StationOutput> extreme_values_;  // per link, observe()'s buffers
+  Extremes extremes_;
   std::vector<StationOutput> values_;  // per link, at the current recorded step
   Eigen::VectorXd local_;
   double t_ = 0;

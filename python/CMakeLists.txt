@@ -1,7 +1,7 @@
 # The Python package flexlink (docs/python.md): the compiled module _flexlink and the pure-Python
 # part in python/flexlink/, assembled in <build>/python/flexlink/ so that <build>/python is a
 # complete package directory (scripts/setup.sh puts it on Debian's Python path with a .pth file).
-pybind11_add_module(flexlink_python MODULE flexlink_py.cpp)
+pybind11_add_module(flexlink_python MODULE flexlink_py.cpp ${PROJECT_SOURCE_DIR}/app/SpeedRange.cpp)
 set_target_properties(flexlink_python PROPERTIES OUTPUT_NAME _flexlink
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/flexlink)
 target_link_libraries(flexlink_python PRIVATE flexlink)

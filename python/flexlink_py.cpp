@@ -30,6 +30,7 @@
 #include "analyses/Simulation.hpp"
 #include "analyses/Stability.hpp"
 #include "analyses/SteadyRun.hpp"
+#include "app/SpeedRange.hpp"
 #include "core/Error.hpp"
 #include "core/Scene.hpp"
 #include "core/SceneReader.hpp"
@@ -301,60 +302,34 @@ RunSummary run_in_memory(const PyScene& ps, const Scene& scene, bool force, bool
   r.rejected_steps = model.integrator->statistics().rejected;
   r.links = rows.extremes();
   r.extremes_after = scene.output.extremes_after;
+  r.warnings = run_warnings(scene, model, r.links);  // as run's summary.json
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
 }
 
-// summary.json's content as a dict (same keys).
-py::dict summary_dict(const RunSummary& r) {
-  py::dict d;
-  d["scene"] = r.scene;
-  d["mechanism"] = r.mechanism;
-  d["integrator"] = r.integrator;
-  d["solver"] = r.solver;
-  d["dofs"] = r.dofs;
-  d["steps"] = r.steps;
-  d["dt"] = r.dt;
-  d["t_end"] = r.t_end;
-  d["integrator_steps"] = r.integrator_steps;
-  d["rejected_steps"] = r.rejected_steps;
-  d["recorded_steps"] = r.recorded;
-  d["factorizations"] = r.factorizations;
-  d["wall_seconds"] = r.wall_seconds;
-  if (r.extremes_after) d["extremes_after"] = *r.extremes_after;
-  py::dict links;
-  for (const LinkExtremes& x : r.links) {
-    py::dict l;
-    if (x.rigid) {
-      l["rigid"] = true;
-    } else {
-      auto fill = [&x](py::dict& l, const ExtremeSet& e) {
-        l["max_abs_deflection"] = e.max_deflection;
-        l["point"] = e.max_deflection_point;
-        l["t"] = e.max_deflection_t;
-        if (x.has_moment) {
-          l["max_abs_moment"] = e.max_moment;
-          l["moment_point"] = e.max_moment_point;
-          l["moment_t"] = e.max_moment_t;
-        }
-        if (x.has_stress) {
-          l["max_abs_stress"] = e.max_stress;
-          l["stress_point"] = e.max_stress_point;
-          l["stress_t"] = e.max_stress_t;
-        }
-      };
-      fill(l, x);
-      if (x.has_settled) {
-        py::dict settled;
-        fill(settled, x.settled);
-        l["settled"] = settled;
-      }
+// A result document (output/ResultDoc) as Python values: dicts in the document's order, lists,
+// None for null and for a number that is not finite (summary.json's null).
+py::object to_python(const ResultDoc& d) {
+  switch (d.kind()) {
+    case ResultDoc::Kind::null: return py::none();
+    case ResultDoc::Kind::boolean: return py::bool_(d.boolean());
+    case ResultDoc::Kind::integer: return py::int_(d.integer());
+    case ResultDoc::Kind::number: return std::isfinite(d.number()) ? py::object(py::float_(d.number())) : py::none();
+    case ResultDoc::Kind::string: return py::str(d.text());
+    case ResultDoc::Kind::array: {
+      py::list l;
+      for (const ResultDoc& x : d.elements()) l.append(to_python(x));
+      return l;
     }
-    links[py::str(x.name)] = l;
+    case ResultDoc::Kind::object: break;
   }
-  d["links"] = links;
-  return d;
+  py::dict o;
+  for (const auto& [k, v] : d.members()) o[py::str(k)] = to_python(v);
+  return o;
 }
+
+// summary.json's content as a dict (the same document, without "files").
+py::dict summary_dict(const RunSummary& r) { return to_python(run_document(r)); }
 
 // A read-only numpy view of rows x cols doubles owned by `owner`.
 py::object view(const py::object& owner, const std::vector<double>& data, long rows, long cols, bool two_d) {
@@ -412,65 +387,9 @@ class MemoryRecording : public CycleRecording {
   std::optional<RecordRows> rows_;
 };
 
-// summary.json of `flexlink steady` or `modes` as a dict (same keys, no "files").
+// summary.json of `flexlink steady` or `modes` as a dict (the same document, no "files").
 py::dict cycle_summary_dict(const std::string& scene_file, const CycleSummary& s, const std::string& analysis) {
-  constexpr double kPi = 3.14159265358979323846;
-  py::dict d;
-  d["analysis"] = analysis;
-  d["scene"] = scene_file;
-  d["omega"] = s.omega;
-  d["rpm"] = s.omega * 30 / kPi;
-  d["period"] = s.period;
-  d["steps_per_revolution"] = s.steps;
-  if (analysis == "steady") {
-    d["rho"] = s.rho;
-    d["verdict"] = s.verdict;
-    d["residual"] = s.residual;
-    d["replicated_copies"] = s.copies;
-    d["krylov_revolutions"] = s.krylov_iterations;
-  }
-  d["wall_seconds"] = s.wall_seconds;
-  py::dict links;
-  const std::vector<int> own = own_mode_sets(s.links.size(), s.modes);
-  for (std::size_t k = 0; k < s.links.size(); ++k) {
-    const LinkCycle& l = s.links[k];
-    py::dict x;
-    if (l.rigid) {
-      x["rigid"] = true;
-    } else {
-      if (analysis == "steady") {
-        x["max_abs_deflection"] = l.peak_deflection;
-        x["point"] = l.peak_deflection_point;
-        x["crank_deg"] = l.peak_deflection_deg;
-        if (l.has_stress) {
-          x["max_abs_stress"] = l.peak_stress;
-          x["stress_point"] = l.peak_stress_point;
-          x["stress_crank_deg"] = l.peak_stress_deg;
-        }
-        x["rho"] = l.rho;
-        x["verdict"] = l.verdict;
-      }
-      if (own[k] >= 0) {
-        x["omega_min"] = s.modes[own[k]].omega_min;
-        x["omega_max"] = s.modes[own[k]].omega_max;
-      }
-    }
-    links[py::str(l.name)] = x;
-  }
-  d["links"] = links;
-  py::dict coupled;  // the coupled systems' frequencies (links sharing hinges), as summary.json has them
-  for (const ModeSet& set : s.modes) {
-    if (!set.coupled()) continue;
-    py::dict x;
-    std::vector<std::string> names;
-    for (int k : set.links) names.push_back(s.links[k].name);
-    x["links"] = names;
-    x["omega_min"] = set.omega_min;
-    x["omega_max"] = set.omega_max;
-    coupled[py::str(set.name)] = x;
-  }
-  if (!coupled.empty()) d["coupled"] = coupled;
-  return d;
+  return to_python(cycle_document(scene_file, s, analysis));
 }
 
 CycleOptions cycle_options(long steps_per_rev, int modes, int angles) {
@@ -557,7 +476,7 @@ py::dict sweep(const PyScene& ps, const std::vector<double>& speeds, int jobs, l
     py::gil_scoped_release release;
     constant_speed(first);  // refuses another drive law before any work
     results = sweep_cycles(
-        [&ps](double omega) { return ps.scene_with({fmt::format("mechanism.drive.omega={:.17g}", omega)}); }, o,
+        [&ps, &first](double omega) { return ps.scene_with(at_speed(first, omega)); }, o,
         [&signals](int, int) { signals(); });
   } catch (const PythonSignal&) {
     throw py::error_already_set();

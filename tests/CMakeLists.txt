@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 # One executable for the whole suite: test_<module>_<what>.cpp files are picked up by name.
 file(GLOB FLEXLINK_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
-add_executable(flexlink_tests ${FLEXLINK_TEST_SOURCES})
+add_executable(flexlink_tests ${FLEXLINK_TEST_SOURCES} ${PROJECT_SOURCE_DIR}/app/SpeedRange.cpp)
 target_link_libraries(flexlink_tests PRIVATE flexlink GTest::gtest_main)
 target_compile_definitions(flexlink_tests PRIVATE FLEXLINK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(FLEXLINK_CHECKED_FLAGS)

@@ -18,6 +18,7 @@
 
 #include "TestSupport.hpp"
 #include "analyses/SteadyRun.hpp"
+#include "app/SpeedRange.hpp"
 #include "core/Error.hpp"
 
 namespace flexlink {

@@ -48,5 +48,23 @@ mapfile -t lines <"$work/stderr"
 left=("$work"/steady/*)
 [ ${#left[@]} -eq 0 ] || { echo "FAIL: steady files left: ${left[*]}"; fail=1; }
 echo "stderr: ${lines[0]:-}"
-[ "$fail" -eq 0 ] && echo "interrupt: 2 passed, 0 failed"
+
+# SIGINT between the frozen instants of `modes` (which asked no cancel token before the analyses
+# shared one: a long modes ran to its end): 130, one line, nothing published.
+"$bin" modes "$ellenbroek" --out "$work/modes" --angles 100000 --set mechanism.links.rod.mass_points=400 \
+  >"$work/stdout" 2>"$work/stderr" &
+pid=$!
+sleep 1.5
+kill -INT "$pid"
+wait "$pid"
+code=$?
+[ "$code" -eq 130 ] || { echo "FAIL: modes exit code $code, expected 130"; fail=1; }
+mapfile -t lines <"$work/stderr"
+[ ${#lines[@]} -eq 1 ] || { echo "FAIL: modes stderr has ${#lines[@]} lines"; fail=1; }
+[[ "${lines[0]:-}" == "flexlink: interrupted by SIGINT during the modes analysis; nothing was written" ]] ||
+  { echo "FAIL: modes message: ${lines[0]:-}"; fail=1; }
+left=("$work"/modes/*)
+[ ${#left[@]} -eq 0 ] || { echo "FAIL: modes files left: ${left[*]}"; fail=1; }
+echo "stderr: ${lines[0]:-}"
+[ "$fail" -eq 0 ] && echo "interrupt: 3 passed, 0 failed"
 exit "$fail"

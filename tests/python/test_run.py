@@ -146,3 +146,15 @@ def test_every_shipped_scene_equals_the_cli(cli, tmp_path, name):
     if r.torque is not None:
         header, csv = read_csv(tmp_path / "reactions.csv")
         assert same_bits(csv[:, 1], r.torque) and same_bits(csv[:, 2:], r.reactions)
+
+
+def test_run_summary_has_the_warnings_of_summary_json(cli, tmp_path):
+    # One result document for summary.json and the Python summary: the run's warnings too (the
+    # seed's 30 steps do not resolve the links' vibration), which the Python summary lacked.
+    import json
+    run_cli(cli, SEED, tmp_path)
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    r = flexlink.run(flexlink.load(SEED))
+    assert summary["warnings"], summary
+    assert r.summary["warnings"] == summary["warnings"]
+    assert set(r.summary) == set(summary) - {"files"}
