@@ -8,6 +8,7 @@
 
 #include "analyses/Integrate.hpp"
 #include "analyses/MotionWatch.hpp"
+#include "analyses/SceneChecks.hpp"
 #include "analyses/Stability.hpp"
 #include "analyses/Warnings.hpp"
 #include "core/Error.hpp"
@@ -258,7 +259,7 @@ RunSummary run_scene(const Scene& scene, Model& model, const fs::path& out_dir,
   long step = 0;
   simulate(scene, model, [&](const State& s, const RigidState& rigid) {
     recorder.observe(rigid.t, s.u);  // the extremes see every computed step
-    if (step % scene.output.every == 0 || step == scene.steps) {
+    if (recorded_step(step, scene.steps, scene.output.every)) {
       recorder.record(rigid, s.u);
       if (html) html->observe(rigid, s.u);
       ++r.recorded;

@@ -1,5 +1,6 @@
 // `flexlink steady`: the periodic cycle by shooting, its CSV files, report and summary.
 #include "analyses/CycleParts.hpp"
+#include "analyses/SceneChecks.hpp"
 
 #include <fmt/format.h>
 
@@ -107,7 +108,7 @@ CycleSummary steady_cycle(const Scene& scene, const CycleOptions& o, CycleRecord
   recording.start(scene, *model.system);
   const SteadyState st = shoot(*model.system, propagator_for(scene, model, o), so, [&](long k, const State& x) {
     recording.observe(model.system->rigid().t, x.u);  // the cycle's peaks over every computed step
-    if (k % scene.output.every == 0 || k == so.steps) recording.record(model.system->rigid(), x.u);
+    if (recorded_step(k, so.steps, scene.output.every)) recording.record(model.system->rigid(), x.u);
   });
   fill_floquet(*model.system, st, s);
   for (const BlockFloquet& b : st.blocks)

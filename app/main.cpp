@@ -23,6 +23,7 @@
 #include "analyses/Simulation.hpp"
 #include "mechanisms/FourBar.hpp"
 #include "analyses/MotionWatch.hpp"
+#include "analyses/SceneChecks.hpp"
 #include "mechanisms/Linkage.hpp"
 #include "analyses/CrankRange.hpp"
 #include "analyses/FrozenModes.hpp"
@@ -204,8 +205,7 @@ void print_info(const std::string& scene_file, const Scene& scene, bool quiet) {
   }
   Model model = build_model(scene);
   check_interrupt("while setting up the model");
-  Report::check_options(scene, *model.system);
-  RecordRows columns(scene, *model.system);  // output.links / output.points, as run checks them
+  check_outputs(scene, *model.system);  // the report's options, output.links / output.points
   const MotionCheck motion = check_motion(scene, model);
   if (!motion.failure.empty())
     fmt::print("motion       {}\nrun          refused: the motion stops after t = {:.6g} s; the analysis below "
@@ -372,8 +372,7 @@ int main(int argc, char** argv) {
     if (*validate) {
       Model model = build_model(scene);
       check_interrupt("while setting up the model");
-      Report::check_options(scene, *model.system);
-      RecordRows columns(scene, *model.system);  // output.links / output.points, as run checks them
+      check_outputs(scene, *model.system);  // the report's options, output.links / output.points
       walk_motion(scene, model);
       // As run: an explicit step above the stable one is refused (unless --force).
       if (!force) require_stable_step(scene, model, stability_interrupt(scene));

@@ -27,6 +27,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "analyses/MotionWatch.hpp"
+#include "analyses/SceneChecks.hpp"
 #include "analyses/Simulation.hpp"
 #include "analyses/Stability.hpp"
 #include "analyses/SteadyRun.hpp"
@@ -165,11 +166,11 @@ class PyScene {
   }
 
   // What `flexlink validate` checks before it walks the motion: every key, the built model, the
-  // report options.
+  // report options and the output selection (analyses/SceneChecks).
   void check() const {
     const Scene s = scene();
     Model m = build_model(s);
-    Report::check_options(s, *m.system);
+    check_outputs(s, *m.system);
   }
 
   // Applies "key=value" overrides; on any error the scene stays as it was.
@@ -288,7 +289,7 @@ RunSummary run_in_memory(const PyScene& ps, const Scene& scene, bool force, bool
   long step = 0;
   simulate(scene, model, [&](const State& s, const RigidState& rigid) {
     rows.observe(rigid.t, s.u);  // the extremes see every computed step, as run's
-    if (step % spec.every == 0 || step == scene.steps) {
+    if (recorded_step(step, scene.steps, spec.every)) {
       rows.compute(rigid, s.u);
       if (record) append_rows(rows, out);
       ++r.recorded;
@@ -510,8 +511,7 @@ void validate(const PyScene& ps) {
   try {
     py::gil_scoped_release release;
     Model model = build_model(scene);
-    Report::check_options(scene, *model.system);
-    RecordRows columns(scene, *model.system);  // output.links / output.points, as run checks them
+    check_outputs(scene, *model.system);  // as the CLI's validate
     const double dt = scene.dt();
     MotionWatch toggles(*model.mechanism);  // toggles between the steps too, as the CLI's validate
     for (long n = 0; n <= scene.steps; ++n) {

@@ -158,3 +158,12 @@ def test_run_summary_has_the_warnings_of_summary_json(cli, tmp_path):
     assert summary["warnings"], summary
     assert r.summary["warnings"] == summary["warnings"]
     assert set(r.summary) == set(summary) - {"files"}
+
+
+def test_set_checks_the_output_selection_as_validate_does():
+    # One check of what needs the built model (analyses/SceneChecks) for the CLI's validate and the
+    # module's load/set: a column the model does not have is refused when it is set, not at run().
+    s = flexlink.load(SEED)
+    with pytest.raises(flexlink.SceneError, match="output.points"):
+        s.set("output.points", ["coupler.99"])
+    assert "output.points" not in " ".join(s.overrides)  # the scene stays as it was
