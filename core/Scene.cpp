@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "core/Error.hpp"
+#include "core/FatigueMaterial.hpp"
 
 namespace flexlink {
 
@@ -100,7 +101,7 @@ LinkSpec parse_link(const SceneNode& mechanism, const std::string& name, const s
   }
   if (spec.rigid && l.has("mass")) {  // nothing else is needed, but what is given is checked
     spec.mass = l.at("mass").positive();
-    if (auto m = l.find("material")) m->allow({"E", "density"});
+    if (auto m = l.find("material")) check_material_keys(*m);
     if (auto sec = l.find("section")) parse_section(*sec);
     return spec;
   }
@@ -108,7 +109,7 @@ LinkSpec parse_link(const SceneNode& mechanism, const std::string& name, const s
   auto material_node = l.find("material");
   if (!material_node) material_node = mechanism.find("material");
   if (!material_node) l.fail("no material: give mechanism.material or a material for this link");
-  material_node->allow({"E", "density"});
+  check_material_keys(*material_node);  // E, density and the fatigue keys (core/FatigueMaterial)
   const double E = spec.rigid ? material_node->positive("E", 0) : material_node->at("E").positive();
   const double density = material_node->positive("density", 0);
 
@@ -140,7 +141,9 @@ Scene load_scene(const std::string& file, const std::vector<std::string>& overri
 }
 
 Scene load_scene(const SceneNode& root, const std::string& file) {
-  root.allow({"schema", "mechanism", "model", "damping", "time", "integrator", "solver", "output", "gravity"});
+  root.allow({"schema", "mechanism", "model", "damping", "time", "integrator", "solver", "output", "gravity",
+              "fatigue"});
+  fatigue_mean_stress(root);  // checks the fatigue map (core/FatigueMaterial)
   const long schema = root.at("schema").integer(1, 1000);
   if (schema != 1) root.at("schema").fail("this flexlink reads schema 1");
 
