@@ -29,6 +29,7 @@
 #include "analyses/Stability.hpp"
 #include "analyses/Warnings.hpp"
 #include "analyses/SteadyRun.hpp"
+#include "analyses/Fatigue.hpp"
 
 namespace {
 
@@ -307,6 +308,12 @@ int main(int argc, char** argv) {
   sweep->add_option("--jobs", sweep_options.jobs, "parallel speeds (default: every core)")->check(CLI::NonNegativeNumber);
   sweep->add_option("--harmonics", sweep_options.harmonics,
                     "crank harmonics k omega, k = 1..K, of the Campbell diagram (default 10)")->check(CLI::Range(1, 1000));
+  // The fatigue life from the steady cycle (analyses/Fatigue, docs/fatigue.md).
+  CLI::App* fatigue = app.add_subcommand("fatigue", "fatigue life and safety factors of every link from its steady cycle");
+  add_scene_args(fatigue);
+  fatigue->add_option("-o,--out", out_dir, "output directory (default out/<scene name>/fatigue/)");
+  fatigue->add_option("--steps-per-rev", cycle.steps_per_revolution,
+                      "time steps per revolution (default: the scene's dt, rounded)")->check(CLI::PositiveNumber);
 
   if (unknown_command(app, argc, argv)) return 2;
   try {
@@ -316,9 +323,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "flexlink: %s (see flexlink --help)\n", printable(e.what(), 400).c_str());
     return 2;
   }
-  if ((*run || *steady || *modes || *sweep) && out_dir.empty() &&
+  if ((*run || *steady || *modes || *sweep || *fatigue) && out_dir.empty() &&
       ((*run && run->count("--out")) || (*steady && steady->count("--out")) || (*modes && modes->count("--out")) ||
-       (*sweep && sweep->count("--out")))) {
+       (*sweep && sweep->count("--out")) || (*fatigue && fatigue->count("--out")))) {
     std::fprintf(stderr, "flexlink: --out: the output directory name is empty\n");
     return 2;
   }
@@ -328,6 +335,45 @@ int main(int argc, char** argv) {
   try {
     const Scene scene = load_scene(scene_file, overrides);
     check_interrupt("while reading the scene");
+    if (*fatigue) {
+      const std::filesystem::path dir =
+          out_dir.empty() ? std::filesystem::path("out") / scene.name / "fatigue" : std::filesystem::path(out_dir);
+      cycle.between_steps = [] {
+        if (g_stop_signal) check_interrupt("during the fatigue analysis");
+      };
+      const FatigueSummary f = fatigue_scene(scene, dir, cycle);
+      const CycleSummary& r = f.cycle;
+      auto life = [](const LinkFatigue& l) {
+        if (!std::isfinite(l.life_revolutions)) return std::string("infinite life (every cycle below the endurance limit)");
+        return fmt::format("life {:.3g} revolutions ({:.3g} h)", l.life_revolutions, l.life_hours);
+      };
+      if (!quiet) {
+        fmt::print("{}: omega = {:.6g} rad/s ({:.6g} rpm), {} steps/rev, rho = {:.6g} ({}), mean stress {}\n", scene_file,
+                   r.omega, r.omega * 30 / 3.14159265358979323846, r.steps, r.rho, r.verdict, f.mean_stress);
+        for (const LinkFatigue& l : f.links)
+          if (l.has_life)
+            fmt::print("  {:<8} safety factor {:.4g} at point {} {} fibre (mean {:.4g} MPa, range {:.4g} MPa), {}; "
+                       "yield safety factor {}\n",
+                       l.name, l.min_safety_factor, l.critical_point, l.critical_top ? "top" : "bottom",
+                       l.critical_mean * 1e-6, l.critical_range * 1e-6, life(l),
+                       l.yield_strength > 0 ? fmt::format("{:.4g}", l.yield_safety_factor) : std::string("(no yield_strength)"));
+        fmt::print("  wrote {}\n", dir.string());
+        for (const LinkFatigue& l : f.links)
+          if (l.has_life && l.yield_strength > 0 && l.yield_safety_factor < 1)
+            std::fprintf(stderr, "flexlink: warning: link %s: max |stress| %.4g MPa exceeds the yield strength: the elastic "
+                                 "model and the stress-life estimate do not hold there\n",
+                         l.name.c_str(), l.max_abs_stress * 1e-6);
+        if (r.verdict == "undamped-neutral")
+          std::fprintf(stderr, "flexlink: warning: the scene has no damping: a start-up transient never decays, the lives "
+                               "are those of the steady cycle alone\n");
+      }
+      for (const LinkFatigue& l : f.links)
+        if (l.assessed && !l.has_life) {
+          std::fprintf(stderr, "flexlink: link %s: %s\n", l.name.c_str(), no_life_reason(l).c_str());
+          return 1;
+        }
+      return 0;
+    }
     if (*steady || *modes || *sweep) {
       const std::string what = *steady ? "steady" : *modes ? "modes" : "sweep";
       const std::filesystem::path dir =
