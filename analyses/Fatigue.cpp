@@ -77,7 +77,7 @@ LinkMaterial link_material(const Scene& scene, const std::string& link, MeanStre
 // assessed link, both fibres' stresses at every computed step of the closing revolution.
 class FatigueRecording : public CycleRecording {
  public:
-  FatigueRecording(MeanStressRule rule) : rule_(rule) {}
+  FatigueRecording(MeanStressRule rule, const CycleOptions& options) : rule_(rule), options_(options) {}
   void start(const Scene& scene, const ElasticModel& model) override {
     model_ = &model;
     rows_.emplace(scene, model);
@@ -97,6 +97,9 @@ class FatigueRecording : public CycleRecording {
       }
       materials_[k] = link_material(scene, e.name(), rule_);
       stations_[k] = e.stations();
+      // Both fibres of every station at steps + 1 instants, allocated once.
+      history_[k].reserve(static_cast<std::size_t>(steps_per_revolution(scene, options_) + 1) * 2 *
+                          static_cast<std::size_t>(e.station_count()));
     }
   }
   void record(const RigidState&, const Vector&) override {}
@@ -122,6 +125,7 @@ class FatigueRecording : public CycleRecording {
 
  private:
   MeanStressRule rule_;
+  CycleOptions options_;
   const ElasticModel* model_ = nullptr;
   std::optional<RecordRows> rows_;
   std::vector<std::optional<LinkMaterial>> materials_;
@@ -147,7 +151,7 @@ FatigueSummary fatigue_cycle(const Scene& scene, const CycleOptions& options) {
   FatigueSummary f;
   f.mean_stress = fatigue_mean_stress(scene.root);
   const MeanStressRule rule = mean_stress_rule(f.mean_stress);
-  FatigueRecording recording(rule);
+  FatigueRecording recording(rule, options);
   f.cycle = steady_cycle(scene, options, recording);
   if (f.cycle.verdict == "resonant")
     throw NumericalError(resonance_message(f.cycle.omega) + ", and no fatigue life");

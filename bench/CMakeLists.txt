@@ -42,3 +42,8 @@ target_compile_definitions(fe_accuracy_cost PRIVATE FLEXLINK_SOURCE_DIR="${PROJE
 add_executable(one_time_costs one_time_costs.cpp)
 target_link_libraries(one_time_costs PRIVATE flexlink)
 target_compile_definitions(one_time_costs PRIVATE FLEXLINK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# flexlink fatigue against the steady state alone (docs/fatigue.md, "Cost").
+add_executable(bench_fatigue bench_fatigue.cpp)
+target_link_libraries(bench_fatigue PRIVATE flexlink)
+target_compile_definitions(bench_fatigue PRIVATE FLEXLINK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
