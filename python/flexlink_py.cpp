@@ -30,6 +30,7 @@
 #include "analyses/Simulation.hpp"
 #include "analyses/Stability.hpp"
 #include "analyses/SteadyRun.hpp"
+#include "analyses/Fatigue.hpp"
 #include "core/Error.hpp"
 #include "core/Scene.hpp"
 #include "core/SceneReader.hpp"
@@ -511,6 +512,92 @@ py::array_t<double> table(const std::vector<double>& values, std::size_t columns
   return a;
 }
 
+// `flexlink fatigue` in memory (analyses/Fatigue): {"summary": summary.json's keys (None for a value
+// that is not finite, as null there), "points": fatigue.csv's columns as lists (inf: infinite life
+// or no alternating stress)}.
+py::dict fatigue(const PyScene& ps, long steps_per_rev) {
+  SignalCheck signals;
+  const Scene scene = ps.scene();
+  FatigueSummary f;
+  try {
+    py::gil_scoped_release release;
+    CycleOptions options = cycle_options(steps_per_rev, 3, 72);
+    options.between_steps = [&signals] { signals(); };
+    f = fatigue_cycle(scene, options);
+  } catch (const PythonSignal&) {
+    throw py::error_already_set();
+  }
+  auto value = [](double x) -> py::object { return std::isfinite(x) ? py::object(py::float_(x)) : py::none(); };
+  py::dict summary;
+  summary["analysis"] = "fatigue";
+  summary["scene"] = ps.file();
+  summary["omega"] = f.cycle.omega;
+  summary["rpm"] = f.cycle.omega * 30 / 3.14159265358979323846;
+  summary["period"] = f.cycle.period;
+  summary["steps_per_revolution"] = f.cycle.steps;
+  summary["rho"] = f.cycle.rho;
+  summary["verdict"] = f.cycle.verdict;
+  summary["residual"] = f.cycle.residual;
+  summary["mean_stress"] = f.mean_stress;
+  py::dict links;
+  for (const LinkFatigue& l : f.links) {
+    py::dict x;
+    if (!l.assessed) {
+      x["assessed"] = false;
+    } else {
+      x["verdict"] = l.verdict;
+      x["rho"] = l.rho;
+      x["endurance_limit"] = l.endurance_limit;
+      x["ultimate_strength"] = value(l.ultimate_strength > 0 ? l.ultimate_strength : NAN);
+      x["yield_strength"] = value(l.yield_strength > 0 ? l.yield_strength : NAN);
+      if (!l.has_life) {
+        x["life"] = py::none();
+        x["no_life"] = no_life_reason(l);
+      } else {
+        x["min_safety_factor"] = value(l.min_safety_factor);
+        x["critical_point"] = l.critical_point;
+        x["critical_fibre"] = l.critical_top ? "top" : "bottom";
+        x["critical_x"] = l.critical_x;
+        x["critical_mean"] = l.critical_mean;
+        x["critical_range"] = l.critical_range;
+        x["damage_per_revolution"] = l.damage_per_revolution;
+        x["life_point"] = l.life_point;
+        x["life_fibre"] = l.life_top ? "top" : "bottom";
+        x["infinite_life"] = !std::isfinite(l.life_revolutions);
+        x["life_revolutions"] = value(l.life_revolutions);
+        x["life_hours"] = value(l.life_hours);
+        x["max_abs_stress"] = l.max_abs_stress;
+        x["yield_safety_factor"] = value(l.yield_strength > 0 ? l.yield_safety_factor : NAN);
+      }
+    }
+    links[py::str(l.name)] = x;
+  }
+  summary["links"] = links;
+  py::list link, point, fibre;
+  std::vector<double> columns[10];
+  for (const FatiguePoint& p : f.points) {
+    link.append(f.links[p.link].name);
+    point.append(p.point);
+    fibre.append(p.top ? "top" : "bottom");
+    const double row[10] = {p.x, p.mean, p.range, p.max, p.min, static_cast<double>(p.cycles), p.damage,
+                            p.safety_factor, p.life, p.life * f.cycle.period / 3600};
+    for (int j = 0; j < 10; ++j) columns[j].push_back(row[j]);
+  }
+  py::dict points;
+  points["link"] = link;
+  points["point"] = point;
+  const char* names[10] = {"x", "mean", "range", "max", "min", "cycles", "damage_per_revolution", "safety_factor",
+                           "life_revolutions", "life_hours"};
+  for (int j = 0; j < 10; ++j) {
+    if (j == 1) points["fibre"] = fibre;
+    points[names[j]] = py::cast(columns[j]);
+  }
+  py::dict d;
+  d["summary"] = summary;
+  d["points"] = points;
+  return d;
+}
+
 // `flexlink modes` in memory: modes.csv's columns and rows (NaN where the CSV has an empty field)
 // and summary.json's keys.
 py::dict modes(const PyScene& ps, int modes, int angles) {
@@ -694,6 +781,7 @@ PYBIND11_MODULE(_flexlink, m) {
 
   m.def("run", &run, py::arg("scene"), py::arg("force") = false, py::arg("record") = true);
   m.def("steady", &steady, py::arg("scene"), py::arg("steps_per_rev") = 0, py::arg("record") = true);
+  m.def("fatigue", &fatigue, py::arg("scene"), py::arg("steps_per_rev") = 0);
   m.def("modes", &modes, py::arg("scene"), py::arg("modes") = 3, py::arg("angles") = 72);
   m.def("sweep", &sweep, py::arg("scene"), py::arg("speeds"), py::arg("jobs") = 0, py::arg("steps_per_rev") = 0,
         py::arg("modes") = 3, py::arg("angles") = 72);

@@ -22,7 +22,8 @@ from . import _flexlink
 from ._flexlink import Error, KinematicsError, NumericalError, SceneError, __version__
 
 __all__ = ["Error", "SceneError", "KinematicsError", "NumericalError", "Scene", "Result", "SteadyResult", "load",
-           "run", "study", "steady", "modes", "sweep", "rpm", "speed_range", "__version__"]
+           "run", "study", "steady", "modes", "sweep", "rpm", "speed_range", "__version__",
+           "fatigue", "FatigueResult"]
 
 
 class Scene:
@@ -273,6 +274,38 @@ def _frame(columns, values, fixed: int, extra=None):
         at, name, texts = extra
         frame.insert(at, name, pd.array(texts, dtype="string"))
     return frame
+
+
+class FatigueResult:
+    """`flexlink fatigue` in memory (docs/fatigue.md): `summary`, the keys of its summary.json (per
+    link `min_safety_factor`, `critical_point`, `critical_fibre`, `damage_per_revolution`,
+    `life_revolutions`, `life_hours`, `yield_safety_factor`, ...; None where summary.json has null),
+    and `points`, a DataFrame with fatigue.csv's columns (inf where the CSV field is empty: infinite
+    life, no alternating stress)."""
+
+    def __init__(self, data):
+        import pandas as pd
+
+        self.summary = data["summary"]
+        points = pd.DataFrame(data["points"])
+        points["link"] = points["link"].astype("string")
+        points["fibre"] = points["fibre"].astype("string")
+        points["cycles"] = points["cycles"].astype("int64")
+        self.points = points
+
+    def __repr__(self):
+        return (f"<flexlink.FatigueResult {self.summary['scene']}: omega {self.summary['omega']:.6g} rad/s, "
+                f"{len(self.points)} points, mean stress {self.summary['mean_stress']}>")
+
+
+def fatigue(scene: Scene, steps_per_rev: int | None = None) -> FatigueResult:
+    """Fatigue life and safety factors of every elastic link from its steady cycle, like
+    `flexlink fatigue` (docs/fatigue.md): the same numbers as its fatigue.csv and summary.json.
+    A link without a fatigue property it needs raises SceneError naming the key; a resonant speed
+    raises NumericalError; a parametrically unstable link has `life` None and `no_life` (the reason)
+    in its summary and no points. The GIL is released during the analysis; Ctrl-C raises
+    KeyboardInterrupt after a whole step."""
+    return FatigueResult(_flexlink.fatigue(_scene_core(scene, "fatigue"), _steps_per_rev(steps_per_rev)))
 
 
 def modes(scene: Scene, modes: int = 3, angles: int = 72):
