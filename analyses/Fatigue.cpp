@@ -10,6 +10,10 @@
 #include <optional>
 #include <span>
 #include <stdexcept>
+#include <atomic>
+#include <exception>
+#include <mutex>
+#include <thread>
 
 #include "core/Error.hpp"
 #include "core/FatigueMaterial.hpp"
@@ -306,6 +310,122 @@ FatigueSummary fatigue_scene(const Scene& scene, const fs::path& out_dir, const 
   write_summary(dir.staging(), scene, f, bytes, rows);
   dir.publish({"fatigue.csv"}, "summary.json");
   return f;
+}
+
+namespace {
+
+// "finite", "infinite" or "none" (no life at that speed).
+const char* life_kind(const LinkFatigue& l) {
+  return !l.has_life ? "none" : std::isfinite(l.life_revolutions) ? "finite" : "infinite";
+}
+
+}  // namespace
+
+std::vector<FatigueAtSpeed> fatigue_sweep_scene(const std::string& scene_file, const std::vector<std::string>& overrides,
+                                                const fs::path& out_dir, const std::vector<double>& speeds, int jobs,
+                                                const CycleOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  OutputDirectory dir(out_dir);  // locked before the first speed
+  const Scene first = load_scene(scene_file, overrides);
+  constant_speed(first);  // a drive that is not constant_speed is refused before any speed
+  auto scene_at = [&](double omega) {
+    std::vector<std::string> o = overrides;
+    o.push_back(fmt::format("mechanism.drive.omega={:.17g}", omega));
+    return load_scene(scene_file, o);
+  };
+  const int n = static_cast<int>(speeds.size());
+  std::vector<FatigueAtSpeed> results(n);
+  std::atomic<int> next{0};
+  std::exception_ptr failure;
+  std::mutex lock;
+  auto work = [&] {
+    for (int k = next++; k < n; k = next++) {
+      try {
+        results[k].omega = speeds[k];
+        try {
+          results[k].result = fatigue_cycle(scene_at(speeds[k]), options);
+        } catch (const NumericalError& e) {  // resonance: no cycle at this speed, the others go on
+          results[k].error = e.what();
+        }
+      } catch (...) {
+        std::lock_guard<std::mutex> g(lock);
+        if (!failure) failure = std::current_exception();
+        next = n;
+      }
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int j = 1; j < sweep_jobs(n, jobs); ++j) threads.emplace_back(work);
+  work();
+  for (std::thread& t : threads) t.join();
+  if (failure) std::rethrow_exception(failure);
+
+  // The assessed links, from the first speed with a result.
+  std::vector<std::string> links;
+  for (const FatigueAtSpeed& r : results)
+    if (r.error.empty()) {
+      for (const LinkFatigue& l : r.result.links)
+        if (l.assessed) links.push_back(l.name);
+      break;
+    }
+  auto link_at = [](const FatigueAtSpeed& r, const std::string& name) -> const LinkFatigue* {
+    if (!r.error.empty()) return nullptr;
+    for (const LinkFatigue& l : r.result.links)
+      if (l.name == name) return &l;
+    return nullptr;
+  };
+  AtomicFile table(dir.staging(), "fatigue_sweep.csv");
+  auto out = std::back_inserter(table.buffer());
+  fmt::format_to(out, "omega,rpm,verdict");
+  for (const std::string& l : links)
+    fmt::format_to(out, ",{0}.life,{0}.min_safety_factor,{0}.critical_point,{0}.life_revolutions,{0}.life_hours", l);
+  fmt::format_to(out, "\n");
+  for (const FatigueAtSpeed& r : results) {
+    fmt::format_to(out, "{},{},{}", csv(r.omega), csv(r.omega * 30 / kPi), r.error.empty() ? r.result.cycle.verdict : "resonant");
+    for (const std::string& name : links) {
+      const LinkFatigue* l = link_at(r, name);
+      if (!l) {
+        fmt::format_to(out, ",none,,,,");
+        continue;
+      }
+      fmt::format_to(out, ",{},{},{},{},{}", life_kind(*l), l->has_life ? csv(l->min_safety_factor) : "",
+                     l->has_life ? std::to_string(l->critical_point) : "", l->has_life ? csv(l->life_revolutions) : "",
+                     l->has_life ? csv(l->life_hours) : "");
+    }
+    fmt::format_to(out, "\n");
+  }
+  table.commit();
+  const std::size_t table_bytes = table.bytes();
+
+  AtomicFile summary(dir.staging(), "summary.json");
+  auto js = std::back_inserter(summary.buffer());
+  fmt::format_to(js, "{{\n  \"analysis\": \"fatigue_sweep\",\n  \"scene\": \"{}\",\n  \"speeds\": {},\n",
+                 json_escape(scene_file), n);
+  fmt::format_to(js, "  \"mean_stress\": \"{}\",\n", fatigue_mean_stress(first.root));
+  fmt::format_to(js, "  \"wall_seconds\": {:.6g},\n  \"links\": {{",
+                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  for (std::size_t i = 0; i < links.size(); ++i) {
+    double sf = kInf, sf_omega = NAN, life = kInf, life_omega = NAN;
+    int without = 0;
+    for (const FatigueAtSpeed& r : results) {
+      const LinkFatigue* l = link_at(r, links[i]);
+      if (!l || !l->has_life) {
+        ++without;
+        continue;
+      }
+      if (l->min_safety_factor < sf) sf = l->min_safety_factor, sf_omega = r.omega;
+      if (l->life_revolutions < life) life = l->life_revolutions, life_omega = r.omega;
+    }
+    fmt::format_to(js,
+                   "{}\n    \"{}\": {{\"min_safety_factor\": {}, \"min_safety_factor_omega\": {}, "
+                   "\"shortest_life_revolutions\": {}, \"shortest_life_omega\": {}, \"speeds_without_life\": {}}}",
+                   i ? "," : "", json_escape(links[i]), num(sf), num(sf_omega), num(life), num(life_omega), without);
+  }
+  fmt::format_to(js, "\n  }},\n  \"files\": [\n    {{\"name\": \"fatigue_sweep.csv\", \"bytes\": {}, \"rows\": {}}}\n  ]\n}}\n",
+                 table_bytes, n);
+  summary.commit();
+  dir.publish({"fatigue_sweep.csv"}, "summary.json");
+  return results;
 }
 
 }  // namespace flexlink

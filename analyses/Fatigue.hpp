@@ -79,6 +79,25 @@ FatigueSummary fatigue_cycle(const Scene& scene, const CycleOptions& options);
 // output/OutputDirectory, as `steady` writes its set (a failure leaves the earlier set).
 FatigueSummary fatigue_scene(const Scene& scene, const std::filesystem::path& out_dir, const CycleOptions& options);
 
+// One speed of a fatigue sweep: the summary, or the reason there is none (a resonant speed).
+struct FatigueAtSpeed {
+  double omega = 0;
+  std::string error;  // non-empty: no steady cycle at this speed (resonance)
+  FatigueSummary result;
+};
+
+// `flexlink fatigue SCENE --speed FROM:TO:STEP`: fatigue_cycle at every speed (the scene file loaded
+// with `overrides` and mechanism.drive.omega set, one model per speed) on sweep_jobs(speeds, jobs)
+// threads, the results those of a serial run. Writes fatigue_sweep.csv (omega, rpm, verdict, then
+// per assessed link <link>.life (finite | infinite | none), <link>.min_safety_factor,
+// <link>.critical_point, <link>.life_revolutions, <link>.life_hours; empty where there is no
+// number) and summary.json (per link the smallest safety factor and the shortest life over the
+// speeds, with their speeds) into out_dir through output/OutputDirectory. A resonant speed is a row
+// with verdict resonant and no numbers; a missing fatigue key is an InputError and nothing is written.
+std::vector<FatigueAtSpeed> fatigue_sweep_scene(const std::string& scene_file, const std::vector<std::string>& overrides,
+                                                const std::filesystem::path& out_dir, const std::vector<double>& speeds,
+                                                int jobs, const CycleOptions& options);
+
 // The reason a link has no life (its verdict), or "" when it has one.
 std::string no_life_reason(const LinkFatigue& link);
 

@@ -314,6 +314,11 @@ int main(int argc, char** argv) {
   fatigue->add_option("-o,--out", out_dir, "output directory (default out/<scene name>/fatigue/)");
   fatigue->add_option("--steps-per-rev", cycle.steps_per_revolution,
                       "time steps per revolution (default: the scene's dt, rounded)")->check(CLI::PositiveNumber);
+  std::string fatigue_speeds;
+  int fatigue_jobs = 0;
+  fatigue->add_option("--speed", fatigue_speeds, "FROM:TO:STEP in rad/s, or FROM:TO:STEPrpm: the safety factor and life "
+                                                 "against speed (fatigue_sweep.csv)");
+  fatigue->add_option("--jobs", fatigue_jobs, "parallel speeds with --speed (default: every core)")->check(CLI::NonNegativeNumber);
 
   if (unknown_command(app, argc, argv)) return 2;
   try {
@@ -341,6 +346,11 @@ int main(int argc, char** argv) {
       cycle.between_steps = [] {
         if (g_stop_signal) check_interrupt("during the fatigue analysis");
       };
+      if (!fatigue_speeds.empty()) {
+        const auto results = fatigue_sweep_scene(scene_file, overrides, dir, parse_speed_range(fatigue_speeds), fatigue_jobs, cycle);
+        if (!quiet) fmt::print("{}: fatigue at {} speeds; wrote {}\n", scene_file, results.size(), dir.string());
+        return 0;
+      }
       const FatigueSummary f = fatigue_scene(scene, dir, cycle);
       const CycleSummary& r = f.cycle;
       auto life = [](const LinkFatigue& l) {

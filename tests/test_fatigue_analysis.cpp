@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include <fmt/format.h>
+
 #include "TestSupport.hpp"
 #include "analyses/Fatigue.hpp"
 #include "analyses/SteadyRun.hpp"
@@ -286,6 +288,27 @@ TEST(FatigueAnalysis, UnstableSpeedHasNoLife) {
   const std::string summary = test::read_file(dir / "summary.json");
   EXPECT_NE(summary.find("\"no_life\": \"no fatigue life at this speed"), std::string::npos);
   EXPECT_EQ(summary.find("life_revolutions"), std::string::npos);
+}
+
+// The sweep's rows are the single-speed analysis at each speed, and do not depend on the threads.
+TEST(FatigueAnalysis, SweepRowsAreTheSingleSpeedResults) {
+  const std::string file = shipped("slider_crank_fatigue.yaml");
+  const std::vector<double> speeds{62.83185307179586, 125.66370614359172};
+  const fs::path one = test::fresh_dir("one"), two = test::fresh_dir("two");
+  const auto results = fatigue_sweep_scene(file, {}, one, speeds, 1, {});
+  fatigue_sweep_scene(file, {}, two, speeds, 2, {});
+  EXPECT_EQ(test::read_file(one / "fatigue_sweep.csv"), test::read_file(two / "fatigue_sweep.csv"));
+  const Table t = read_csv(one / "fatigue_sweep.csv");
+  ASSERT_EQ(t.rows.size(), 2u);
+  for (std::size_t k = 0; k < speeds.size(); ++k) {
+    const FatigueSummary f = fatigue_cycle(load_scene(file, {"mechanism.drive.omega=" + fmt::format("{:.17g}", speeds[k])}), {});
+    const LinkFatigue& rod = f.links[1];
+    EXPECT_EQ(std::stod(t.rows[k][t.column("rod.min_safety_factor")]), rod.min_safety_factor);
+    EXPECT_EQ(std::stoi(t.rows[k][t.column("rod.critical_point")]), rod.critical_point);
+    EXPECT_EQ(results[k].result.links[1].damage_per_revolution, rod.damage_per_revolution);
+    EXPECT_EQ(t.rows[k][t.column("rod.life")], k == 0 ? "infinite" : "finite");  // 600 rpm: n = 4.7; 1200 rpm: n = 0.80
+    if (k == 1) EXPECT_EQ(std::stod(t.rows[k][t.column("rod.life_revolutions")]), rod.life_revolutions);
+  }
 }
 
 TEST(FatigueAnalysis, MissingPropertiesAreNamed) {
