@@ -20,6 +20,7 @@
 #include "fatigue/MeanStress.hpp"
 #include "fatigue/Rainflow.hpp"
 #include "fatigue/SnCurve.hpp"
+#include "output/FatigueReport.hpp"
 #include "output/JsonText.hpp"
 #include "output/OutputDirectory.hpp"
 #include "output/Recorder.hpp"
@@ -258,7 +259,7 @@ void write_fatigue_csv(const fs::path& dir, const FatigueSummary& f, const Scene
 }
 
 void write_summary(const fs::path& dir, const Scene& scene, const FatigueSummary& f, std::size_t csv_bytes,
-                   long csv_rows) {
+                   long csv_rows, std::size_t report_bytes) {
   AtomicFile file(dir, "summary.json");
   auto out = std::back_inserter(file.buffer());
   const CycleSummary& s = f.cycle;
@@ -294,9 +295,60 @@ void write_summary(const fs::path& dir, const Scene& scene, const FatigueSummary
                    std::isfinite(l.life_revolutions) ? "false" : "true", num(l.life_revolutions), num(l.life_hours),
                    num(l.max_abs_stress), num(l.yield_strength > 0 ? l.yield_safety_factor : NAN));
   }
-  fmt::format_to(out, "\n  }},\n  \"files\": [\n    {{\"name\": \"fatigue.csv\", \"bytes\": {}, \"rows\": {}}}\n  ]\n}}\n",
-                 csv_bytes, csv_rows);
+  fmt::format_to(out, "\n  }},\n  \"files\": [\n    {{\"name\": \"fatigue.csv\", \"bytes\": {}, \"rows\": {}}}", csv_bytes,
+                 csv_rows);
+  if (report_bytes > 0) fmt::format_to(out, ",\n    {{\"name\": \"report.html\", \"bytes\": {}}}", report_bytes);
+  fmt::format_to(out, "\n  ]\n}}\n");
   file.commit();
+}
+
+// The report's data: per link with a life, the critical point's cycle and rainflow count, every
+// point's largest cycle, the strengths.
+FatigueReport fatigue_report(const Scene& scene, const FatigueSummary& f) {
+  FatigueReport r;
+  r.scene_name = scene.name;
+  r.rule = f.mean_stress;
+  const CycleSummary& c = f.cycle;
+  r.summary = {{"scene", scene.file},
+               {"crank speed", fmt::format("{:.6g} rad/s ({:.6g} rpm), period {:.6g} s", c.omega, c.omega * 30 / kPi, c.period)},
+               {"steady state", fmt::format("{} steps per revolution, rho = {:.8g} ({})", c.steps, c.rho, c.verdict)},
+               {"mean-stress rule", f.mean_stress}};
+  for (std::size_t k = 0; k < f.links.size(); ++k) {
+    const LinkFatigue& l = f.links[k];
+    if (!l.assessed) continue;
+    if (!l.has_life) {
+      r.summary.emplace_back(l.name, no_life_reason(l));
+      continue;
+    }
+    FatigueReportLink x;
+    x.name = l.name;
+    x.headline = fmt::format("safety factor {:.4g} at point {}, {} fibre (x = {:.4g} m); {}; yield safety factor {}",
+                             l.min_safety_factor, l.critical_point, l.critical_top ? "top" : "bottom", l.critical_x,
+                             std::isfinite(l.life_revolutions)
+                                 ? fmt::format("life {:.3g} revolutions ({:.3g} h)", l.life_revolutions, l.life_hours)
+                                 : std::string("infinite life"),
+                             l.yield_strength > 0 ? fmt::format("{:.4g}", l.yield_safety_factor) : std::string("n/a"));
+    r.summary.emplace_back(l.name, x.headline);
+    const std::vector<double>& h = f.critical_history[k];
+    for (std::size_t s = 0; s < h.size(); ++s) {
+      x.crank_deg.push_back(crank_deg(c.theta0, c.omega, c.period * static_cast<double>(s) / static_cast<double>(c.steps)));
+      x.stress.push_back(h[s]);
+    }
+    if (!h.empty())
+      for (const RainflowCycle& rc : rainflow_periodic(std::span<const double>(h.data(), h.size() - 1))) {
+        x.ranges.push_back(rc.range());
+        x.counts.push_back(rc.count);
+      }
+    for (const FatiguePoint& p : f.points)
+      if (p.link == static_cast<int>(k)) x.mean.push_back(p.mean), x.amplitude.push_back(p.range / 2);
+    x.critical_mean = l.critical_mean;
+    x.critical_amplitude = l.critical_range / 2;
+    x.endurance = l.endurance_limit;
+    x.ultimate = l.ultimate_strength;
+    x.yield = l.yield_strength;
+    r.links.push_back(std::move(x));
+  }
+  return r;
 }
 
 }  // namespace
@@ -307,8 +359,14 @@ FatigueSummary fatigue_scene(const Scene& scene, const fs::path& out_dir, const 
   std::size_t bytes = 0;
   long rows = 0;
   write_fatigue_csv(dir.staging(), f, scene, bytes, rows);
-  write_summary(dir.staging(), scene, f, bytes, rows);
-  dir.publish({"fatigue.csv"}, "summary.json");
+  std::vector<std::string> names{"fatigue.csv"};
+  std::size_t report_bytes = 0;
+  if (options.report) {
+    report_bytes = write_fatigue_report(dir.staging(), fatigue_report(scene, f));
+    names.push_back("report.html");
+  }
+  write_summary(dir.staging(), scene, f, bytes, rows, report_bytes);
+  dir.publish(names, "summary.json");
   return f;
 }
 

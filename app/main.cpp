@@ -314,6 +314,8 @@ int main(int argc, char** argv) {
   fatigue->add_option("-o,--out", out_dir, "output directory (default out/<scene name>/fatigue/)");
   fatigue->add_option("--steps-per-rev", cycle.steps_per_revolution,
                       "time steps per revolution (default: the scene's dt, rounded)")->check(CLI::PositiveNumber);
+  fatigue->add_flag("--report", cycle.report, "also write report.html (the critical point's cycle, its rainflow "
+                                             "histogram, the mean-stress diagram)");
   std::string fatigue_speeds;
   int fatigue_jobs = 0;
   fatigue->add_option("--speed", fatigue_speeds, "FROM:TO:STEP in rad/s, or FROM:TO:STEPrpm: the safety factor and life "

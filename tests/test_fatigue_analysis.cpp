@@ -311,6 +311,27 @@ TEST(FatigueAnalysis, SweepRowsAreTheSingleSpeedResults) {
   }
 }
 
+// --report: per link with a life its three charts (the critical point's cycle, the rainflow
+// histogram, the mean-stress diagram with a dot per point and fibre), listed in summary.json.
+TEST(FatigueAnalysis, ReportHasTheThreeChartsPerLink) {
+  const Scene scene = load_scene(shipped("slider_crank_fatigue.yaml"), {"mechanism.drive.omega=125.66370614359172"});
+  CycleOptions c;
+  c.report = true;
+  const fs::path dir = test::fresh_dir("out");
+  fatigue_scene(scene, dir, c);
+  const std::string html = test::read_file(dir / "report.html");
+  auto count = [&](const std::string& what) {
+    int n = 0;
+    for (std::size_t at = html.find(what); at != std::string::npos; at = html.find(what, at + 1)) ++n;
+    return n;
+  };
+  EXPECT_EQ(count("<svg"), 3);
+  EXPECT_EQ(count("class=\"plot fatigue-goodman\""), 1);
+  EXPECT_GE(count("<circle"), 40);  // 20 points x 2 fibres, and the critical point's marker
+  EXPECT_EQ(count("NaN"), 0);
+  EXPECT_NE(test::read_file(dir / "summary.json").find("\"name\": \"report.html\""), std::string::npos);
+}
+
 TEST(FatigueAnalysis, MissingPropertiesAreNamed) {
   const Scene scene = load_scene(shipped("slider_crank_ellenbroek.yaml"));
   try {
