@@ -56,6 +56,8 @@ def test_bad_input_raises_the_cli_message(cli, tmp_path, scene):
             s.override(text)  # the CLI's text as given
         if h["command"] == "run":
             flexlink.run(s)
+        elif h["command"] == "fatigue":
+            flexlink.fatigue(s)
         else:
             s.validate()
     assert str(e.value) == expected
