@@ -33,5 +33,5 @@ mechanism:
   drive: {law: constant_speed, theta0_deg: 0, omega: 62.83185307179586}  # 600 rpm
 fatigue: {mean_stress: goodman}
 damping: {rayleigh_mass: 0.0, rayleigh_stiffness: 2.0e-5}
-time: {revolutions: 1, steps_per_revolution: 720}
+time: {end: 0.1, steps: 720}  # one revolution at 600 rpm
 output: {fields: [deflection, moment, stress, axial_stress], every: 1}
