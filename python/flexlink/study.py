@@ -6,7 +6,8 @@
     frame = flexlink.study(scene, grid={"mechanism.drive.omega": [50, 100, 150]}, analysis="steady")
 
 analysis="run" runs each case to its end (flexlink.run); "steady" computes each case's periodic
-steady state at its constant crank speed and its Floquet multipliers (flexlink.steady).
+steady state at its constant crank speed and its Floquet multipliers (flexlink.steady); "fatigue"
+each case's safety factor and life (flexlink.fatigue).
 Cases run in local processes (executor=None: one per core), in any concurrent.futures executor,
 or on a Dask cluster (a distributed.Client). Each case starts from the same scene with its values
 set like --set, so its numbers do not depend on where or in which order it ran; only the
@@ -28,7 +29,7 @@ from . import _flexlink
 
 __all__ = ["study", "run_cases"]
 
-ANALYSES = ("run", "steady")
+ANALYSES = ("run", "steady", "fatigue")
 
 
 def _result_columns(summary_links: Mapping) -> dict:
@@ -61,6 +62,26 @@ def _steady_columns(summary: Mapping) -> dict:
     return out
 
 
+def _fatigue_columns(summary: Mapping) -> dict:
+    """A fatigue case's row (flexlink.fatigue's summary): per assessed link its smallest safety
+    factor, critical point and life (inf: infinite life; missing: no life at that speed), then the
+    verdict."""
+    out = {}
+    for link, x in summary["links"].items():
+        if not x.get("assessed", True):
+            continue
+        has_life = "no_life" not in x
+        infinite = has_life and x["infinite_life"]
+        out[f"{link}.min_safety_factor"] = x["min_safety_factor"] if has_life else None
+        if has_life and out[f"{link}.min_safety_factor"] is None:  # no alternating stress at all
+            out[f"{link}.min_safety_factor"] = math.inf
+        out[f"{link}.critical_point"] = x["critical_point"] if has_life else None
+        out[f"{link}.life_revolutions"] = math.inf if infinite else x["life_revolutions"] if has_life else None
+        out[f"{link}.life_hours"] = math.inf if infinite else x["life_hours"] if has_life else None
+    out["verdict"] = summary["verdict"]
+    return out
+
+
 def run_cases(scene_core: _flexlink.Scene, keys: Sequence[str], cases: Sequence[tuple[int, tuple]],
               analysis: str = "run", steps_per_rev: int = 0) -> list[dict]:
     """Runs cases (index, values) of a study in this process; one dict per case. Workers call this."""
@@ -73,6 +94,9 @@ def run_cases(scene_core: _flexlink.Scene, keys: Sequence[str], cases: Sequence[
             scene.set_overrides([_flexlink.Scene.override_text(k, v) for k, v in zip(keys, values)])
             if analysis == "steady":
                 row.update(_steady_columns(_flexlink.steady(scene, steps_per_rev, False).summary))
+            elif analysis == "fatigue":
+                row.update(_fatigue_columns(_flexlink.fatigue(scene, steps_per_rev)["summary"]))
+                row["error"] = None
             else:
                 data = _flexlink.run(scene, False, False)
                 row.update(_result_columns(data.summary["links"]))
@@ -139,6 +163,9 @@ def study(scene, grid: Mapping[str, Sequence], analysis: str = "run", executor=N
     "steady" adds "<link>.rho" per elastic link and "rho", "verdict" (text) after the link columns;
     its peaks are over the steady revolution (steady's summary.json). A resonant case keeps its
     rho and verdict, has no peaks, and its error says why.
+    "fatigue" (flexlink.fatigue, docs/fatigue.md): per assessed link "<link>.min_safety_factor",
+    "<link>.critical_point", "<link>.life_revolutions", "<link>.life_hours" (inf: infinite life;
+    missing: no life at that speed, unstable), then "verdict"; a resonant case's error says why.
     """
     from . import Scene  # the package's Scene wrapper
 
@@ -146,8 +173,8 @@ def study(scene, grid: Mapping[str, Sequence], analysis: str = "run", executor=N
         raise TypeError(f"study takes a flexlink.Scene, not a {type(scene).__name__}")
     if analysis not in ANALYSES:
         raise ValueError(f"analysis must be one of {', '.join(ANALYSES)}, not {analysis!r}")
-    if steps_per_rev is not None and analysis != "steady":
-        raise ValueError("steps_per_rev is an option of analysis='steady'")
+    if steps_per_rev is not None and analysis not in ("steady", "fatigue"):
+        raise ValueError("steps_per_rev is an option of analysis='steady' and 'fatigue'")
     from . import _steps_per_rev
     spr = _steps_per_rev(steps_per_rev)
     if not isinstance(grid, Mapping) or not grid:

@@ -37,3 +37,17 @@ def test_fatigue_names_a_missing_key():
     scene = flexlink.load(SOURCE / "input" / "slider_crank_ellenbroek.yaml")
     with pytest.raises(flexlink.SceneError, match="needs endurance_limit"):
         flexlink.fatigue(scene)
+
+
+def test_study_fatigue_rows_are_the_single_cases():
+    scene = flexlink.load(SCENE)
+    speeds = [62.83185307179586, 125.66370614359172]  # 600 rpm: infinite life; 1200 rpm: finite
+    frame = flexlink.study(scene, grid={"mechanism.drive.omega": speeds}, analysis="fatigue", workers=2)
+    for k, omega in enumerate(speeds):
+        rod = flexlink.fatigue(scene.update({"mechanism.drive.omega": omega})).summary["links"]["rod"]
+        assert frame["rod.min_safety_factor"][k] == rod["min_safety_factor"]
+        assert frame["rod.critical_point"][k] == rod["critical_point"]
+        expected = math.inf if rod["infinite_life"] else rod["life_revolutions"]
+        assert frame["rod.life_revolutions"][k] == expected
+    assert frame["rod.life_revolutions"][0] == math.inf and math.isfinite(frame["rod.life_revolutions"][1])
+    assert list(frame["verdict"]) == ["stable", "stable"]
