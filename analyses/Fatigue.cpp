@@ -238,9 +238,7 @@ FatigueSummary fatigue_cycle(const Scene& scene, const CycleOptions& options) {
 
 namespace {
 
-void write_fatigue_csv(const fs::path& dir, const FatigueSummary& f, const Scene& scene, std::size_t& bytes,
-                       long& rows) {
-  (void)scene;
+void write_fatigue_csv(const fs::path& dir, const FatigueSummary& f, std::size_t& bytes, long& rows) {
   AtomicFile file(dir, "fatigue.csv");
   auto out = std::back_inserter(file.buffer());
   fmt::format_to(out, "link,point,x,fibre,mean,range,max,min,cycles,damage_per_revolution,safety_factor,"
@@ -358,7 +356,7 @@ FatigueSummary fatigue_scene(const Scene& scene, const fs::path& out_dir, const 
   FatigueSummary f = fatigue_cycle(scene, options);
   std::size_t bytes = 0;
   long rows = 0;
-  write_fatigue_csv(dir.staging(), f, scene, bytes, rows);
+  write_fatigue_csv(dir.staging(), f, bytes, rows);
   std::vector<std::string> names{"fatigue.csv"};
   std::size_t report_bytes = 0;
   if (options.report) {
