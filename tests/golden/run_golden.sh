@@ -31,6 +31,12 @@ for scene in "$src"/input/*.yaml; do
   one "$d/modes" modes "$scene" "${extra[@]}" --angles 6 --modes 2 -o files --report
   one "$d/sweep" sweep "$scene" "${extra[@]}" --speed 140:150:5 --steps-per-rev 48 --angles 6 --modes 2 --jobs 2 -o files --report
 done
+# The fatigue analysis on the scene that has fatigue properties: one speed, and three.
+fat=$src/input/slider_crank_fatigue.yaml
+if [ -f "$fat" ]; then
+  one "$out/fatigue/one" fatigue "$fat" --steps-per-rev 96 -o files --report
+  one "$out/fatigue/speeds" fatigue "$fat" --steps-per-rev 64 --speed 40:60:10 --jobs 2 -o files
+fi
 # The defects of issue 22, recorded as they are.
 ell=$src/input/slider_crank_ellenbroek.yaml
 one "$out/defects/steady_deflection_only" steady "$ell" --set 'output.fields=[deflection]' --steps-per-rev 64 -o files
