@@ -2,6 +2,10 @@ find_package(benchmark REQUIRED)
 add_executable(bench_scaling bench_scaling.cpp)
 target_link_libraries(bench_scaling PRIVATE flexlink benchmark::benchmark)
 target_compile_definitions(bench_scaling PRIVATE FLEXLINK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Its quick form in ctest: every variant at one small size (n = 280) and every seed_step case,
+# 0.02 s each; a case that throws fails the test, named on stderr.
+add_test(NAME bench.scaling_quick COMMAND bench_scaling --quick)
+set_tests_properties(bench.scaling_quick PROPERTIES TIMEOUT 120)
 
 # Work-precision of every integrator against SUNDIALS CVODE on the seed scene (when installed).
 find_package(SUNDIALS CONFIG QUIET)
