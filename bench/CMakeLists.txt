@@ -7,6 +7,9 @@ target_compile_definitions(bench_scaling PRIVATE FLEXLINK_SOURCE_DIR="${PROJECT_
 add_test(NAME bench.scaling_quick COMMAND bench_scaling --quick)
 set_tests_properties(bench.scaling_quick PROPERTIES TIMEOUT 120)
 
+# One core's memory bandwidth (STREAM-like), for the roofline estimate in docs/performance.md.
+add_executable(stream_bandwidth stream_bandwidth.cpp)
+
 # Work-precision of every integrator against SUNDIALS CVODE on the seed scene (when installed).
 find_package(SUNDIALS CONFIG QUIET)
 if(SUNDIALS_FOUND)
@@ -46,3 +49,8 @@ target_compile_definitions(fe_accuracy_cost PRIVATE FLEXLINK_SOURCE_DIR="${PROJE
 add_executable(one_time_costs one_time_costs.cpp)
 target_link_libraries(one_time_costs PRIVATE flexlink)
 target_compile_definitions(one_time_costs PRIVATE FLEXLINK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# One Newmark step of bench_scaling's load form taken apart into its phases, each timed (docs/performance.md).
+add_executable(step_phases step_phases.cpp)
+target_link_libraries(step_phases PRIVATE flexlink)
+target_compile_definitions(step_phases PRIVATE FLEXLINK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
