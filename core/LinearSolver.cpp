@@ -62,54 +62,155 @@ void check_rcond(const std::string& solver, const std::string& estimate, double 
     singular(solver, fmt::format("{}{} = {:.3g}, below {:.3g}", where, estimate, rcond, kSingularRcond));
 }
 
-// Banded Cholesky for lower bandwidth 2 in LAPACK's lower band storage (ld = 3), the load form's
-// pentadiagonal links. Same arithmetic as dpbtrf, without its per-column BLAS calls, which cost
-// ~230 instructions per row at this bandwidth (docs/performance.md). The reciprocal diagonal is kept
-// for the solve. Returns false when a pivot is not positive; else sets dmin, dmax to the smallest
-// and largest pivot L(j, j)^2.
-// n >= 3. Band entries beyond the matrix (the last columns' sub-diagonals) are read as written by
-// the caller (zero) and never used.
-bool pentadiagonal_cholesky(int n, double* ab, double* inv_diag, double& dmin, double& dmax) {
+// Banded Cholesky for lower bandwidth 2, the load form's pentadiagonal links. Same arithmetic as
+// dpbtrf, without its per-column BLAS calls, which cost ~230 instructions per row at this bandwidth
+// (docs/performance.md). The factor is kept in LAPACK's lower band storage (ld = 3) with the
+// reciprocal of the diagonal in place of the diagonal: column j holds 1 / L(j,j), L(j+1,j),
+// L(j+2,j), which is all the solves read.
+//
+// One row's factorization is a chain of dependent operations (a square root, a division and three
+// multiply-subtracts, ~45 cycles), so one block runs at the latency of that chain, not at the
+// memory's speed. The links' blocks are independent: PentaChain is one block's state, and up to
+// four blocks advance together, row by row (run_interleaved), each with exactly its own arithmetic.
+struct PentaChain {
+  const double* col = nullptr;  // H's column j in the block's compressed-column values, or band column j
+  double* c = nullptr;          // band column j (output)
   double l1 = 0, l2 = 0, l21 = 0;  // L(j, j-1), L(j, j-2), L(j+1, j-1) for the current j
-  double lo = std::numeric_limits<double>::infinity(), hi = 0;
-  for (int j = 0; j < n; ++j) {
-    double* c = ab + 3 * j;
-    const double d = c[0] - l1 * l1 - l2 * l2;
-    if (!(d > 0)) return false;
-    lo = std::min(lo, d), hi = std::max(hi, d);
-    const double ljj = std::sqrt(d), inv = 1.0 / ljj;
-    c[0] = ljj;
-    inv_diag[j] = inv;
-    c[1] = (c[1] - l21 * l1) * inv;  // L(j+1, j)
-    c[2] *= inv;                     // L(j+2, j)
-    l2 = l21, l1 = c[1], l21 = c[2];
-  }
-  dmin = lo, dmax = hi;
-  return true;
+  double lo = std::numeric_limits<double>::infinity(), hi = 0;  // smallest and largest pivot L(j,j)^2
+  bool bad = false;  // a pivot was not positive (or NaN): the block is not positive definite
+  int j = 0, n = 0;
+  int stride = 0;  // 0: col walks H's compressed columns (full pentadiagonal pattern); 3: band storage in place
+};
+
+// One row j of the chain. In H's columns, column j has Above entries above the diagonal and Below
+// below it (the pattern's rows j - Above .. j + Below); in band storage Above = 0 and the entries
+// below the matrix are zero (Below = 2 always).
+template <int Above, int Below>
+inline void penta_row(PentaChain& ch) {
+  const double* dj = ch.col + Above;
+  const double h0 = dj[0];
+  const double h1 = Below >= 1 ? dj[1] : 0.0, h2 = Below >= 2 ? dj[2] : 0.0;
+  const double d = h0 - ch.l1 * ch.l1 - ch.l2 * ch.l2;
+  ch.bad |= !(d > 0);
+  ch.lo = std::min(ch.lo, d), ch.hi = std::max(ch.hi, d);
+  const double ljj = std::sqrt(d), inv = 1.0 / ljj;
+  double* c = ch.c;
+  const double c1 = (h1 - ch.l21 * ch.l1) * inv;  // L(j+1, j)
+  const double c2 = h2 * inv;                     // L(j+2, j)
+  c[0] = inv;
+  c[1] = c1;
+  c[2] = c2;
+  ch.l2 = ch.l21, ch.l1 = c1, ch.l21 = c2;
+  ch.col += ch.stride ? ch.stride : Above + 1 + Below;
+  ch.c += 3;
+  ++ch.j;
 }
 
-void pentadiagonal_solve(int n, const double* ab, const double* inv_diag, double* x) {
-  x[0] *= inv_diag[0];  // L y = b
-  x[1] = (x[1] - ab[1] * x[0]) * inv_diag[1];
-  for (int j = 2; j < n; ++j) x[j] = (x[j] - ab[3 * j - 2] * x[j - 1] - ab[3 * j - 4] * x[j - 2]) * inv_diag[j];
-  x[n - 1] *= inv_diag[n - 1];  // L^T x = y
-  x[n - 2] = (x[n - 2] - ab[3 * (n - 2) + 1] * x[n - 1]) * inv_diag[n - 2];
-  for (int j = n - 3; j >= 0; --j) x[j] = (x[j] - ab[3 * j + 1] * x[j + 1] - ab[3 * j + 2] * x[j + 2]) * inv_diag[j];
+// Row ch.j of either storage, the column's shape found at run time (the first and last two rows).
+inline void penta_edge_row(PentaChain& ch) {
+  if (ch.stride) return penta_row<0, 2>(ch);
+  const int above = std::min(ch.j, 2), below = std::min(ch.n - 1 - ch.j, 2);
+  switch (above * 3 + below) {
+    case 0: return penta_row<0, 0>(ch);
+    case 1: return penta_row<0, 1>(ch);
+    case 2: return penta_row<0, 2>(ch);
+    case 3: return penta_row<1, 0>(ch);
+    case 4: return penta_row<1, 1>(ch);
+    case 5: return penta_row<1, 2>(ch);
+    case 6: return penta_row<2, 0>(ch);
+    case 7: return penta_row<2, 1>(ch);
+    default: return penta_row<2, 2>(ch);
+  }
+}
+
+// The chains' states are copied into locals for the run, so that they live in registers (a state
+// reached through a pointer would put a store and a load into every row's dependent chain).
+template <int K, class Chain, class Row>
+void run_chains(Chain* const* ch, int rows, Row row) {
+  Chain c[K];
+  for (int k = 0; k < K; ++k) c[k] = *ch[k];
+  for (int r = 0; r < rows; ++r)
+    for (int k = 0; k < K; ++k) row(c[k]);
+  for (int k = 0; k < K; ++k) *ch[k] = c[k];
+}
+
+// Advances chain i of active[0 .. count) by left[i] rows (left counts down to zero), up to four
+// chains at a time, `row` taking one row of one chain.
+template <class Chain, class Row>
+void run_interleaved(Chain* const* active, int* left, std::size_t count, Row row) {
+  for (;;) {
+    Chain* now[4];
+    std::size_t index[4], k = 0;
+    for (std::size_t i = 0; i < count && k < 4; ++i)
+      if (left[i] > 0) now[k] = active[i], index[k++] = i;
+    if (k == 0) return;
+    int rows = left[index[0]];
+    for (std::size_t q = 1; q < k; ++q) rows = std::min(rows, left[index[q]]);
+    switch (k) {
+      case 1: run_chains<1>(now, rows, row); break;
+      case 2: run_chains<2>(now, rows, row); break;
+      case 3: run_chains<3>(now, rows, row); break;
+      default: run_chains<4>(now, rows, row); break;
+    }
+    for (std::size_t q = 0; q < k; ++q) left[index[q]] -= rows;
+  }
+}
+
+// The forward (L y = b) and backward (L^T x = y) sweeps of one block with the factor above: a
+// chain of dependent rows each, interleaved over the blocks like the factorization. The forward
+// sweep reads b and writes x (x may be b), so x needs no copy of b.
+struct PentaSweep {
+  const double* ab = nullptr;  // the block's band (1 / L(j,j), L(j+1,j), L(j+2,j) per column)
+  const double* b = nullptr;
+  double* x = nullptr;
+  double x1 = 0, x2 = 0;  // the two previous rows' x (j-1, j-2 forward; j+1, j+2 backward)
+  int j = 0, n = 0;
+};
+
+inline void forward_row(PentaSweep& s) {  // j >= 2
+  const int j = s.j++;
+  const double* ab = s.ab;
+  const double x = (s.b[j] - ab[3 * j - 2] * s.x1 - ab[3 * j - 4] * s.x2) * ab[3 * j];
+  s.x[j] = x;
+  s.x2 = s.x1, s.x1 = x;
+}
+inline void forward_start(PentaSweep& s) {  // rows 0 and 1
+  const double* ab = s.ab;
+  s.x[0] = s.b[0] * ab[0];
+  s.x[1] = (s.b[1] - ab[1] * s.x[0]) * ab[3];
+  s.x1 = s.x[1], s.x2 = s.x[0];
+  s.j = 2;
+}
+inline void backward_row(PentaSweep& s) {  // j <= n - 3, descending
+  const int j = s.j--;
+  const double* ab = s.ab;
+  const double x = (s.x[j] - ab[3 * j + 1] * s.x1 - ab[3 * j + 2] * s.x2) * ab[3 * j];
+  s.x[j] = x;
+  s.x2 = s.x1, s.x1 = x;
+}
+inline void backward_start(PentaSweep& s) {  // rows n - 1 and n - 2
+  const int n = s.n;
+  const double* ab = s.ab;
+  s.x[n - 1] *= ab[3 * (n - 1)];
+  s.x[n - 2] = (s.x[n - 2] - ab[3 * (n - 2) + 1] * s.x[n - 1]) * ab[3 * (n - 2)];
+  s.x1 = s.x[n - 2], s.x2 = s.x[n - 1];
+  s.j = n - 3;
 }
 
 // pentadiagonal_solve for m right-hand sides stored row by row (b[j m + c], x likewise; x may be
 // b): the same operations in the same order for every column, with the columns of one row in the
 // innermost loop (independent, contiguous) instead of one column's chain of dependent rows. The
 // forward sweep reads b, so x needs no copy of it first.
-void pentadiagonal_solve_many(int n, const double* ab, const double* inv_diag, const double* b, double* x, int m) {
+void pentadiagonal_solve_many(int n, const double* ab, const double* b, double* x, int m) {
   auto row = [x, m](int j) { return x + static_cast<std::ptrdiff_t>(j) * m; };
   auto rhs = [b, m](int j) { return b + static_cast<std::ptrdiff_t>(j) * m; };
+  auto inv_diag = [ab](int j) { return ab[3 * j]; };
   {
     double* x0 = row(0);
     double* x1 = row(1);
     const double* b0 = rhs(0);
     const double* b1 = rhs(1);
-    const double i0 = inv_diag[0], i1 = inv_diag[1], l = ab[1];
+    const double i0 = inv_diag(0), i1 = inv_diag(1), l = ab[1];
     for (int c = 0; c < m; ++c) x0[c] = b0[c] * i0;
     for (int c = 0; c < m; ++c) x1[c] = (b1[c] - l * x0[c]) * i1;
   }
@@ -118,13 +219,13 @@ void pentadiagonal_solve_many(int n, const double* ab, const double* inv_diag, c
     const double* bj = rhs(j);
     const double* x1 = row(j - 1);
     const double* x2 = row(j - 2);
-    const double l1 = ab[3 * j - 2], l2 = ab[3 * j - 4], inv = inv_diag[j];
+    const double l1 = ab[3 * j - 2], l2 = ab[3 * j - 4], inv = inv_diag(j);
     for (int c = 0; c < m; ++c) xj[c] = (bj[c] - l1 * x1[c] - l2 * x2[c]) * inv;
   }
   {
     double* xl = row(n - 1);
     double* xp = row(n - 2);
-    const double il = inv_diag[n - 1], ip = inv_diag[n - 2], l = ab[3 * (n - 2) + 1];
+    const double il = inv_diag(n - 1), ip = inv_diag(n - 2), l = ab[3 * (n - 2) + 1];
     for (int c = 0; c < m; ++c) xl[c] *= il;
     for (int c = 0; c < m; ++c) xp[c] = (xp[c] - l * xl[c]) * ip;
   }
@@ -132,7 +233,7 @@ void pentadiagonal_solve_many(int n, const double* ab, const double* inv_diag, c
     double* __restrict xj = row(j);
     const double* __restrict x1 = row(j + 1);
     const double* __restrict x2 = row(j + 2);
-    const double l1 = ab[3 * j + 1], l2 = ab[3 * j + 2], inv = inv_diag[j];
+    const double l1 = ab[3 * j + 1], l2 = ab[3 * j + 2], inv = inv_diag(j);
     for (int c = 0; c < m; ++c) xj[c] = (xj[c] - l1 * x1[c] - l2 * x2[c]) * inv;
   }
 }
@@ -163,39 +264,87 @@ class BandedSolver final : public LinearSolver {
     for (Block& k : blocks_) layout(k, A);
   }
 
+  // A block whose values equal those of its last factorization is not factored again. The values
+  // are compared, and kept for the next comparison, in two parts: the first kPrefix entries always,
+  // the rest only when the first part was equal. A block that changes at every step (its first
+  // entries do) thus costs no copy of its values; one that stops changing is factored once more
+  // (with its full copy kept) and then skipped.
   void factorize(const SparseMatrix& A) override {
     bool any = false;
+    chains_.clear();
+    chain_block_.clear();
     for (Block& k : blocks_) {
       const double* v = A.valuePtr() + k.first_value;
       const std::size_t count = static_cast<std::size_t>(k.last_value - k.first_value);
-      // Changing values usually differ at the first entry: the comparison exits early.
-      if (k.factored && std::equal(v, v + count, k.values.data())) continue;
+      const std::size_t prefix = std::min(count, kPrefix);
+      bool keep_all = true;
+      if (k.factored) {
+        if (std::equal(v, v + prefix, k.values.data())) {
+          if (k.values_complete && std::equal(v + prefix, v + count, k.values.data() + prefix)) continue;
+        } else {
+          keep_all = false;
+        }
+      }
+      std::copy(v, v + (keep_all ? count : prefix), k.values.data());
+      k.values_complete = keep_all;
       any = true;
       k.factored = false;  // until it succeeds: a refused block is factored again the next time
-      if (k.cholesky && !factor_cholesky(k, v)) {
-        k.cholesky = false;  // not positive definite: banded LU for this block from now on
-        layout(k, A);
+      if (k.cholesky && k.kernel) {  // together with the other pentadiagonal blocks, below
+        PentaChain ch;
+        ch.n = k.b.size;
+        ch.c = k.band.data();
+        if (k.direct) {
+          ch.col = v;
+        } else {
+          scatter(k, v);
+          ch.col = k.band.data();
+          ch.stride = 3;
+        }
+        chains_.push_back(ch);
+        chain_block_.push_back(&k - blocks_.data());
+        continue;
       }
-      if (!k.cholesky) factor_lu(k, v);
-      k.factored = true;
+      factor_general(k, v, A);
     }
+    factor_chains(A);
     if (any) ++factorizations_;
   }
 
   void solve(const Vector& b, Vector& x) override {
-    x = b;
+    x.resize(b.size());
     const int one = 1;
+    sweeps_.clear();
     for (const Block& k : blocks_) {
+      if (k.cholesky && k.kernel) {
+        PentaSweep s;
+        s.ab = k.band.data();
+        s.b = b.data() + k.b.offset;
+        s.x = x.data() + k.b.offset;
+        s.n = k.b.size;
+        sweeps_.push_back(s);
+        continue;
+      }
       int info = 0;
       double* xb = x.data() + k.b.offset;
-      if (k.cholesky && k.kernel)
-        pentadiagonal_solve(k.b.size, k.band.data(), k.inv_diag.data(), xb);
-      else if (k.cholesky)
+      if (xb != b.data() + k.b.offset) std::copy(b.data() + k.b.offset, b.data() + k.b.offset + k.b.size, xb);
+      if (k.cholesky)
         dpbtrs_("L", &k.b.size, &k.b.lower, &one, k.band.data(), &k.ld, xb, &k.b.size, &info);
       else
         dgbtrs_("N", &k.b.size, &k.b.lower, &k.b.upper, &one, k.band.data(), &k.ld, k.pivots.data(), xb,
                 &k.b.size, &info);
     }
+    if (sweeps_.empty()) return;
+    sweep_ptrs_.clear();
+    rows_.clear();
+    for (PentaSweep& s : sweeps_) {
+      forward_start(s);
+      sweep_ptrs_.push_back(&s);
+      rows_.push_back(s.n - 2);
+    }
+    run_interleaved(sweep_ptrs_.data(), rows_.data(), rows_.size(), [](PentaSweep& s) { forward_row(s); });
+    for (PentaSweep& s : sweeps_) backward_start(s);
+    for (std::size_t i = 0; i < sweeps_.size(); ++i) rows_[i] = sweeps_[i].n - 2;
+    run_interleaved(sweep_ptrs_.data(), rows_.data(), rows_.size(), [](PentaSweep& s) { backward_row(s); });
   }
 
   // Every row of a block has the same width (the contract), so a block is a size x m row-major
@@ -206,7 +355,7 @@ class BandedSolver final : public LinearSolver {
       const int at = start[k.b.offset], m = start[k.b.offset + 1] - at;
       double* xb = x + at;
       if (k.cholesky && k.kernel) {
-        pentadiagonal_solve_many(k.b.size, k.band.data(), k.inv_diag.data(), b + at, xb, m);
+        pentadiagonal_solve_many(k.b.size, k.band.data(), b + at, xb, m);
         continue;
       }
       // LAPACK wants the right-hand sides column by column: through a transposed copy.
@@ -223,14 +372,20 @@ class BandedSolver final : public LinearSolver {
   }
 
  private:
+  static constexpr std::size_t kPrefix = 16;
+
   struct Block {
     DiagonalBlock b;
     bool cholesky = true, factored = false, full = false;
-    bool kernel = false;  // Cholesky by pentadiagonal_cholesky (bandwidth 2, size >= 3)
+    bool kernel = false;  // Cholesky by the pentadiagonal chains (bandwidth 2, size >= 3)
+    bool direct = false;  // kernel, and the block's pattern is the whole pentadiagonal band: the
+                          // chains read H's values where they are, without a scatter into the band
+    bool values_complete = false;  // values holds all of the last factorization's values, not only
+                                   // the first kPrefix
     int first_value = 0, last_value = 0;  // range of the block's entries in A's value array
     int ld = 0;
     std::vector<int> slot;       // per entry of the block: index into band, -1 = unused (upper part)
-    std::vector<double> band, values, inv_diag;
+    std::vector<double> band, values;
     std::vector<int> pivots;
   };
 
@@ -240,33 +395,39 @@ class BandedSolver final : public LinearSolver {
     k.ld = k.cholesky ? b.lower + 1 : 2 * b.lower + b.upper + 1;
     k.band.assign(static_cast<std::size_t>(k.ld) * b.size, 0.0);
     k.slot.clear();
-    for (int j = b.offset; j < b.offset + b.size; ++j)
+    bool whole_band = true;  // every column j holds exactly the rows j-2 .. j+2 inside the block
+    for (int j = b.offset; j < b.offset + b.size; ++j) {
+      const int c = j - b.offset;
+      int expect = std::max(0, c - 2);
       for (SparseMatrix::InnerIterator it(A, j); it; ++it) {
-        const int i = static_cast<int>(it.row()) - b.offset, c = j - b.offset;
+        const int i = static_cast<int>(it.row()) - b.offset;
         if (k.cholesky)
           k.slot.push_back(i >= c ? (i - c) + c * k.ld : -1);
         else
           k.slot.push_back(b.lower + b.upper + i - c + c * k.ld);
+        whole_band = whole_band && i == expect++;
       }
+      whole_band = whole_band && expect == std::min(b.size - 1, c + 2) + 1;
+    }
     if (!k.cholesky) k.pivots.resize(b.size);
     std::size_t in_band = 0;  // entries of the band inside the matrix
     for (int c = 0; c < b.size; ++c) in_band += std::min(b.lower, b.size - 1 - c) + 1;
     k.full = k.cholesky && std::count_if(k.slot.begin(), k.slot.end(), [](int s) { return s >= 0; }) ==
                                static_cast<std::ptrdiff_t>(in_band);
     k.kernel = k.cholesky && b.lower == 2 && b.size >= 3;
+    k.direct = k.kernel && whole_band;
+    k.values.resize(k.slot.size());
+    k.values_complete = false;
     k.factored = false;
   }
 
-  // Copies the block's values (kept to detect changes) and scatters them into band storage. The
-  // factorization overwrites the band: positions the pattern does not fill are reset first; a full
-  // band (the pentadiagonal links) has none in Cholesky storage.
+  // Scatters the block's values into band storage. The factorization overwrites the band:
+  // positions the pattern does not fill are reset first; a full band (the pentadiagonal links) has
+  // none in Cholesky storage.
   void scatter(Block& k, const double* v) {
     if (!k.full) std::fill(k.band.begin(), k.band.end(), 0.0);
-    k.values.resize(k.slot.size());
-    for (std::size_t q = 0; q < k.slot.size(); ++q) {
-      k.values[q] = v[q];
+    for (std::size_t q = 0; q < k.slot.size(); ++q)
       if (k.slot[q] >= 0) k.band[k.slot[q]] = v[q];
-    }
   }
 
   // "the block of DOFs a..b: " (1-based), for the messages.
@@ -274,28 +435,71 @@ class BandedSolver final : public LinearSolver {
     return fmt::format("the block of DOFs {}..{}: ", k.b.offset + 1, k.b.offset + k.b.size);
   }
 
-  // False when a pivot is not positive (LAPACK's info > 0, or the kernel's); a positive definite
-  // block whose pivots L(j, j)^2 span more than 1 / kSingularRcond is refused as singular.
+  // A block outside the pentadiagonal chains: LAPACK's Cholesky, banded LU when that finds a
+  // pivot that is not positive (or the system is not symmetric).
+  void factor_general(Block& k, const double* v, const SparseMatrix& A) {
+    if (k.cholesky && !factor_cholesky(k, v)) {
+      k.cholesky = false;  // not positive definite: banded LU for this block from now on
+      const bool complete = k.values_complete;
+      layout(k, A);
+      k.values_complete = complete;
+    }
+    if (!k.cholesky) factor_lu(k, v);
+    k.factored = true;
+  }
+
+  // The pentadiagonal blocks collected by factorize(), their rows interleaved; then each block's
+  // pivot test: a pivot that is not positive sends the block to banded LU for good, a pivot ratio
+  // below kSingularRcond is refused.
+  void factor_chains(const SparseMatrix& A) {
+    if (chains_.empty()) return;
+    chain_ptrs_.clear();
+    rows_.clear();
+    for (PentaChain& ch : chains_) {
+      while (ch.j < std::min(2, ch.n)) penta_edge_row(ch);
+      chain_ptrs_.push_back(&ch);
+      rows_.push_back(std::max(0, ch.n - 4));  // the rows 2 .. n-3, each column with 2 entries above and below
+    }
+    run_interleaved(chain_ptrs_.data(), rows_.data(), rows_.size(), [](PentaChain& ch) {
+      if (ch.stride)
+        penta_row<0, 2>(ch);
+      else
+        penta_row<2, 2>(ch);
+    });
+    for (PentaChain& ch : chains_)
+      while (ch.j < ch.n) penta_edge_row(ch);
+    for (std::size_t i = 0; i < chains_.size(); ++i) {
+      Block& k = blocks_[chain_block_[i]];
+      const PentaChain& ch = chains_[i];
+      const double* v = A.valuePtr() + k.first_value;
+      if (ch.bad) {
+        k.cholesky = false;  // not positive definite: banded LU for this block from now on
+        const bool complete = k.values_complete;
+        layout(k, A);
+        k.values_complete = complete;
+        factor_lu(k, v);
+      } else {
+        check_rcond("banded", "rcond estimate min/max of the Cholesky pivots L(j,j)^2", ch.lo / ch.hi, where(k));
+      }
+      k.factored = true;
+    }
+  }
+
+  // LAPACK's dpbtrf (bandwidths other than 2). False when a pivot is not positive (info > 0); a
+  // positive definite block whose pivots L(j, j)^2 span more than 1 / kSingularRcond is refused.
   bool factor_cholesky(Block& k, const double* v) {
     scatter(k, v);
-    double dmin = 0, dmax = 0;
-    if (k.kernel) {
-      k.inv_diag.resize(k.b.size);
-      if (!pentadiagonal_cholesky(k.b.size, k.band.data(), k.inv_diag.data(), dmin, dmax)) return false;
-    } else {
-      int info = 0;
-      dpbtrf_("L", &k.b.size, &k.b.lower, k.band.data(), &k.ld, &info);
-      if (info != 0) return false;
-      dmin = std::numeric_limits<double>::infinity();
-      for (int j = 0; j < k.b.size; ++j) {
-        const double l = k.band[static_cast<std::size_t>(j) * k.ld];
-        dmin = std::min(dmin, l * l), dmax = std::max(dmax, l * l);
-      }
+    int info = 0;
+    dpbtrf_("L", &k.b.size, &k.b.lower, k.band.data(), &k.ld, &info);
+    if (info != 0) return false;
+    double dmin = std::numeric_limits<double>::infinity(), dmax = 0;
+    for (int j = 0; j < k.b.size; ++j) {
+      const double l = k.band[static_cast<std::size_t>(j) * k.ld];
+      dmin = std::min(dmin, l * l), dmax = std::max(dmax, l * l);
     }
     check_rcond("banded", "rcond estimate min/max of the Cholesky pivots L(j,j)^2", dmin / dmax, where(k));
     return true;
   }
-
   // LAPACK's info > 0 is an exact zero pivot U(info, info); else LAPACK dgbcon's 1-norm estimate
   // is the reciprocal condition estimate.
   void factor_lu(Block& k, const double* v) {
@@ -326,6 +530,13 @@ class BandedSolver final : public LinearSolver {
   Eigen::MatrixXd columns_;  // solve_rows' column-major scratch for LAPACK
   std::vector<double> lu_work_;  // dgbcon's
   std::vector<int> lu_iwork_;
+  // factorize()'s and solve()'s scratch, kept between calls (the time loop allocates nothing)
+  std::vector<PentaChain> chains_;
+  std::vector<std::ptrdiff_t> chain_block_;
+  std::vector<PentaChain*> chain_ptrs_;
+  std::vector<PentaSweep> sweeps_;
+  std::vector<PentaSweep*> sweep_ptrs_;
+  std::vector<int> rows_;
 };
 
 // Eigen's wrappers keep the factor and the solver's status protected: these expose the numbers the

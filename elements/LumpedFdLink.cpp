@@ -136,11 +136,13 @@ bool LumpedFdLink::update(const LinkMotion& motion, const LinkCoupling& coupling
   rigid_loads(motion, coupling);
   bool changed = std::exchange(first_update_, false);
   if (!geometric_) return changed;
-  // Axial-force (P-delta) stiffness G(N) and centrifugal softening -m omega^2.
+  // Axial-force (P-delta) stiffness G(N) and centrifugal softening -m omega^2. Row p's left
+  // coupling N_p / h_{p+1} is row p-1's right one: one division per row.
+  double left = axial_[0] / h(1);
   for (int p = 0; p < n_; ++p) {
     const double right = axial_[p + 1] / h(p + 2);
-    const double left = axial_[p] / h(p + 1);
     const double diag = -right - left - point_mass_ * omega2_;
+    left = right;
     changed = changed || diag != kt_diag_[p] || right != kt_upper_[p];
     kt_diag_[p] = diag;
     kt_upper_[p] = right;  // (p, p+1); unused for the last row

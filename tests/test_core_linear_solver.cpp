@@ -1,6 +1,8 @@
 // Linear solvers: every choice gives the same trajectory; factorizations happen only when needed.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "TestSupport.hpp"
 #include "core/DiagonalBlocks.hpp"
 #include "core/LinearSolver.hpp"
@@ -91,6 +93,75 @@ TEST(LinearSolver, BandedSolvesBlockDiagonalSystems) {
     solver->factorize(A);  // same values: nothing is factored again
     EXPECT_EQ(solver->factorizations(), 1);
   }
+}
+
+
+// The pentadiagonal blocks are factored and solved together, up to four at a time: each block's
+// numbers are bitwise those of the block factored and solved alone. Six blocks of sizes 3 .. 1000,
+// one with a pattern short of the full band (scattered into band storage first); then the change
+// detection: equal values are not factored again, a change behind the first entries is.
+TEST(LinearSolver, InterleavedPentadiagonalBlocksEqualSeparateOnes) {
+  const int sizes[] = {3, 4, 17, 1000, 5, 250};
+  auto entry = [](int block, int i, int j) {
+    const int lo = std::min(i, j), d = std::abs(i - j);
+    if (d == 0) return 6.0 + 0.3 * block + 0.5 * std::sin(i);
+    if (d == 1) return -1.0 + 0.1 * std::cos(lo + block);
+    return 0.4 + 0.1 * std::sin(2.0 * lo);
+  };
+  auto build = [&](const std::vector<int>& which, double bump) {
+    std::vector<Eigen::Triplet<double, int>> t;
+    int start = 0;
+    for (int b : which) {
+      const int n = sizes[b];
+      for (int j = 0; j < n; ++j)
+        for (int i = std::max(0, j - 2); i <= std::min(n - 1, j + 2); ++i) {
+          if (b == 2 && std::abs(i - j) == 2 && std::min(i, j) == 7) continue;  // not the whole band
+          const double extra = (b == 3 && i == 900 && j == 900) ? bump : 0.0;
+          t.emplace_back(start + i, start + j, entry(b, i, j) + extra);
+        }
+      start += n;
+    }
+    SparseMatrix A(start, start);
+    A.setFromTriplets(t.begin(), t.end());
+    A.makeCompressed();
+    return A;
+  };
+  const std::vector<int> all = {0, 1, 2, 3, 4, 5};
+  const SparseMatrix A = build(all, 0.0);
+  auto together = make_linear_solver("banded", true);
+  together->analyze(A);
+  together->factorize(A);
+  EXPECT_EQ(together->name(), "banded");  // every block by Cholesky
+  const Vector b = Vector::LinSpaced(A.rows(), -1.0, 2.0).array().sin();
+  Vector x;
+  together->solve(b, x);
+  EXPECT_LE((A * x - b).norm(), 1e-12 * b.norm());
+  int offset = 0;
+  for (int k : all) {
+    const SparseMatrix Ak = build({k}, 0.0);
+    auto alone = make_linear_solver("banded", true);
+    alone->analyze(Ak);
+    alone->factorize(Ak);
+    Vector xk;
+    alone->solve(b.segment(offset, sizes[k]), xk);
+    EXPECT_TRUE(xk == x.segment(offset, sizes[k])) << "block " << k;  // bitwise
+    offset += sizes[k];
+  }
+  together->factorize(A);  // the same values: nothing is factored
+  EXPECT_EQ(together->factorizations(), 1);
+  const SparseMatrix B = build(all, 1.0);  // one entry deep inside block 3 changes
+  together->factorize(B);
+  EXPECT_EQ(together->factorizations(), 2);
+  Vector y;
+  together->solve(b, y);
+  EXPECT_LE((B * y - b).norm(), 1e-12 * b.norm());
+  together->factorize(B);
+  EXPECT_EQ(together->factorizations(), 2);
+  together->factorize(A);  // back: block 3's first entries are equal, the rest compared in full
+  EXPECT_EQ(together->factorizations(), 3);
+  Vector z;
+  together->solve(b, z);
+  EXPECT_TRUE(z == x);
 }
 
 }  // namespace
