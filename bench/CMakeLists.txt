@@ -54,3 +54,8 @@ target_compile_definitions(one_time_costs PRIVATE FLEXLINK_SOURCE_DIR="${PROJECT
 add_executable(step_phases step_phases.cpp)
 target_link_libraries(step_phases PRIVATE flexlink)
 target_compile_definitions(step_phases PRIVATE FLEXLINK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# flexlink fatigue against the steady state alone (docs/fatigue.md, "Cost").
+add_executable(bench_fatigue bench_fatigue.cpp)
+target_link_libraries(bench_fatigue PRIVATE flexlink)
+target_compile_definitions(bench_fatigue PRIVATE FLEXLINK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
