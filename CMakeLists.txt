@@ -98,12 +98,15 @@ find_package(fmt REQUIRED)
 
 # SuiteSparse 5.x on Debian ships no CMake package: find its headers and libraries directly.
 find_path(SUITESPARSE_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
-foreach(lib cholmod umfpack amd colamd camd ccolamd suitesparseconfig)
+foreach(lib cholmod umfpack klu btf amd colamd camd ccolamd suitesparseconfig)
   find_library(SUITESPARSE_${lib}_LIBRARY ${lib} REQUIRED)
   list(APPEND SUITESPARSE_LIBRARIES ${SUITESPARSE_${lib}_LIBRARY})
 endforeach()
 find_package(BLAS REQUIRED)
 find_package(LAPACK REQUIRED)
+# Spectra (Debian libspectra-dev, header-only, on Eigen): the Lanczos eigensolver of
+# analyses/LowestModes. In the system include directory; found here for a clear message.
+find_path(SPECTRA_INCLUDE_DIR Spectra/SymGEigsShiftSolver.h REQUIRED)
 
 # Every .cpp under the library folders belongs to the library: adding an integrator, element or
 # mechanism needs no edit here.
@@ -145,7 +148,7 @@ target_compile_options(flexlink_cli PRIVATE ${FLEXLINK_CHECKED_FLAGS})
 option(FLEXLINK_STATIC_CLI "Link the CLI's dependencies from static archives where available" ON)
 if(FLEXLINK_STATIC_CLI AND NOT FLEXLINK_SANITIZE AND NOT FLEXLINK_BUILD_FUZZER)
   set(_archives)
-  foreach(lib yaml-cpp umfpack cholmod amd colamd camd ccolamd suitesparseconfig lapack blas)
+  foreach(lib yaml-cpp umfpack cholmod klu btf amd colamd camd ccolamd suitesparseconfig lapack blas)
     find_library(FLEXLINK_${lib}_ARCHIVE NAMES lib${lib}.a)
     list(APPEND _archives ${FLEXLINK_${lib}_ARCHIVE})
   endforeach()
@@ -221,7 +224,7 @@ include("${CMAKE_CURRENT_LIST_DIR}/flexlinkTargets.cmake")
 # SuiteSparse 5.x on Debian ships no CMake package: found here as flexlink's own build finds it.
 find_path(FLEXLINK_SUITESPARSE_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse)
 set(_flexlink_ss_libs)
-foreach(_lib cholmod umfpack amd colamd camd ccolamd suitesparseconfig)
+foreach(_lib cholmod umfpack klu btf amd colamd camd ccolamd suitesparseconfig)
   find_library(FLEXLINK_SUITESPARSE_${_lib}_LIBRARY ${_lib})
   if(NOT FLEXLINK_SUITESPARSE_${_lib}_LIBRARY)
     set(flexlink_FOUND FALSE)

@@ -3,10 +3,11 @@
 // 1. Whole runs (build, every step, CSV and summary written) of the dedicated scenes and their
 //    `type: linkage` rewrites (input/linkage_*.yaml): the seed four-bar at 30 and 3000 steps, the
 //    Ellenbroek slider-crank, the quick-return; alternated in one run: medians and the ratio.
-// 2. Per-step cost against the number of loops: L four-bar loops (1..20) hung on one crank (the
+// 2. Per-step cost against the number of loops: L four-bar loops (1..50) hung on one crank (the
 //    seed's coupler and rocker, their ground pivots spread around the crank pivot), every link
-//    flexible with 5 mass points; the rigid evaluation (Newton continuation, velocities,
-//    accelerations, reactions) and a whole Newmark step, medians over repeated blocks of steps.
+//    flexible with 5 mass points; the rigid kinematics (Newton continuation, velocities,
+//    accelerations, reactions) with the dense and the sparse Jacobian factor side by side, the
+//    mechanism's evaluation as built and a whole Newmark step, medians over repeated blocks.
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -21,6 +22,7 @@
 
 #include "analyses/Simulation.hpp"
 #include "core/Scene.hpp"
+#include "mechanisms/Linkage.hpp"
 
 namespace {
 
@@ -101,21 +103,44 @@ int main(int argc, char** argv) {
     fmt::print("{:<34} {:>12.3f} {:>12.3f} {:>8.3f}\n", p.label, 1e3 * median(a), 1e3 * median(b), median(b) / median(a));
   }
 
-  fmt::print("\n# L four-bar loops on one crank: per-step cost (median of {} blocks of 300 steps)\n", reps);
-  fmt::print("{:>5} {:>7} {:>6} {:>6} {:>16} {:>16}\n", "loops", "bodies", "rows", "dofs", "evaluate_us", "newmark_step_us");
-  for (int loops : {1, 2, 3, 5, 10, 15, 20}) {
+  fmt::print("\n# L four-bar loops on one crank: per-step cost (median of {} blocks of steps)\n", reps);
+  fmt::print("# kinematics_us: LinkageKinematics::pose + reactions at the run's instants, the dense LU and the\n"
+             "# sparse KLU factor side by side (same spec, same instants); evaluate_us / newmark_step_us: the\n"
+             "# model as built (automatic: dense up to {} rows); per_loop_us: sparse kinematics / L\n",
+             kDenseJacobianRows);
+  fmt::print("{:>5} {:>7} {:>6} {:>6} {:>12} {:>12} {:>12} {:>13} {:>16}\n", "loops", "bodies", "rows", "dofs",
+             "dense_us", "sparse_us", "per_loop_us", "evaluate_us", "newmark_step_us");
+  for (int loops : {1, 2, 3, 5, 10, 15, 20, 50}) {
     const auto file = tmp / fmt::format("fan_{}.yaml", loops);
     std::ofstream(file) << fan_scene(loops);
     const Scene scene = load_scene(file.string());
     Model m = build_model(scene);
     const double dt = scene.t_end / static_cast<double>(scene.steps);
-    std::vector<double> eval, step;
+    const int block = std::max(30, 300 / loops);  // steps per timed block
+    const auto& linkage = dynamic_cast<const Linkage&>(*m.mechanism);
+    const DriveLaw& drive = m.mechanism->drive();
+    const LinkageKinematics dense(linkage.kinematics().spec(), drive.at(0.0), 0.0, JacobianKind::dense);
+    const LinkageKinematics sparse(linkage.kinematics().spec(), drive.at(0.0), 0.0, JacobianKind::sparse);
+    std::vector<double> kd, ks, eval, step;
+    long nd = 0, ns = 0;
+    auto kin = [&](const LinkageKinematics& k, long& n, std::vector<double>& out) {
+      auto t0 = Clock::now();
+      double sink = 0;
+      for (int i = 0; i < block; ++i, ++n) {
+        const double t = dt * static_cast<double>(n % scene.steps);
+        const LinkagePose p = k.pose(drive.at(t), t);
+        sink += k.reactions(p).drive_torque;
+      }
+      out.push_back(seconds_since(t0) / block);
+      return sink;
+    };
+    for (int r = 0; r < reps; ++r) kin(dense, nd, kd), kin(sparse, ns, ks);
     RigidState rs;
     long n = 0;
     for (int r = 0; r < reps; ++r) {
       auto t0 = Clock::now();
-      for (int i = 0; i < 300; ++i, ++n) m.mechanism->evaluate(dt * static_cast<double>(n % scene.steps), rs);
-      eval.push_back(seconds_since(t0) / 300);
+      for (int i = 0; i < block; ++i, ++n) m.mechanism->evaluate(dt * static_cast<double>(n % scene.steps), rs);
+      eval.push_back(seconds_since(t0) / block);
     }
     State st;
     st.u = Vector::Zero(m.system->size());
@@ -123,11 +148,12 @@ int main(int argc, char** argv) {
     m.integrator->start(*m.system, *m.solver, st, true);
     for (int r = 0; r < reps; ++r) {
       auto t0 = Clock::now();
-      for (int i = 0; i < 300; ++i) m.integrator->step(*m.system, *m.solver, dt, st);
-      step.push_back(seconds_since(t0) / 300);
+      for (int i = 0; i < block; ++i) m.integrator->step(*m.system, *m.solver, dt, st);
+      step.push_back(seconds_since(t0) / block);
     }
-    fmt::print("{:>5} {:>7} {:>6} {:>6} {:>16.2f} {:>16.2f}\n", loops, 1 + 2 * loops, 3 * (1 + 2 * loops),
-               m.system->size(), 1e6 * median(eval), 1e6 * median(step));
+    fmt::print("{:>5} {:>7} {:>6} {:>6} {:>12.2f} {:>12.2f} {:>12.2f} {:>13.2f} {:>16.2f}\n", loops, 1 + 2 * loops,
+               3 * (1 + 2 * loops), m.system->size(), 1e6 * median(kd), 1e6 * median(ks), 1e6 * median(ks) / loops,
+               1e6 * median(eval), 1e6 * median(step));
   }
   std::filesystem::remove_all(tmp);
 }

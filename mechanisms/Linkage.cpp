@@ -207,9 +207,11 @@ void Linkage::evaluate(const DriveValue& d, RigidState& out) const {
   begin_state(d, out, static_cast<int>(s.joints.size()));
   const LinkagePose pose = kin_->pose(d, t);
   const LinkageReactions r = kin_->reactions(pose, gravity());
-  out.drive_torque = r.drive_torque;
-  out.hinge_force = r.joint;
   const LinkageJoint& dj = s.joints[drive_joint_];
+  // The torque on the input link: the driven joint's second body, or its first when the joint
+  // lists ground second (theta = -phi_first; r.drive_torque is then the ground's).
+  out.drive_torque = dj.second == "ground" ? -r.drive_torque : r.drive_torque;
+  out.hinge_force = r.joint;
   for (int k = 0; k < link_count(); ++k) {
     const int bi = link_body_[k];
     const LinkageBody& b = s.bodies[bi];

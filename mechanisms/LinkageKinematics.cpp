@@ -49,9 +49,17 @@ int LinkageKinematics::body_index(const std::string& name) const {
   throw LinkageSpecError("", "unknown body '" + name + "'");
 }
 
-LinkageKinematics::LinkageKinematics(LinkageSpec spec, const DriveValue& start, double t_start)
+LinkageKinematics::LinkageKinematics(LinkageSpec spec, const DriveValue& start, double t_start, JacobianKind kind)
     : spec_(std::move(spec)) {
   check_topology();
+  if (kind == JacobianKind::sparse || (kind == JacobianKind::automatic && rows_ > kDenseJacobianRows)) {
+    std::vector<int> row, col;
+    std::vector<double> scale;
+    emit_jacobian(Eigen::VectorXd::Zero(3 * body_count()), [&](int r, int c, double) {
+      row.push_back(r), col.push_back(c), scale.push_back(row_scale_[r] * col_scale_[c]);
+    });
+    pattern_ = std::make_shared<const SparsePattern>(rows_, row, col, scale);
+  }
   // Drawn configuration: the Newton guess that picks the assembly branch.
   const int n = body_count();
   drawn_q_.resize(3 * n);
@@ -74,10 +82,11 @@ LinkageKinematics::LinkageKinematics(LinkageSpec spec, const DriveValue& start, 
     drawn_q_[3 * blk + 2] = g < 0 ? std::atan2(guide_dir_[j].y(), guide_dir_[j].x()) : drawn_q_[3 * g + 2];
   }
   const int a = first_body_[drive_joint_], b = second_body_[drive_joint_];
-  auto drive_angle = [&](const Eigen::VectorXd& q) { return q[3 * b + 2] - (a < 0 ? 0.0 : q[3 * a + 2]); };
+  auto drive_angle = [&](const Eigen::VectorXd& q) { return (b < 0 ? 0.0 : q[3 * b + 2]) - (a < 0 ? 0.0 : q[3 * a + 2]); };
   // Take the drawn driven angle to the turn nearest the drive's start angle.
   const double turns = std::round((start.theta - drive_angle(drawn_q_)) / (2 * kPi));
-  drawn_q_[3 * b + 2] += 2 * kPi * turns;
+  if (b >= 0) drawn_q_[3 * b + 2] += 2 * kPi * turns;
+  else drawn_q_[3 * a + 2] -= 2 * kPi * turns;  // ground listed second: theta = -phi_first
   drawn_theta_ = drive_angle(drawn_q_);
 
   // Close the drawing at its own drive angle (damped Newton), then continue to the start angle.
@@ -317,39 +326,56 @@ Eigen::VectorXd LinkageKinematics::residual(const Eigen::VectorXd& q, double the
     }
   }
   const int a = first_body_[drive_joint_], b = second_body_[drive_joint_];
-  phi[drive_row_] = q[3 * b + 2] - (a < 0 ? 0.0 : q[3 * a + 2]) - theta;
+  phi[drive_row_] = (b < 0 ? 0.0 : q[3 * b + 2]) - (a < 0 ? 0.0 : q[3 * a + 2]) - theta;
   return phi;
 }
 
-void LinkageKinematics::jacobian(const Eigen::VectorXd& q, Eigen::MatrixXd& J) const {
-  J.setZero(rows_, 3 * body_count());
+template <class Emit>
+void LinkageKinematics::emit_jacobian(const Eigen::VectorXd& q, Emit&& emit) const {
+  auto block = [&](int r, int c, const Eigen::Matrix2d& m) {
+    emit(r, c, m(0, 0)), emit(r + 1, c, m(1, 0)), emit(r, c + 1, m(0, 1)), emit(r + 1, c + 1, m(1, 1));
+  };
   for (std::size_t j = 0; j < spec_.joints.size(); ++j) {
     const int a = first_body_[j], b = second_body_[j], r = joint_rows_[j].first;
     if (spec_.joints[j].kind == LinkageJointKind::revolute) {
       if (a >= 0) {
-        J.block<2, 2>(r, 3 * a).setIdentity();
-        J.block<2, 1>(r, 3 * a + 2) = perp(rotate(q[3 * a + 2], joint_local_[j][0]));
+        block(r, 3 * a, Eigen::Matrix2d::Identity());
+        const Eigen::Vector2d v = perp(rotate(q[3 * a + 2], joint_local_[j][0]));
+        emit(r, 3 * a + 2, v.x()), emit(r + 1, 3 * a + 2, v.y());
       }
       if (b >= 0) {
-        J.block<2, 2>(r, 3 * b) = -Eigen::Matrix2d::Identity();
-        J.block<2, 1>(r, 3 * b + 2) = -perp(rotate(q[3 * b + 2], joint_local_[j][1]));
+        block(r, 3 * b, -Eigen::Matrix2d::Identity());
+        const Eigen::Vector2d v = -perp(rotate(q[3 * b + 2], joint_local_[j][1]));
+        emit(r, 3 * b + 2, v.x()), emit(r + 1, 3 * b + 2, v.y());
       }
     } else if (a < 0) {
-      J.block<1, 2>(r, 3 * b) = perp(guide_dir_[j]).transpose();
-      J(r + 1, 3 * b + 2) = 1;
+      const Eigen::Vector2d nrm = perp(guide_dir_[j]);
+      emit(r, 3 * b, nrm.x()), emit(r, 3 * b + 1, nrm.y());
+      emit(r + 1, 3 * b + 2, 1.0);
     } else {
       const Eigen::Vector2d u = unit(q[3 * a + 2]), nrm = perp(u);
       const Eigen::Vector2d d = q.segment<2>(3 * b) - q.segment<2>(3 * a);
-      J.block<1, 2>(r, 3 * b) = nrm.transpose();
-      J.block<1, 2>(r, 3 * a) = -nrm.transpose();
-      J(r, 3 * a + 2) = -u.dot(d);
-      J(r + 1, 3 * b + 2) = 1;
-      J(r + 1, 3 * a + 2) = -1;
+      emit(r, 3 * b, nrm.x()), emit(r, 3 * b + 1, nrm.y());
+      emit(r, 3 * a, -nrm.x()), emit(r, 3 * a + 1, -nrm.y());
+      emit(r, 3 * a + 2, -u.dot(d));
+      emit(r + 1, 3 * b + 2, 1.0);
+      emit(r + 1, 3 * a + 2, -1.0);
     }
   }
   const int a = first_body_[drive_joint_], b = second_body_[drive_joint_];
-  J(drive_row_, 3 * b + 2) = 1;
-  if (a >= 0) J(drive_row_, 3 * a + 2) = -1;
+  if (b >= 0) emit(drive_row_, 3 * b + 2, 1.0);
+  if (a >= 0) emit(drive_row_, 3 * a + 2, -1.0);
+}
+
+void LinkageKinematics::jacobian(const Eigen::VectorXd& q, Eigen::MatrixXd& J) const {
+  J.setZero(rows_, 3 * body_count());
+  emit_jacobian(q, [&](int r, int c, double v) { J(r, c) = v; });
+}
+
+Eigen::MatrixXd LinkageKinematics::scaled_jacobian(const Eigen::VectorXd& q) const {
+  Eigen::MatrixXd J;
+  jacobian(q, J);
+  return row_scale_.asDiagonal() * J * col_scale_.asDiagonal();
 }
 
 Eigen::VectorXd LinkageKinematics::gamma(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, double alpha) const {
@@ -404,9 +430,15 @@ int LinkageKinematics::newton(Eigen::VectorXd& q, double theta, int max_iteratio
     // Converged, or at the round-off floor (no progress, already tiny).
     if (r <= tol || (r <= 1e-10 * scale_ && r > 0.5 * previous)) return it;
     if (it == max_iterations || !std::isfinite(r)) return -1;
-    jacobian(q, J);
-    const Eigen::PartialPivLU<Eigen::MatrixXd> lu(J);
-    const Eigen::VectorXd dq = lu.solve(-phi);
+    Eigen::VectorXd dq;
+    if (pattern_) {  // Js dy = -Dr phi, dq = Dc dy
+      double sign = 0;
+      dq = col_scale_.cwiseProduct(factor(q, &sign)->solve(-row_scale_.cwiseProduct(phi)));
+    } else {
+      jacobian(q, J);
+      const Eigen::PartialPivLU<Eigen::MatrixXd> lu(J);
+      dq = lu.solve(-phi);
+    }
     if (!dq.allFinite()) return -1;
     double step = 1;
     Eigen::VectorXd trial = q + dq;
@@ -446,12 +478,16 @@ void LinkageKinematics::fail_motion(const std::string& what, double theta, doubl
 }
 
 LinkageKinematics::Factor LinkageKinematics::factor(const Eigen::VectorXd& q, double* det_sign) const {
-  Eigen::MatrixXd J;
-  jacobian(q, J);
-  auto lu = std::make_shared<Eigen::PartialPivLU<Eigen::MatrixXd>>(row_scale_.asDiagonal() * J * col_scale_.asDiagonal());
-  double sign = lu->permutationP().determinant();
-  for (int k = 0; k < rows_; ++k) sign *= lu->matrixLU()(k, k) < 0 ? -1.0 : 1.0;
-  *det_sign = sign;
+  Factor lu;
+  if (pattern_) {
+    thread_local std::vector<double> values;
+    values.clear();
+    emit_jacobian(q, [&](int, int, double v) { values.push_back(v); });
+    lu = pattern_->factor(values.data());
+  } else {
+    lu = dense_constraint_factor(scaled_jacobian(q));
+  }
+  *det_sign = lu->det_sign();
   return lu;
 }
 
@@ -467,7 +503,7 @@ LinkageKinematics::Solved LinkageKinematics::continue_to(const Solved& from, dou
     return s;
   };
   // Chord (simplified Newton) iterations with a given scaled factor; true when q converged.
-  auto chord = [&](Eigen::VectorXd& q, double th, const Eigen::PartialPivLU<Eigen::MatrixXd>& lu) {
+  auto chord = [&](Eigen::VectorXd& q, double th, const ConstraintFactor& lu) {
     const double tol = 1e-14 * scale_;
     Eigen::VectorXd trial = q;
     double previous = HUGE_VAL;
@@ -513,9 +549,7 @@ LinkageKinematics::Solved LinkageKinematics::continue_to(const Solved& from, dou
     }
     step *= 0.5;
     if (step < kMinStep) {
-      Eigen::MatrixXd J;
-      jacobian(cur.q, J);
-      const Eigen::MatrixXd Js = row_scale_.asDiagonal() * J * col_scale_.asDiagonal();
+      const Eigen::MatrixXd Js = scaled_jacobian(cur.q);
       if (its < 0)
         fail_motion(fmt::format("Newton on the loop-closure equations does not converge near {}: the linkage "
                                 "locks up or cannot assemble further",
@@ -550,11 +584,9 @@ LinkagePose LinkageKinematics::pose(const DriveValue& d, double t) const {
   // The toggle test on the scaled Jacobian Js = Dr Phi_q Dc (angles in metres).
   const double rc = lu->rcond();
   if (!(rc >= kToggleRcond)) {
-    Eigen::MatrixXd J;
-    jacobian(s.q, J);
     fail_motion(fmt::format("the linkage is at a toggle or lock-up position ({} is singular, rcond {:.3g}): the joint "
                             "forces are unbounded",
-                            singular_loop(row_scale_.asDiagonal() * J * col_scale_.asDiagonal()), rc),
+                            singular_loop(scaled_jacobian(s.q)), rc),
                 d.theta, t);
   }
   // Phi_q q' = nu  <=>  Js (Dc^-1 q') = Dr nu; the same for q''.
@@ -599,18 +631,20 @@ std::pair<Eigen::Vector2d, double> LinkageKinematics::inertia_load(const Linkage
 }
 
 double LinkageKinematics::toggle_measure(const LinkagePose& s) const {
-  Eigen::MatrixXd J;
-  jacobian(s.q, J);
-  const Eigen::MatrixXd Js = row_scale_.asDiagonal() * J * col_scale_.asDiagonal();
+  // The column norms of Js = Dr Phi_q Dc, from its entries.
+  Eigen::VectorXd norms = Eigen::VectorXd::Zero(rows_);
+  emit_jacobian(s.q, [&](int r, int c, double v) {
+    const double w = v * row_scale_[r] * col_scale_[c];
+    norms[c] += w * w;
+  });
+  norms = norms.cwiseSqrt();
   // The LU pose() made of the same Js, when there is one.
-  std::shared_ptr<const Eigen::PartialPivLU<Eigen::MatrixXd>> lu = s.factor;
-  if (!lu) lu = std::make_shared<Eigen::PartialPivLU<Eigen::MatrixXd>>(Js);
-  double g = lu->permutationP().determinant();
-  for (int k = 0; k < rows_; ++k) {
-    const double norm = Js.col(k).norm();
-    g *= norm > 0 ? lu->matrixLU()(k, k) / norm : 0.0;
+  Factor lu = s.factor;
+  if (!lu) {
+    double sign = 0;
+    lu = factor(s.q, &sign);
   }
-  return g;
+  return lu->det_over(norms);
 }
 
 LinkageReactions LinkageKinematics::reactions(const LinkagePose& s, const Eigen::Vector2d& gravity) const {
@@ -621,14 +655,13 @@ LinkageReactions LinkageKinematics::reactions(const LinkagePose& s, const Eigen:
   }
   LinkageReactions r;
   // J^T lambda = D  <=>  Js^T (Dr^-1 lambda) = Dc D, with Js = Dr J Dc.
-  std::shared_ptr<const Eigen::PartialPivLU<Eigen::MatrixXd>> lu = s.factor;
+  Factor lu = s.factor;
   if (!lu) {
-    Eigen::MatrixXd J;
-    jacobian(s.q, J);
-    lu = std::make_shared<Eigen::PartialPivLU<Eigen::MatrixXd>>(row_scale_.asDiagonal() * J * col_scale_.asDiagonal());
+    double sign = 0;
+    lu = factor(s.q, &sign);
   }
   const Eigen::VectorXd rhs = col_scale_.cwiseProduct(D);
-  const Eigen::VectorXd mu = lu->transpose().solve(rhs);
+  const Eigen::VectorXd mu = lu->solve_transpose(rhs);
   r.lambda = row_scale_.cwiseProduct(mu);
   r.joint.resize(spec_.joints.size());
   for (std::size_t j = 0; j < spec_.joints.size(); ++j) {
@@ -712,7 +745,9 @@ std::string LinkageKinematics::topology_text() const {
           const double len[4] = {member_length(m[0], j3, j0), member_length(m[1], j0, j1), member_length(m[2], j1, j2),
                                  member_length(m[3], j2, j3)};
           // Classify with the driven link as crank when it is in the loop with its frame.
-          const int da = first_body_[drive_joint_], db = second_body_[drive_joint_];
+          // The crank is the driven joint's moving body (ground may be listed either side).
+          int da = first_body_[drive_joint_], db = second_body_[drive_joint_];
+          if (db < 0) std::swap(da, db);
           int ci = -1, gi = -1;
           for (int k = 0; k < 4; ++k) {
             if (m[k] == db) ci = k;

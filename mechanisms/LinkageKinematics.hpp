@@ -32,6 +32,7 @@
 #include <vector>
 
 #include "core/Error.hpp"
+#include "mechanisms/ConstraintFactor.hpp"
 #include "mechanisms/DriveLaw.hpp"
 
 namespace flexlink {
@@ -94,7 +95,7 @@ struct LinkagePose {
   DriveValue drive;
   Eigen::VectorXd q, qd, qdd;  // 3 per moving body: x, y, phi
   // LU of the scaled constraint Jacobian at q (reused by reactions()); set by pose().
-  std::shared_ptr<const Eigen::PartialPivLU<Eigen::MatrixXd>> factor;
+  std::shared_ptr<const ConstraintFactor> factor;
 };
 
 // Rigid reactions at one instant: the d'Alembert loads of the masses, with their weight under gravity.
@@ -105,12 +106,20 @@ struct LinkageReactions {
   double drive_torque = 0;             // on the driven joint's second body, counter-clockwise (N m)
 };
 
+// How the constraint Jacobian is factored (mechanisms/ConstraintFactor): automatic takes the dense
+// LU up to kDenseJacobianRows rows (one or two loops: cheapest there) and the sparse KLU above, so a
+// chain of L loops costs O(L) per pose.
+enum class JacobianKind { automatic, dense, sparse };
+inline constexpr int kDenseJacobianRows = 24;
+
 class LinkageKinematics {
  public:
   // Checks the topology (names, Grübler mobility = 1, ...) and assembles at t = 0 at the drive's
   // angle from the drawn points (Newton: the branch nearest the drawing). Throws LinkageSpecError for
   // a wrong spec, KinematicsError when the drawing cannot close (residual and joint named).
-  LinkageKinematics(LinkageSpec spec, const DriveValue& start, double t_start = 0.0);
+  LinkageKinematics(LinkageSpec spec, const DriveValue& start, double t_start = 0.0,
+                    JacobianKind kind = JacobianKind::automatic);
+  bool sparse_jacobian() const { return pattern_ != nullptr; }
 
   const LinkageSpec& spec() const { return spec_; }
   int body_count() const { return static_cast<int>(spec_.bodies.size()); }
@@ -157,7 +166,7 @@ class LinkageKinematics {
   struct Row {  // where a joint's rows are
     int first = 0, count = 0;
   };
-  using Factor = std::shared_ptr<const Eigen::PartialPivLU<Eigen::MatrixXd>>;
+  using Factor = std::shared_ptr<const ConstraintFactor>;
   struct Solved {
     double theta = 0;
     Eigen::VectorXd q;
@@ -169,6 +178,12 @@ class LinkageKinematics {
 
   void check_topology();
   void jacobian(const Eigen::VectorXd& q, Eigen::MatrixXd& J) const;
+  // Every entry of Phi_q at q as emit(row, col, value), in an order and with (row, col) that do
+  // not depend on q (the sparse pattern is taken from them once).
+  template <class Emit>
+  void emit_jacobian(const Eigen::VectorXd& q, Emit&& emit) const;
+  // The scaled Jacobian Dr Phi_q Dc, dense (failure messages, toggle measure of the dense kind).
+  Eigen::MatrixXd scaled_jacobian(const Eigen::VectorXd& q) const;
   Eigen::VectorXd gamma(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, double alpha) const;
   // Newton from q at drive angle theta; returns the iterations used, or -1 when it fails.
   int newton(Eigen::VectorXd& q, double theta, int max_iterations, double* last_residual = nullptr,
@@ -191,6 +206,8 @@ class LinkageKinematics {
   Eigen::VectorXd drawn_q_;
   std::vector<Eigen::Vector2d> ground_point_;  // per joint on ground: fixed global point
   std::vector<Eigen::Vector2d> guide_dir_;     // per prismatic joint on ground: unit direction
+
+  std::shared_ptr<const SparsePattern> pattern_;  // the sparse kind's pattern, analysed once; null: dense
 
   mutable std::mutex mutex_;
   mutable std::vector<Solved> cache_;  // solutions found: [0] the start, [1] the latest
