@@ -7,6 +7,7 @@
 #include <cmath>
 #include <numeric>
 
+#include "analyses/LowestModes.hpp"
 #include "core/Error.hpp"
 
 extern "C" {
@@ -97,18 +98,31 @@ BlockModes dense_modes(const SparseMatrix& K, const SparseMatrix& M, const Diago
 }  // namespace
 
 std::vector<BlockModes> frozen_modes(const SecondOrderSystem& sys, const ModesOptions& o) {
+  return frozen_modes(sys, o, ModesRun{});
+}
+
+std::vector<BlockModes> frozen_modes(const SecondOrderSystem& sys, const ModesOptions& o, const ModesRun& run) {
   if (o.count < 1) throw std::invalid_argument("frozen_modes: count must be at least 1");
   SparseMatrix M = sys.pattern(), K = sys.pattern();
   sys.assemble(1.0, 0.0, 0.0, M);
   sys.assemble(0.0, 0.0, 1.0, K);
   std::vector<BlockModes> out;
   for (const DiagonalBlock& b : diagonal_blocks(sys.pattern())) {
+    if (run.interrupt) run.interrupt();
     const int k = std::min(o.count, b.size);
-    if (b.size <= o.dense_limit)
+    if (b.size <= o.dense_limit || k >= b.size)
       out.push_back(dense_modes(K, M, b, k, o.shapes, sys.symmetric()));
-    else if (sys.symmetric())
+    else if (sys.symmetric() && run.lapack_banded)
       out.push_back(banded_modes(K, M, b, k, o.shapes, sys.mass_is_diagonal()));
-    else
+    else if (sys.symmetric()) {
+      const LowestModes l = lowest_modes(K, M, b, k, o.shapes, run.interrupt);
+      BlockModes m;
+      m.block = b;
+      m.omega.resize(k);
+      for (int i = 0; i < k; ++i) m.omega[i] = signed_frequency(l.lambda[i]);
+      m.shapes = l.shapes;
+      out.push_back(std::move(m));
+    } else
       throw NumericalError(fmt::format(
           "modes: a non-symmetric block of {} DOFs is above the dense limit {}; use the load form", b.size,
           o.dense_limit));

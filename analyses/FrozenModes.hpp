@@ -6,9 +6,9 @@
 // cycle. docs/analyses.md.
 //
 // Method per block: a symmetric block of size at most `dense_limit` goes to Eigen's generalized
-// self-adjoint solver (dense); a larger symmetric block to LAPACK's banded generalized solver
-// dsbgvx, which reduces the band to tridiagonal form in O(n b^2) and computes only the k lowest
-// eigenpairs by bisection, so a 20 000-point link at thousands of instants stays cheap. A
+// self-adjoint solver (dense); a larger one to shift-invert Lanczos (analyses/LowestModes, O(n b^2)
+// for the k lowest; LAPACK's dsbgvx, used before, is O(n^2 b) and kept as a reference there, with
+// the interrupt callback), so a 20 000-point link at thousands of instants stays cheap. A
 // non-symmetric block (the moment form) goes to Eigen's general eigensolver of M^-1 K (dense; a
 // non-symmetric block above dense_limit is refused).
 #include <Eigen/Dense>

@@ -13,6 +13,8 @@
 #include <thread>
 
 #include "analyses/HighestFrequency.hpp"
+#include "analyses/LowestModes.hpp"
+#include "analyses/RoundingGuard.hpp"
 #include "core/Error.hpp"
 #include "output/JsonText.hpp"
 #include "integrators/IntegratorRegistry.hpp"
@@ -335,11 +337,13 @@ ModesTable frozen_cycle(Model& model, double omega, const CycleOptions& o, std::
   mo.count = o.modes;
   sets.clear();
   for (int j = 0; j < o.angles; ++j) {
+    if (o.between_steps) o.between_steps();
     const double t = T * j / o.angles;
     model.system->set_time(t);
     table.t.push_back(t);
     table.theta_deg.push_back(crank_deg(theta0, omega, t));
-    const std::vector<BlockModes> blocks = frozen_modes(m, mo);  // the same blocks at every instant
+    // The same blocks at every instant; Ctrl-C inside the eigen solves and between the angles.
+    const std::vector<BlockModes> blocks = frozen_modes(m, mo, ModesRun{o.between_steps, false});
     if (j == 0)
       for (const BlockModes& b : blocks) {
         ModeSet set{.name = m.elements_name(b.block.offset, b.block.size),
@@ -367,6 +371,7 @@ CycleSummary steady_cycle(const Scene& scene, const CycleOptions& o, CycleRecord
   const auto start = std::chrono::steady_clock::now();
   const double omega = constant_speed(scene);
   Model model = build_model(scene);
+  require_rounding(scene, model, o.between_steps);  // analyses/RoundingGuard
   CycleSummary s;
   s.omega = omega;
   const ShootingOptions so = shooting_options(scene, o, omega);
@@ -514,6 +519,7 @@ CycleSummary modes_scene(const Scene& scene, const fs::path& out_dir, const Cycl
 CycleSummary cycle_at_speed(const Scene& scene, const CycleOptions& o) {
   const double omega = constant_speed(scene);
   Model model = build_model(scene);
+  require_rounding(scene, model, o.between_steps);  // analyses/RoundingGuard
   CycleSummary s;
   s.omega = omega;
   const ShootingOptions so = shooting_options(scene, o, omega);

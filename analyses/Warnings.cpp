@@ -9,6 +9,8 @@
 #include <optional>
 
 #include "analyses/FrozenModes.hpp"
+#include "analyses/LowestModes.hpp"
+#include "analyses/RoundingGuard.hpp"
 #include "core/Error.hpp"
 #include "analyses/Simulation.hpp"
 
@@ -66,7 +68,7 @@ std::vector<std::string> input_warnings(const Scene& scene) {
   return out;
 }
 
-std::vector<std::string> resolution_warnings(const Scene& scene, Model& model) {
+std::vector<std::string> resolution_warnings(const Scene& scene, Model& model, const std::function<void()>& interrupt) {
   ElasticModel& sys = *model.system;
   const long samples = std::min<long>(scene.steps, 8);
   ModesOptions first;
@@ -89,7 +91,8 @@ std::vector<std::string> resolution_warnings(const Scene& scene, Model& model) {
     } catch (const KinematicsError&) {
       continue;
     }
-    std::vector<BlockModes> now = frozen_modes(sys, first);
+    if (interrupt) interrupt();
+    std::vector<BlockModes> now = frozen_modes(sys, first, ModesRun{interrupt, false});
     if (blocks.empty()) blocks = now, at.assign(now.size(), t);
     for (std::size_t b = 0; b < now.size() && b < blocks.size(); ++b)
       if (now[b].omega[0] > blocks[b].omega[0]) blocks[b].omega[0] = now[b].omega[0], at[b] = t;
@@ -132,10 +135,11 @@ std::vector<std::string> forced_warnings(const Scene& scene, Model& model) {
   return {};
 }
 
-const std::vector<std::string>& model_warnings(const Scene& scene, Model& model) {
+const std::vector<std::string>& model_warnings(const Scene& scene, Model& model, const std::function<void()>& interrupt) {
   if (model.warnings) return *model.warnings;
   std::vector<std::string> out = forced_warnings(scene, model);
-  for (std::string& w : resolution_warnings(scene, model)) out.push_back(std::move(w));
+  for (std::string& w : resolution_warnings(scene, model, interrupt)) out.push_back(std::move(w));
+  for (std::string& w : rounding_warnings(scene, model, interrupt)) out.push_back(std::move(w));
   model.warnings = std::move(out);
   return *model.warnings;
 }

@@ -20,6 +20,7 @@
 // Checked after the run (result_warnings):
 //  - a deflection beyond kMaxDeflectionFraction (1 %) of the link's length: the linear,
 //    small-deflection beam theory of the model no longer holds there.
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -36,7 +37,10 @@ std::vector<std::string> input_warnings(const Scene& scene);
 struct Model;
 // The model is moved through the motion (set_time) and left at its last sample; a run starts it
 // again at t = 0.
-std::vector<std::string> resolution_warnings(const Scene& scene, Model& model);
+// `interrupt` (may be empty) is called between the instants and inside the eigen solves and may
+// throw to abandon the check (the CLI's Ctrl-C).
+std::vector<std::string> resolution_warnings(const Scene& scene, Model& model,
+                                             const std::function<void()>& interrupt = {});
 
 // The forced-step warning when the scene's scheme is conditionally stable and dt exceeds the stable
 // step of stability_of() (which only a forced run reaches); empty otherwise.
@@ -46,7 +50,8 @@ std::vector<std::string> forced_warnings(const Scene& scene, Model& model);
 // resolution_warnings(). Computed once and kept in model.warnings; run_scene lists them in
 // summary.json. The CLI prints the forced step before the run (it explains an explosion) and the
 // others after a successful run, so that a failing run still ends with its one error line.
-const std::vector<std::string>& model_warnings(const Scene& scene, Model& model);
+const std::vector<std::string>& model_warnings(const Scene& scene, Model& model,
+                                               const std::function<void()>& interrupt = {});
 
 // `forced`: the run was started with --force and dt exceeds the stable step `stable_dt` (s).
 std::string forced_step_warning(const Scene& scene, double stable_dt);

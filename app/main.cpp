@@ -4,7 +4,7 @@
 //       numerical solution broke down)
 //   2   bad input (scene file, --set, command line)
 //   3   an output could not be written
-//   130 interrupted (SIGINT/SIGTERM): the run stopped after a whole step, no partial file was kept
+//   130 interrupted (SIGINT; 143 for SIGTERM): the run stopped after a whole step, no partial file was kept
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <unistd.h>
@@ -26,6 +26,7 @@
 #include "mechanisms/Linkage.hpp"
 #include "analyses/CrankRange.hpp"
 #include "analyses/FrozenModes.hpp"
+#include "analyses/LowestModes.hpp"
 #include "analyses/Stability.hpp"
 #include "analyses/Warnings.hpp"
 #include "analyses/SteadyRun.hpp"
@@ -69,6 +70,11 @@ SampleCallback stability_interrupt(const Scene& scene) {
   return [samples](long k, double t) {
     check_interrupt(fmt::format("during the stability analysis (instant {} of {}, t = {:.6g} s)", k + 1, samples, t));
   };
+}
+
+// Interrupt checks inside the resolution check's eigen solves (analyses/Warnings).
+std::function<void()> resolution_interrupt() {
+  return [] { check_interrupt("during the eigen solves of the resolution check"); };
 }
 
 // One line on stderr: whatever a message echoes (a file name, a value) has its control characters
@@ -238,7 +244,8 @@ void print_info(const std::string& scene_file, const Scene& scene, bool quiet) {
   model.system->set_time(0.0);
   ModesOptions first;
   first.count = 1;
-  for (const BlockModes& b : frozen_modes(*model.system, first)) {
+  const ModesRun checked{[] { check_interrupt("during the eigen solve at t = 0"); }, false};
+  for (const BlockModes& b : frozen_modes(*model.system, first, checked)) {
     const std::string names = model.system->elements_name(b.block.offset, b.block.size);
     // The stiffness of a very fine lumped link spans more than double precision holds.
     const double lambda1 = b.omega[0] * std::abs(b.omega[0]);
@@ -260,7 +267,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("flexlink ") + FLEXLINK_VERSION);
   app.require_subcommand(1);
   app.footer("Exit codes: 0 ok, 1 run failed (kinematics, numerics), 2 bad input, 3 output not written, "
-             "130 interrupted. See docs/cli.md.");
+             "130 interrupted (143: SIGTERM). See docs/cli.md.");
   bool quiet = false, write_report = false;
   app.add_flag("-q,--quiet", quiet, "print nothing but errors");
 
@@ -391,7 +398,7 @@ int main(int argc, char** argv) {
       if (!quiet) {
         for (const std::string& w : input_warnings(scene))
           std::fprintf(stderr, "flexlink: warning: %s\n", printable(w, w.size()).c_str());
-        for (const std::string& w : model_warnings(scene, model))  // as run prints them
+        for (const std::string& w : model_warnings(scene, model, resolution_interrupt()))  // as run prints them
           std::fprintf(stderr, "flexlink: warning: %s\n", printable(w, w.size()).c_str());
         fmt::print("{}: ok ({})\n", scene_file, model.mechanism->describe());
       }
@@ -406,6 +413,7 @@ int main(int argc, char** argv) {
     // forced step, that then explodes shows why next to the error; the others after it.
     std::vector<std::string> before = input_warnings(scene);
     for (const std::string& w : forced_warnings(scene, model)) before.push_back(w);
+    model_warnings(scene, model, resolution_interrupt());  // kept in the model for run_scene
     if (!quiet)
       for (const std::string& w : before) std::fprintf(stderr, "flexlink: warning: %s\n", printable(w, w.size()).c_str());
     Progress progress(scene.steps, scene.t_end, !quiet);
@@ -443,7 +451,7 @@ int main(int argc, char** argv) {
     }
     return 0;
   } catch (const Interrupted& e) {
-    return report("", e, 130);
+    return report("", e, g_stop_signal == SIGTERM ? 143 : 130);  // 128 + the signal
   } catch (const InputError& e) {
     return report("", e, 2);
   } catch (const KinematicsError& e) {

@@ -18,7 +18,7 @@ for arg in "$@"; do
 done
 
 PACKAGES=(g++ cmake ninja-build pkg-config libeigen3-dev libsuitesparse-dev libyaml-cpp-dev
-          libgtest-dev libcli11-dev libfmt-dev libbenchmark-dev libsundials-dev
+          libgtest-dev libcli11-dev libfmt-dev libbenchmark-dev libsundials-dev libspectra-dev
           python3-numpy python3-scipy
           python3-dev pybind11-dev python3-pybind11 python3-pandas python3-distributed python3-psutil
           python3-matplotlib python3-yaml python3-pytest)

@@ -20,6 +20,10 @@ add_test(NAME cli.bad_inputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs
 # SIGINT mid-run: exit 130, one line, no output file kept.
 add_test(NAME cli.interrupt COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_interrupt.sh
          $<TARGET_FILE:flexlink_cli> ${PROJECT_SOURCE_DIR}/input/vesal_fourbar.yaml)
+# SIGINT/SIGTERM inside the eigen-phases (modes over 100 000 angles): 130/143 within a second; a
+# driven joint with ground listed second validates.
+add_test(NAME cli.eigen_interrupt COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_eigen_interrupt.sh
+         $<TARGET_FILE:flexlink_cli> ${PROJECT_SOURCE_DIR})
 # report.html rendered by headless Chromium (Debian `chromium`; scripts/test.sh installs it).
 # Screenshots land in <build>/tests/report/.
 find_program(FLEXLINK_CHROMIUM chromium)
