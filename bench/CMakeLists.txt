@@ -33,6 +33,11 @@ target_compile_definitions(bench_linkage PRIVATE FLEXLINK_SOURCE_DIR="${PROJECT_
 add_executable(bench_steady bench_steady.cpp)
 target_link_libraries(bench_steady PRIVATE flexlink)
 
+# hermite_fe against lumped_fd per DOF and Newmark step at matched DOFs (timed, or counted by callgrind).
+add_executable(bench_fe_step bench_fe_step.cpp)
+target_link_libraries(bench_fe_step PRIVATE flexlink)
+target_compile_definitions(bench_fe_step PRIVATE FLEXLINK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
 # Finite-element links (coupled, CHOLMOD) against lumped_fd (banded): cost per DOF and accuracy per cost.
 add_executable(fe_accuracy_cost fe_accuracy_cost.cpp)
 target_link_libraries(fe_accuracy_cost PRIVATE flexlink)

@@ -125,6 +125,26 @@ HermiteFeBeam::HermiteFeBeam(const HermiteFeProperties& p)
       for (int r = 0; r < 6; ++r) position_[e][r + 6 * c] = column_start[gc] + (3 * e + r - first);
     }
   }
+  // The interior elements assembled once (see the header).
+  for (auto* v : {&interior_m_, &interior_ke_, &interior_mc_, &interior_a0_, &interior_a1_, &interior_a2_})
+    v->assign(pattern_.size(), 0.0);
+  for (int e = 1; e + 1 < ne_; ++e) {
+    const double xe = x_[e];
+    const Eigen::Matrix4d a0 = g_[0], a1 = xe * g_[0] + g_[1], a2 = xe * xe * g_[0] + 2 * xe * g_[1] + g_[2];
+    Matrix6 A0 = Matrix6::Zero(), A1 = Matrix6::Zero(), A2 = Matrix6::Zero();
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j)
+        A0(kBend[i], kBend[j]) = a0(i, j), A1(kBend[i], kBend[j]) = a1(i, j), A2(kBend[i], kBend[j]) = a2(i, j);
+    const auto& pos = position_[e];
+    for (int k = 0; k < 36; ++k) {
+      interior_m_[pos[k]] += me_.data()[k];
+      interior_ke_[pos[k]] += ke_.data()[k];
+      interior_mc_[pos[k]] += mc_.data()[k];
+      interior_a0_[pos[k]] += A0.data()[k];
+      interior_a1_[pos[k]] += A1.data()[k];
+      interior_a2_[pos[k]] += A2.data()[k];
+    }
+  }
 }
 
 void HermiteFeBeam::set_end_frames(double start, double end) {
@@ -202,12 +222,24 @@ HermiteFeBeam::Vector6 HermiteFeBeam::element_load(int e) const {
 }
 
 void HermiteFeBeam::values(double cM, double cC, double cK, double* out) const {
-  std::fill(out, out + pattern_.size(), 0.0);
-  for (int e = 0; e < ne_; ++e) {
-    const Matrix6 h = element_matrix(e, cM, cC, cK);
+  // Interior elements: the assembled arrays (the same sums as element_matrix, reassociated).
+  const double wm = cM + cC * damp_a_, wk = cC * damp_b_ + cK;
+  const double wc = cK != 0 ? -omega2_ * cK : 0.0, w0 = cK != 0 ? cK * t0_ : 0.0, w1 = cK != 0 ? cK * t1_ : 0.0,
+               w2 = cK != 0 ? cK * t2_ : 0.0;
+  const std::size_t n = pattern_.size();
+  const double *m = interior_m_.data(), *ke = interior_ke_.data(), *mc = interior_mc_.data(), *a0 = interior_a0_.data(),
+               *a1 = interior_a1_.data(), *a2 = interior_a2_.data();
+  for (std::size_t k = 0; k < n; ++k)
+    out[k] = wm * m[k] + wk * ke[k] + wc * mc[k] + w0 * a0[k] + w1 * a1[k] + w2 * a2[k];
+  // The end elements (their end frames) and the moving support's element, built.
+  auto add = [&](int e, const Matrix6& h) {
     const auto& pos = position_[e];
     for (int k = 0; k < 36; ++k) out[pos[k]] += h.data()[k];  // both column-major
-  }
+  };
+  add(0, element_matrix(0, cM, cC, cK));
+  if (ne_ > 1) add(ne_ - 1, element_matrix(ne_ - 1, cM, cC, cK));
+  if (cK != 0 && support_element_ > 0 && support_element_ < ne_ - 1)
+    add(support_element_, (cK * support_k_) * support_c_ * support_c_.transpose());
 }
 
 void HermiteFeBeam::apply(double cM, double cC, double cK, Eigen::Ref<const Eigen::VectorXd> x,
