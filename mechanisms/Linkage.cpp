@@ -180,8 +180,23 @@ Linkage::Linkage(LinkageSpec spec, std::vector<LinkInertia> links, std::unique_p
     b.second_moment = link(k).second_moment;
   }
   kin_ = std::make_unique<LinkageKinematics>(std::move(spec), drive_->at(0.0), 0.0);
-  for (std::size_t j = 0; j < kin_->spec().joints.size(); ++j)
-    if (kin_->spec().joints[j].name == kin_->spec().driven_joint) drive_joint_ = static_cast<int>(j);
+  const LinkageSpec& s = kin_->spec();
+  for (std::size_t j = 0; j < s.joints.size(); ++j)
+    if (s.joints[j].name == s.driven_joint) drive_joint_ = static_cast<int>(j);
+  start_joints_.resize(link_count());
+  slot_joints_.resize(link_count());
+  for (int k = 0; k < link_count(); ++k) {
+    const LinkageBody& b = s.bodies[link_body_[k]];
+    for (std::size_t j = 0; j < s.joints.size(); ++j) {  // in joint order, as the sums were taken
+      const LinkageJoint& jt = s.joints[j];
+      if (jt.kind == LinkageJointKind::revolute && jt.point == b.points[0]) {
+        if (jt.second == b.name) start_joints_[k].emplace_back(static_cast<int>(j), 1.0);
+        if (jt.first == b.name) start_joints_[k].emplace_back(static_cast<int>(j), -1.0);
+      }
+      if (jt.kind == LinkageJointKind::prismatic && jt.first == b.name)
+        slot_joints_[k].emplace_back(static_cast<int>(j), kin_->body_index(jt.second));
+    }
+  }
 }
 
 std::string Linkage::describe() const {
@@ -224,24 +239,20 @@ void Linkage::evaluate(const DriveValue& d, RigidState& out) const {
     LinkCoupling c;
     // Joint forces on the link at its start point.
     Eigen::Vector2d start = Eigen::Vector2d::Zero();
-    for (std::size_t j = 0; j < s.joints.size(); ++j) {
-      const LinkageJoint& jt = s.joints[j];
-      if (jt.kind == LinkageJointKind::revolute && jt.point == b.points[0]) {
-        if (jt.second == b.name) start += r.joint[j];
-        if (jt.first == b.name) start -= r.joint[j];
-      }
-      if (jt.kind == LinkageJointKind::prismatic && jt.first == b.name) {
-        // The block bears on the link: minus the force on the block by its guide, at its station.
-        const int blk = kin_->body_index(jt.second);
-        const double station = ex.dot(pose.q.segment<2>(3 * blk) - m.origin);
-        if (!(station >= 0 && station <= b.length))
-          throw KinematicsError(fmt::format(
-              "the block '{}' leaves the link '{}' at crank angle {:.6g} deg (t = {:.6g} s): station {:.6g} m, "
-              "the link is {:.6g} m long",
-              jt.second, b.name, d.theta * 180 / std::numbers::pi, t, station, b.length));
-        c.point_force = -r.joint[j].dot(ey);
-        c.point_station = station;
-      }
+    for (const auto& [j, sign] : start_joints_[k]) {
+      if (sign > 0) start += r.joint[j];
+      else start -= r.joint[j];
+    }
+    for (const auto& [j, blk] : slot_joints_[k]) {
+      // The block bears on the link: minus the force on the block by its guide, at its station.
+      const double station = ex.dot(pose.q.segment<2>(3 * blk) - m.origin);
+      if (!(station >= 0 && station <= b.length))
+        throw KinematicsError(fmt::format(
+            "the block '{}' leaves the link '{}' at crank angle {:.6g} deg (t = {:.6g} s): station {:.6g} m, "
+            "the link is {:.6g} m long",
+            s.joints[j].second, b.name, d.theta * 180 / std::numbers::pi, t, station, b.length));
+      c.point_force = -r.joint[j].dot(ey);
+      c.point_station = station;
     }
     c.axial_start = start.dot(ex);
     // The drive torque enters the start of the driven link: M(0) = -T (-(-T) on its frame member).

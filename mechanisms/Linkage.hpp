@@ -62,6 +62,11 @@ class Linkage final : public Mechanism {
   std::unique_ptr<LinkageKinematics> kin_;
   std::vector<int> link_body_;  // element -> body
   int drive_joint_ = 0;         // index of the driven joint in the spec's joints
+  // Per link, found once: the revolute joints at its start point with the sign of their force on
+  // it (+1: the link is their second body), and the prismatic joints it guides with their block's
+  // body; evaluate() then costs O(joints) per pose, not O(links x joints).
+  std::vector<std::vector<std::pair<int, double>>> start_joints_;
+  std::vector<std::vector<std::pair<int, int>>> slot_joints_;
 };
 
 // The YAML adapter: reads a `mechanism:` map of type linkage (every key checked, every topology
