@@ -17,7 +17,7 @@
 // blocks with a diagonal mass (every lumped_fd link, a hermite_fe link with lumped mass) of a
 // symmetric system: a consistent mass or the moment form have no linear lambda_max here.
 //
-//  - run, validate and Python's run: a warning (analyses/Warnings, summary.json "warnings") when
+//  - run and validate (run_scene, the CLI): a warning (analyses/Warnings, summary.json "warnings") when
 //    e > kWarnRoundingError (1e-4, a tenth of the default accuracy target), naming the link, its
 //    points, e, the number of points that keeps e below 1e-4 and hermite_fe; the run's outputs are
 //    still written, as for every warning;

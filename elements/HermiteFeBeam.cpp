@@ -126,8 +126,9 @@ HermiteFeBeam::HermiteFeBeam(const HermiteFeProperties& p)
     }
   }
   // The interior elements assembled once (see the header).
-  for (auto* v : {&interior_m_, &interior_ke_, &interior_mc_, &interior_a0_, &interior_a1_, &interior_a2_})
-    v->assign(pattern_.size(), 0.0);
+  // M_c is M for the consistent mass (no array of its own then).
+  for (auto* v : {&interior_m_, &interior_ke_, &interior_a0_, &interior_a1_, &interior_a2_}) v->assign(pattern_.size(), 0.0);
+  if (p.lumped_mass) interior_mc_.assign(pattern_.size(), 0.0);
   for (int e = 1; e + 1 < ne_; ++e) {
     const double xe = x_[e];
     const Eigen::Matrix4d a0 = g_[0], a1 = xe * g_[0] + g_[1], a2 = xe * xe * g_[0] + 2 * xe * g_[1] + g_[2];
@@ -139,7 +140,7 @@ HermiteFeBeam::HermiteFeBeam(const HermiteFeProperties& p)
     for (int k = 0; k < 36; ++k) {
       interior_m_[pos[k]] += me_.data()[k];
       interior_ke_[pos[k]] += ke_.data()[k];
-      interior_mc_[pos[k]] += mc_.data()[k];
+      if (p.lumped_mass) interior_mc_[pos[k]] += mc_.data()[k];
       interior_a0_[pos[k]] += A0.data()[k];
       interior_a1_[pos[k]] += A1.data()[k];
       interior_a2_[pos[k]] += A2.data()[k];
@@ -229,8 +230,13 @@ void HermiteFeBeam::values(double cM, double cC, double cK, double* out) const {
   const std::size_t n = pattern_.size();
   const double *m = interior_m_.data(), *ke = interior_ke_.data(), *mc = interior_mc_.data(), *a0 = interior_a0_.data(),
                *a1 = interior_a1_.data(), *a2 = interior_a2_.data();
-  for (std::size_t k = 0; k < n; ++k)
-    out[k] = wm * m[k] + wk * ke[k] + wc * mc[k] + w0 * a0[k] + w1 * a1[k] + w2 * a2[k];
+  if (interior_mc_.empty()) {  // consistent mass: M_c = M
+    const double w = wm + wc;
+    for (std::size_t k = 0; k < n; ++k) out[k] = w * m[k] + wk * ke[k] + w0 * a0[k] + w1 * a1[k] + w2 * a2[k];
+  } else {
+    for (std::size_t k = 0; k < n; ++k)
+      out[k] = wm * m[k] + wk * ke[k] + wc * mc[k] + w0 * a0[k] + w1 * a1[k] + w2 * a2[k];
+  }
   // The end elements (their end frames) and the moving support's element, built.
   auto add = [&](int e, const Matrix6& h) {
     const auto& pos = position_[e];

@@ -139,8 +139,8 @@ class HermiteFeBeam {
   // The interior elements' (1 .. k-2: no end frame) matrices assembled once on the pattern: M,
   // K_e, M_c and the tension parts. T(x) = t0 + t1 x + t2 x^2 gives on element e (x_e its start)
   // G_e = t0 g0 + t1 (x_e g0 + g1) + t2 (x_e^2 g0 + 2 x_e g1 + g2), so their K_g is
-  // t0 A0 + t1 A1 + t2 A2 with constant A0, A1, A2: values() combines six arrays instead of
-  // rebuilding every element's 6 x 6 matrix; the two end elements are still built (end frames).
+  // t0 A0 + t1 A1 + t2 A2 with constant A0, A1, A2: values() combines six arrays (five: M_c = M
+  // when consistent) instead of rebuilding every element's 6 x 6 matrix; end elements are built.
   std::vector<double> interior_m_, interior_ke_, interior_mc_, interior_a0_, interior_a1_, interior_a2_;
 
   double damp_a_ = 0, damp_b_ = 0;
