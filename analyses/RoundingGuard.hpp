@@ -7,8 +7,8 @@
 //     e = eps lambda_max / lambda_1        (eps = 2.2e-16)
 // relative. For a lumped_fd link of N points lambda_max / lambda_1 is about 0.16 N^4 (the
 // finite-difference stencil's top and the pinned beam's first eigenvalue), so e reaches 1e-3 near
-// 2 300 points. Measured on the seed's coupler (its peak deflection against 130 points): 3 900
-// points +1.4 % (e = 0.8 %), 7 800 points -12 % (e = 13 %).
+// 2 200 points. The seed's coupler peak (30 steps) against 130 points: 3 900 points +0.03 %
+// (e = 1.1 %), 7 800 points -1.3 % (e = 17 %); issue 21 reports +1.4 % and -12 % (e is a bound).
 //
 // lambda_1 comes from analyses/LowestModes (shift-invert Lanczos, O(n)) or the dense solver of a
 // small block, lambda_max from Gershgorin's bound (analyses/HighestFrequency's eigenvalue_bound,
