@@ -12,6 +12,7 @@
 
 #include "analyses/FrozenModes.hpp"
 #include "analyses/HighestFrequency.hpp"
+#include "analyses/LowestModes.hpp"
 #include "core/Error.hpp"
 #include "output/AnalysisReport.hpp"
 #include "output/OutputDirectory.hpp"
@@ -56,7 +57,8 @@ ModesTable frozen_cycle(Model& model, double omega, const CycleOptions& o, std::
     model.system->set_time(t);
     table.t.push_back(t);
     table.theta_deg.push_back(crank_deg(theta0, omega, t));
-    const std::vector<BlockModes> blocks = frozen_modes(m, mo);  // the same blocks at every instant
+    // The same blocks at every instant; Ctrl-C inside the eigen solves and between the angles.
+    const std::vector<BlockModes> blocks = frozen_modes(m, mo, ModesRun{o.between_steps, false});
     if (j == 0)
       for (const BlockModes& b : blocks) {
         ModeSet set{.name = m.elements_name(b.block.offset, b.block.size),

@@ -1,5 +1,6 @@
 // `flexlink steady`: the periodic cycle by shooting, its CSV files, report and summary.
 #include "analyses/CycleParts.hpp"
+#include "analyses/RoundingGuard.hpp"
 #include "analyses/SceneChecks.hpp"
 
 #include <fmt/format.h>
@@ -96,6 +97,7 @@ CycleSummary steady_cycle(const Scene& scene, const CycleOptions& o, CycleRecord
   const auto start = std::chrono::steady_clock::now();
   const double omega = constant_speed(scene);
   Model model = build_model(scene);
+  require_rounding(scene, model, o.between_steps);  // analyses/RoundingGuard
   CycleSummary s;
   s.omega = omega;
   const ShootingOptions so = shooting_options(scene, o, omega);

@@ -13,6 +13,7 @@
 #include <mutex>
 #include <thread>
 
+#include "analyses/RoundingGuard.hpp"
 #include "core/Error.hpp"
 #include "output/AnalysisReport.hpp"
 #include "output/OutputDirectory.hpp"
@@ -26,6 +27,7 @@ using namespace cycle_parts;
 CycleSummary cycle_at_speed(const Scene& scene, const CycleOptions& o) {
   const double omega = constant_speed(scene);
   Model model = build_model(scene);
+  require_rounding(scene, model, o.between_steps);  // analyses/RoundingGuard
   CycleSummary s;
   s.omega = omega;
   const ShootingOptions so = shooting_options(scene, o, omega);
