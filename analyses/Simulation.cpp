@@ -206,6 +206,25 @@ void write_summary(const RunSummary& r, const std::vector<FileEntry>& files, con
   f.commit();
 }
 
+// A linkage heading for a toggle or lock-up: its joint forces grow without bound before the
+// singular position itself, and the elastic solution explodes a few steps short of it. The motion
+// ahead of the failing step (at most 100000 steps, as validate walks it) names the toggle instead;
+// returns when it is clear.
+void explain_breakdown(const Scene& scene, const Mechanism& mechanism, long step, const NumericalError& e) {
+  const double dt = scene.dt();
+  MotionWatch toggles(mechanism);
+  RigidState r;
+  const long end = std::min(scene.steps, step + 100000);
+  try {
+    for (long n = std::max(0L, step - 1); n <= end; ++n) {
+      mechanism.evaluate(dt * static_cast<double>(n), r);
+      toggles.observe(r);
+    }
+  } catch (const KinematicsError& k) {
+    throw KinematicsError(fmt::format("{}; the elastic solution broke down on the way there ({})", k.what(), e.what()));
+  }
+}
+
 }  // namespace
 
 void simulate(const Scene& scene, Model& model,
@@ -222,13 +241,20 @@ void simulate(const Scene& scene, Model& model,
   check_rigid(model.system->rigid(), 0);
   toggles.observe(model.system->rigid());
   visit(s, model.system->rigid());
-  integrate(*model.system, *model.integrator, *model.solver, s, 0.0, scene.t_end, scene.steps,
-            [&](long step, const State& state) {
-              check_state(state, step);
-              check_rigid(model.system->rigid(), step);
-              toggles.observe(model.system->rigid());
-              visit(state, model.system->rigid());
-            });
+  long last = 0;
+  try {
+    integrate(*model.system, *model.integrator, *model.solver, s, 0.0, scene.t_end, scene.steps,
+              [&](long step, const State& state) {
+                last = step;
+                check_state(state, step);
+                check_rigid(model.system->rigid(), step);
+                toggles.observe(model.system->rigid());
+                visit(state, model.system->rigid());
+              });
+  } catch (const NumericalError& e) {
+    explain_breakdown(scene, *model.mechanism, last, e);
+    throw;
+  }
 }
 
 RunSummary run_scene(const Scene& scene, const fs::path& out_dir, const std::function<void(long)>& on_step,
@@ -280,7 +306,8 @@ RunSummary run_scene(const Scene& scene, Model& model, const fs::path& out_dir,
   std::vector<LinkDeflection> deflections;
   for (int k = 0; k < model.system->element_count(); ++k)
     deflections.push_back({r.links[k].name, model.system->element(k).length(), r.links[k].max_deflection,
-                           r.links[k].max_deflection_t});
+                           r.links[k].max_deflection_t, r.links[k].has_stress ? r.links[k].max_stress : 0.0,
+                           r.links[k].max_stress_t});
   for (std::string& w : result_warnings(deflections)) r.warnings.push_back(std::move(w));
   std::vector<FileEntry> files;
   for (const std::string& path : recorder.files()) {

@@ -12,8 +12,10 @@
 #include <optional>
 #include <thread>
 
+#include "analyses/CycleChecks.hpp"
 #include "analyses/HighestFrequency.hpp"
 #include "core/Error.hpp"
+#include "output/CsvField.hpp"
 #include "output/JsonText.hpp"
 #include "integrators/IntegratorRegistry.hpp"
 #include "integrators/Newmark.hpp"
@@ -33,6 +35,18 @@ constexpr double kPi = std::numbers::pi;
 std::string num(double x) { return std::isfinite(x) ? fmt::format("{}", x == 0 ? 0.0 : x) : "null"; }
 // A CSV field in the same text: empty for a value that is not finite.
 std::string csv(double x) { return std::isfinite(x) ? fmt::format("{}", x == 0 ? 0.0 : x) : ""; }
+
+// No cycle, so no peak (a resonant speed, or a sweep's speed whose cycle does not close): NaN, written
+// null in JSON and empty in CSV; the stations 0 (null).
+void no_peaks(std::vector<LinkCycle>& links) {
+  for (LinkCycle& l : links) {
+    l.peak_deflection = l.peak_stress = l.peak_deflection_deg = l.peak_stress_deg = std::numeric_limits<double>::quiet_NaN();
+    l.peak_deflection_point = l.peak_stress_point = 0;
+  }
+}
+
+// A 1-based station, or null when there is no peak.
+std::string point(int p) { return p > 0 ? std::to_string(p) : "null"; }
 
 // The scene's scheme with a call before every step (CycleOptions::between_steps): the steps and
 // their statistics are the scheme's own.
@@ -143,7 +157,7 @@ void write_cycle_summary(const Scene& scene, const CycleSummary& s, const fs::pa
   auto out = std::back_inserter(f.buffer());
   fmt::format_to(out, "{{\n  \"analysis\": \"{}\",\n  \"scene\": \"{}\",\n", analysis, json_escape(scene.file));
   fmt::format_to(out, "  \"omega\": {},\n  \"rpm\": {},\n  \"period\": {},\n  \"steps_per_revolution\": {},\n",
-                 num(s.omega), num(s.omega * 30 / kPi), num(s.period), s.steps);
+                 num(s.omega), num(rpm_of(s.omega)), num(s.period), s.steps);
   if (analysis == "steady")
     fmt::format_to(out,
                    "  \"rho\": {},\n  \"verdict\": \"{}\",\n  \"residual\": {},\n  \"replicated_copies\": {},\n"
@@ -161,10 +175,10 @@ void write_cycle_summary(const Scene& scene, const CycleSummary& s, const fs::pa
     std::string sep;
     if (analysis == "steady") {
       fmt::format_to(out, "\"max_abs_deflection\": {}, \"point\": {}, \"crank_deg\": {}", num(l.peak_deflection),
-                     l.peak_deflection_point, num(l.peak_deflection_deg));
+                     point(l.peak_deflection_point), num(l.peak_deflection_deg));
       if (l.has_stress)
         fmt::format_to(out, ", \"max_abs_stress\": {}, \"stress_point\": {}, \"stress_crank_deg\": {}",
-                       num(l.peak_stress), l.peak_stress_point, num(l.peak_stress_deg));
+                       num(l.peak_stress), point(l.peak_stress_point), num(l.peak_stress_deg));
       fmt::format_to(out, ", \"rho\": {}, \"verdict\": \"{}\"", num(l.rho), l.verdict);
       sep = ", ";
     }
@@ -376,12 +390,14 @@ CycleSummary steady_cycle(const Scene& scene, const CycleOptions& o, CycleRecord
   s.links = link_list(*model.system);
   s.mechanism = model.mechanism->describe();
   s.dofs = model.system->size();
+  require_stable_cycle_step(scene, model, so.period, so.steps, o.between_steps);
   recording.start(scene, *model.system);
   const SteadyState st = shoot(*model.system, propagator_for(scene, model, o), so, [&](long k, const State& x) {
     recording.observe(model.system->rigid().t, x.u);  // the cycle's peaks over every computed step
     if (k % scene.output.every == 0 || k == so.steps) recording.record(model.system->rigid(), x.u);
   });
   fill_floquet(*model.system, st, s);
+  if (st.verdict != Verdict::resonant) require_closed_cycle("steady", omega, so.steps, st.residual);
   for (const BlockFloquet& b : st.blocks)
     s.floquet.push_back({.name = model.system->elements_name(b.block.offset, b.block.size), .rho = b.rho, .verdict = to_string(b.verdict),
                          .ritz = b.krylov, .multipliers = b.multipliers});
@@ -397,6 +413,8 @@ CycleSummary steady_cycle(const Scene& scene, const CycleOptions& o, CycleRecord
       l.peak_stress_point = x.max_stress_point;
       l.peak_stress_deg = crank_deg(s.theta0, omega, x.max_stress_t);
     }
+  else
+    no_peaks(s.links);
   s.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return s;
 }
@@ -472,7 +490,8 @@ CycleSummary modes_scene(const Scene& scene, const fs::path& out_dir, const Cycl
     auto out = std::back_inserter(f.buffer());
     fmt::format_to(out, "crank_deg,t");
     for (const ModeSet& set : s.modes)
-      for (std::size_t i = 0; i < set.omega_min.size(); ++i) fmt::format_to(out, ",{}.omega{}", set.name, i + 1);
+      for (std::size_t i = 0; i < set.omega_min.size(); ++i)
+        fmt::format_to(out, ",{}", csv_field(fmt::format("{}.omega{}", set.name, i + 1)));
     fmt::format_to(out, "\n");
     for (std::size_t j = 0; j < table.t.size(); ++j) {
       fmt::format_to(out, "{},{}", csv(table.theta_deg[j]), csv(table.t[j]));
@@ -522,6 +541,7 @@ CycleSummary cycle_at_speed(const Scene& scene, const CycleOptions& o) {
   s.links = link_list(*model.system);
   const ElasticModel& m = *model.system;
   const double theta0 = s.theta0 = model.mechanism->drive().at(0.0).theta;
+  require_stable_cycle_step(scene, model, so.period, so.steps, o.between_steps);
   Eigen::VectorXd local;
   StationOutput station;
   const SteadyState st = shoot(*model.system, propagator_for(scene, model, o), so, [&](long, const State& x) {
@@ -543,8 +563,8 @@ CycleSummary cycle_at_speed(const Scene& scene, const CycleOptions& o) {
     }
   });
   fill_floquet(m, st, s);
-  if (st.verdict == Verdict::resonant)
-    for (LinkCycle& l : s.links) l.peak_deflection = l.peak_stress = std::numeric_limits<double>::quiet_NaN();
+  // A cycle that does not close is no result: its peaks are left empty, its residual column says why.
+  if (st.verdict == Verdict::resonant || !(st.residual <= kMaxClosingResidual)) no_peaks(s.links);
   frozen_cycle(model, omega, o, s.modes);
   return s;
 }
@@ -669,6 +689,8 @@ std::vector<CycleSummary> sweep_cycles(const std::function<Scene(double)>& scene
 std::vector<SweepColumn> sweep_columns(const CycleSummary& first) {
   std::vector<SweepColumn> c;
   const std::vector<int> own = own_mode_sets(first.links.size(), first.modes);
+  // The closing residual of the cycle (empty at a resonant speed: no cycle was computed).
+  c.push_back({"residual", [](const CycleSummary& r) { return r.verdict == "resonant" ? double(NAN) : r.residual; }});
   auto frequencies = [&c, &first](std::size_t set) {
     for (std::size_t i = 0; i < first.modes[set].omega_min.size(); ++i)
       for (const bool lo : {true, false})
@@ -722,10 +744,10 @@ std::vector<CycleSummary> sweep_scene(const std::string& scene_file, const std::
     auto out = std::back_inserter(f.buffer());
     const std::vector<SweepColumn> columns = sweep_columns(results.front());
     fmt::format_to(out, "omega,rpm,rho,verdict");
-    for (const SweepColumn& c : columns) fmt::format_to(out, ",{}", c.name);
+    for (const SweepColumn& c : columns) fmt::format_to(out, ",{}", csv_field(c.name));
     fmt::format_to(out, "\n");
     for (const CycleSummary& r : results) {
-      fmt::format_to(out, "{},{},{},{}", csv(r.omega), csv(r.omega * 30 / kPi), csv(r.rho), r.verdict);
+      fmt::format_to(out, "{},{},{},{}", csv(r.omega), csv(rpm_of(r.omega)), csv(r.rho), r.verdict);
       for (const SweepColumn& c : columns) fmt::format_to(out, ",{}", csv(c.value(r)));
       fmt::format_to(out, "\n");
     }
@@ -796,7 +818,7 @@ std::vector<CycleSummary> sweep_scene(const std::string& scene_file, const std::
     fmt::format_to(j,
                    "{}\n    {{\"link\": \"{}\", \"mode\": {}, \"k\": {}, \"omega\": {}, \"rpm\": {}, \"frequency\": {}, "
                    "\"band_min\": {}, \"band_max\": {}}}",
-                   i ? "," : "", json_escape(c.link), c.mode, c.k, num(c.omega), num(c.omega * 30 / kPi), num(c.frequency),
+                   i ? "," : "", json_escape(c.link), c.mode, c.k, num(c.omega), num(rpm_of(c.omega)), num(c.frequency),
                    num(c.band_min), num(c.band_max));
   }
   fmt::format_to(j, "{}],\n", crossings.empty() ? "" : "\n  ");

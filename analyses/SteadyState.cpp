@@ -252,7 +252,11 @@ KrylovResult gmres(HomogeneousRevolution& op, const Vector& b, double tol, int m
   const Eigen::MatrixXd Hbar = H.topLeftCorner(k + 1, k);
   const Vector s2 = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Hbar.transpose() * Hbar, Eigen::EigenvaluesOnly).eigenvalues();
   r.rcond = s2.size() && s2[s2.size() - 1] > 0 ? std::sqrt(std::max(s2[0], 0.0) / s2[s2.size() - 1]) : 0.0;
-  const Eigen::VectorXcd theta = Eigen::EigenSolver<Eigen::MatrixXd>(H.topLeftCorner(k, k), false).eigenvalues();
+  const Eigen::EigenSolver<Eigen::MatrixXd> es(H.topLeftCorner(k, k), false);
+  if (!H.topLeftCorner(k + 1, k).allFinite() || es.info() != Eigen::Success)
+    throw NumericalError("steady: the Krylov solve of the one-revolution map broke down (values not finite, or its "
+                         "Ritz values did not converge)");
+  const Eigen::VectorXcd theta = es.eigenvalues();
   for (const auto& t : theta) r.ritz.push_back(1.0 - t);
   return r;
 }
@@ -270,7 +274,7 @@ Eigen::MatrixXd balanced(Eigen::MatrixXd A) {
       const double c = A.col(i).norm(), r = A.row(i).norm();
       const double cd = std::sqrt(std::max(c * c - A(i, i) * A(i, i), 0.0));
       const double rd = std::sqrt(std::max(r * r - A(i, i) * A(i, i), 0.0));
-      if (!(cd > 0) || !(rd > 0)) continue;
+      if (!(cd > 0) || !(rd > 0) || !std::isfinite(cd) || !std::isfinite(rd)) continue;  // inf: no power of 2 helps
       double f = 1;
       double cc = cd, rr = rd;
       while (cc < rr / 2) cc *= 2, rr /= 2, f *= 2;
@@ -283,6 +287,24 @@ Eigen::MatrixXd balanced(Eigen::MatrixXd A) {
     }
   }
   return A;
+}
+
+// Values that left the range of doubles during the replicated revolution (an explicit scheme above
+// its stable step grows by |R(omega dt)| each step) make every result meaningless, and would stall
+// the balancing: refused, naming the scheme's limit.
+void require_finite_map(const Eigen::MatrixXd& phi, const Vector& particular, const Propagator& propagator,
+                        const ShootingOptions& o) {
+  if (phi.allFinite() && particular.allFinite()) return;
+  const std::unique_ptr<Integrator> scheme = propagator.integrator();
+  const double bound = scheme->stability_limit();
+  throw NumericalError(fmt::format(
+      "steady: the one-revolution map is not finite: {} over {} steps per revolution (dt = {:.6g} s) grew past the "
+      "range of doubles{}",
+      scheme->name(), o.steps, o.period / static_cast<double>(o.steps),
+      std::isfinite(bound) ? fmt::format("; it is stable only for omega_max dt <= {:.4g}: use more steps per revolution "
+                                         "or an unconditionally stable integrator",
+                                         bound)
+                           : std::string("; check the scene's stiffness, masses and their units")));
 }
 
 int severity(Verdict v) {
@@ -352,7 +374,12 @@ SteadyState shoot(SecondOrderSystem& sys, const Propagator& propagator, const Sh
       continue;
     }
     const Eigen::MatrixXd& phi = pass.phi[k];
-    const Eigen::VectorXcd ev = Eigen::EigenSolver<Eigen::MatrixXd>(balanced(phi), false).eigenvalues();
+    require_finite_map(phi, pass.particular[k], propagator, o);
+    const Eigen::EigenSolver<Eigen::MatrixXd> es(balanced(phi), false);
+    if (es.info() != Eigen::Success)
+      throw NumericalError(fmt::format("steady: the eigenvalues of the {0} x {0} one-revolution map (the Floquet "
+                                       "multipliers) did not converge (QR iteration)", phi.rows()));
+    const Eigen::VectorXcd ev = es.eigenvalues();
     f.multipliers.assign(ev.data(), ev.data() + ev.size());
     // u, v and a differ in scale by powers of the block's frequencies: equilibrate I - Phi by rows
     // and columns (as LAPACK's dgeequ) before the LU, so that rcond measures singularity, not units.
@@ -379,6 +406,7 @@ SteadyState shoot(SecondOrderSystem& sys, const Propagator& propagator, const Sh
         b.segment(at, pass.particular[k].size()) = pass.particular[k];
         at += pass.particular[k].size();
       }
+    require_finite_map(Eigen::MatrixXd(), b, propagator, o);
     const KrylovResult kr = gmres(op, b, o.krylov_tolerance, o.krylov_max_iterations);
     out.krylov_iterations = kr.iterations;
     const bool converged = kr.residual <= o.krylov_tolerance || kr.iterations < o.krylov_max_iterations;

@@ -34,18 +34,53 @@ std::vector<std::string> input_warnings(const Scene& scene) {
   const SceneNode& m = scene.mechanism;
   std::vector<SceneNode> materials;
   if (auto mat = m.find("material"); mat && mat->is_map()) materials.push_back(*mat);
-  double longest = 0;
-  std::string longest_name;
+  std::vector<std::pair<double, std::string>> long_links;  // the longest first
+  std::vector<std::string> deep_sections;
   if (auto links = m.find("links"); links && links->is_map())
     for (const std::string& name : links->keys()) {
       const SceneNode l = links->at(name);
       if (!l.is_map()) continue;
-      if (auto L = number_at(l, "length"); L && *L > longest) longest = *L, longest_name = name;
+      const std::optional<double> L = number_at(l, "length");
+      if (L && *L > kMaxPlausibleLength) long_links.emplace_back(*L, fmt::format("the {} is {:g} m long", name, *L));
       if (auto mat = l.find("material"); mat && mat->is_map()) materials.push_back(*mat);
+      // The section's depth in the mechanism's plane: a circle's diameter, a rectangle's height, or
+      // twice the fibre distance; the link's own section, else the mechanism's.
+      std::optional<SceneNode> section = l.find("section");
+      if (!section) section = m.find("section");
+      if (!L || !section || !section->is_map() || (l.has("rigid") && l.at("rigid").text() == "true"))
+        continue;
+      std::optional<double> depth;
+      if (auto c = section->find("circle")) depth = number_at(*c, "diameter");
+      else if (auto r = section->find("rectangle")) depth = number_at(*r, "height");
+      if (auto f = number_at(*section, "fibre_distance"); !depth && f) depth = 2 * *f;
+      if (depth && *L > 0 && *depth > kMaxDepthFraction * *L)
+        deep_sections.push_back(fmt::format("the {}'s section is {:g} m deep on a {:g} m link ({:.3g} % of its length)",
+                                            name, *depth, *L, 100 * *depth / *L));
     }
-  if (longest > kMaxPlausibleLength)
-    out.push_back(fmt::format("the {} is {:g} m long: lengths are read in metres (is the scene in millimetres?)",
-                              longest_name, longest));
+  if (auto g = number_at(m, "ground_length"); g && *g > kMaxPlausibleLength)
+    long_links.emplace_back(*g, fmt::format("the ground is {:g} m long", *g));
+  if (auto points = m.find("points"); points && points->is_map())
+    for (const std::string& name : points->keys()) {
+      const SceneNode p = points->at(name);
+      if (!p.is_sequence()) continue;
+      const std::vector<SceneNode> xy = p.items();
+      double far = 0;
+      for (const SceneNode& c : xy) try {
+          far = std::max(far, std::abs(c.number()));
+        } catch (const std::exception&) {
+        }
+      if (far > kMaxPlausibleLength) long_links.emplace_back(far, fmt::format("point {} is {:g} m from the origin", name, far));
+    }
+  if (!long_links.empty()) {
+    std::stable_sort(long_links.begin(), long_links.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+    std::vector<std::string> parts;
+    for (const auto& l : long_links) parts.push_back(l.second);
+    out.push_back(fmt::format("{}: lengths are read in metres (is the scene in millimetres?)", fmt::join(parts, ", ")));
+  }
+  if (!deep_sections.empty())
+    out.push_back(fmt::format("{}: beam theory (slender links, depth below {:g} % of the length) does not hold there; "
+                              "section sizes are read in metres (a diameter in millimetres?)",
+                              fmt::join(deep_sections, ", "), 100 * kMaxDepthFraction));
   for (const SceneNode& mat : materials) {
     if (auto E = number_at(mat, "E"); E && (*E < 1e8 || *E > 1e13))
       out.push_back(fmt::format("{}: E = {:g} Pa is outside [1e8, 1e13] Pa: E is read in pascals (steel: 2.1e11)",
@@ -155,6 +190,12 @@ std::vector<std::string> result_warnings(const std::vector<LinkDeflection>& link
                                 "the {:g} % where the model's small-deflection beam theory holds",
                                 l.name, l.max_deflection, l.t, 100 * l.max_deflection / l.length, l.length,
                                 100 * kMaxDeflectionFraction));
+  for (const LinkDeflection& l : links)
+    if (l.max_stress > kMaxPlausibleStress)
+      out.push_back(fmt::format("the {}'s stress {:.3g} MPa (t = {:.6g} s) passes the strength of any structural "
+                                "material (the strongest steels: about 2000 MPa): check the units of E, the sections "
+                                "and the masses",
+                                l.name, l.max_stress * 1e-6, l.stress_t));
   return out;
 }
 

@@ -4,7 +4,9 @@
 // in summary.json "warnings". They never change a result or the exit code.
 //
 // Checked before the run (input_warnings):
-//  - implausible units: a link longer than kMaxPlausibleLength (100 m; a scene in millimetres), E
+//  - implausible units: every link longer than kMaxPlausibleLength (100 m; a scene in
+//    millimetres), each named, and a section deeper than kMaxDepthFraction of its link's length
+//    (beam theory fails there; a diameter in millimetres on lengths in metres), E
 //    outside [1e8, 1e13] Pa (steel 2.1e11, polymers ~1e9..1e10), a density outside
 //    [100, 25000] kg/m^3 (the values are read in SI units);
 //  - a scheme known to overshoot: Wilson-theta extrapolates the load over theta dt, and on a
@@ -19,7 +21,8 @@
 //    the run (analyses/FrozenModes, the `info` frequencies), its largest value.
 // Checked after the run (result_warnings):
 //  - a deflection beyond kMaxDeflectionFraction (1 %) of the link's length: the linear,
-//    small-deflection beam theory of the model no longer holds there.
+//    small-deflection beam theory of the model no longer holds there;
+//  - a stress above kMaxPlausibleStress (5 GPa): beyond any structural material's strength.
 #include <string>
 #include <vector>
 
@@ -30,6 +33,13 @@ namespace flexlink {
 inline constexpr double kMaxPlausibleLength = 100.0;     // m
 inline constexpr double kMaxDeflectionFraction = 0.01;   // of the link length
 inline constexpr double kMinStepsPerPeriod = 10.0;       // of a link's lowest natural frequency
+// A section deeper than this fraction of its link's length: shear deformation and rotary inertia,
+// which slender-beam (Euler-Bernoulli) theory leaves out, are no longer small (Timoshenko's
+// correction to the first frequency is about 10 % at depth / length = 0.1 and grows as its square).
+inline constexpr double kMaxDepthFraction = 0.1;
+// A stress above any structural material's strength (the strongest steels: about 2 GPa): a slip in
+// units (E in MPa, a section in millimetres) rather than a result.
+inline constexpr double kMaxPlausibleStress = 5e9;       // Pa
 
 std::vector<std::string> input_warnings(const Scene& scene);
 
@@ -55,6 +65,7 @@ std::string forced_step_warning(const Scene& scene, double stable_dt);
 struct LinkDeflection {
   std::string name;
   double length = 0, max_deflection = 0, t = 0;
+  double max_stress = 0, stress_t = 0;  // Pa; 0 when stress is not computed
 };
 std::vector<std::string> result_warnings(const std::vector<LinkDeflection>& links);
 

@@ -29,6 +29,8 @@
 #include "analyses/Stability.hpp"
 #include "analyses/Warnings.hpp"
 #include "analyses/SteadyRun.hpp"
+#include "app/CountOption.hpp"
+#include "analyses/CycleChecks.hpp"
 
 namespace {
 
@@ -138,7 +140,7 @@ void walk_motion(const Scene& scene, Model& model) {
   const double dt = scene.dt();
   MotionWatch toggles(*model.mechanism);  // and between the steps, as run does
   for (long n = 0; n <= scene.steps; ++n) {
-    if (n % 1024 == 0) check_interrupt(fmt::format("while checking the motion (step {}, t = {:.6g} s)", n, dt * static_cast<double>(n)));
+    if (g_stop_signal) check_interrupt(fmt::format("while checking the motion (step {}, t = {:.6g} s)", n, dt * static_cast<double>(n)));
     model.system->set_time(dt * static_cast<double>(n));
     toggles.observe(model.system->rigid());
   }
@@ -154,7 +156,7 @@ MotionCheck check_motion(const Scene& scene, Model& model) {
   MotionWatch toggles(*model.mechanism);
   MotionCheck r;
   for (long n = 0; n <= scene.steps; ++n) {
-    if (n % 1024 == 0) check_interrupt(fmt::format("while checking the motion (step {}, t = {:.6g} s)", n, dt * static_cast<double>(n)));
+    if (g_stop_signal) check_interrupt(fmt::format("while checking the motion (step {}, t = {:.6g} s)", n, dt * static_cast<double>(n)));
     try {
       model.system->set_time(dt * static_cast<double>(n));
       toggles.observe(model.system->rigid());
@@ -292,9 +294,9 @@ int main(int argc, char** argv) {
     sub->add_option("-o,--out", out_dir, "output directory (default out/<scene name>/<subcommand>/)");
     if (shooting)
       sub->add_option("--steps-per-rev", cycle.steps_per_revolution,
-                      "time steps per revolution (default: the scene's dt, rounded)")->check(CLI::PositiveNumber);
-    sub->add_option("--modes", cycle.modes, "frequencies per link (default 3)")->check(CLI::Range(1, 1000));
-    sub->add_option("--angles", cycle.angles, "frozen crank angles per revolution (default 72)")->check(CLI::Range(1, 100000));
+                      "time steps per revolution (default: the scene's dt, rounded)")->transform(decimal_count(1, 2000000000));
+    sub->add_option("--modes", cycle.modes, "frequencies per link (default 3)")->transform(decimal_count(1, 1000));
+    sub->add_option("--angles", cycle.angles, "frozen crank angles per revolution (default 72)")->transform(decimal_count(1, 100000));
     sub->add_flag("--report", cycle.report, "also write report.html (plots) into the output directory");
   };
   CLI::App* steady = app.add_subcommand("steady", "periodic steady state at the scene's constant speed, Floquet stability");
@@ -304,9 +306,9 @@ int main(int argc, char** argv) {
   CLI::App* sweep = app.add_subcommand("sweep", "steady state, stability and frequencies over a range of speeds");
   add_cycle_args(sweep, true);
   sweep->add_option("--speed", speed_range, "FROM:TO:STEP in rad/s, or FROM:TO:STEPrpm")->required();
-  sweep->add_option("--jobs", sweep_options.jobs, "parallel speeds (default: every core)")->check(CLI::NonNegativeNumber);
+  sweep->add_option("--jobs", sweep_options.jobs, "parallel speeds (default 0: every core)")->transform(decimal_count(0, 4096));
   sweep->add_option("--harmonics", sweep_options.harmonics,
-                    "crank harmonics k omega, k = 1..K, of the Campbell diagram (default 10)")->check(CLI::Range(1, 1000));
+                    "crank harmonics k omega, k = 1..K, of the Campbell diagram (default 10)")->transform(decimal_count(1, 1000));
 
   if (unknown_command(app, argc, argv)) return 2;
   try {
@@ -352,6 +354,12 @@ int main(int argc, char** argv) {
           const auto crossings = campbell_crossings(results, sweep_options.harmonics);
           fmt::print("{}: {} speeds, {} not stable, {} Campbell crossings (k = 1..{}); wrote {}\n", scene_file,
                      results.size(), unstable, crossings.size(), sweep_options.harmonics, dir.string());
+          int open = 0;  // cycles that do not close: no peaks (sweep.csv's residual column)
+          for (const auto& r : results) open += r.verdict != "resonant" && !(r.residual <= kMaxClosingResidual);
+          if (open)
+            std::fprintf(stderr, "flexlink: warning: %d of %zu speeds have a cycle that does not close (residual above "
+                         "%.0e): sweep.csv leaves their peaks empty; use more --steps-per-rev\n",
+                         open, results.size(), kMaxClosingResidual);
         }
         return 0;
       }

@@ -61,6 +61,57 @@ double constant_drive_speed(const SceneNode& mechanism, const SceneNode& asker,
   return std::abs(omega);
 }
 
+// The first character of `name` that cannot stand in a column name of the CSV files (a C0 or C1
+// control character, DEL, or a byte that is not UTF-8), as "U+000A at character 3"; "" when none.
+// A comma or a double quote can: the CSV writers quote such a name (RFC 4180).
+std::string bad_name_character(const std::string& name) {
+  std::size_t i = 0, index = 0;
+  while (i < name.size()) {
+    ++index;
+    const auto b = static_cast<unsigned char>(name[i]);
+    int extra = b < 0x80 ? 0 : (b >> 5) == 0x6 ? 1 : (b >> 4) == 0xe ? 2 : (b >> 3) == 0x1e ? 3 : -1;
+    if (extra < 0 || i + static_cast<std::size_t>(extra) >= name.size())
+      return fmt::format("the byte 0x{:02x} (not UTF-8) at character {}", b, index);
+    unsigned cp = extra == 0 ? b : b & (0x3f >> extra);
+    for (int k = 1; k <= extra; ++k) {
+      const auto c = static_cast<unsigned char>(name[i + k]);
+      if ((c >> 6) != 0x2) return fmt::format("the byte 0x{:02x} (not UTF-8) at character {}", b, index);
+      cp = (cp << 6) | (c & 0x3f);
+    }
+    const bool overlong = (extra == 1 && cp < 0x80) || (extra == 2 && cp < 0x800) || (extra == 3 && cp < 0x10000);
+    if (overlong || cp > 0x10ffff || (cp >= 0xd800 && cp <= 0xdfff))
+      return fmt::format("the byte 0x{:02x} (not UTF-8) at character {}", b, index);
+    if (cp < 0x20 || (cp >= 0x7f && cp <= 0x9f) || cp == 0x2028 || cp == 0x2029)
+      return fmt::format("the control character U+{:04X} at character {}", cp, index);
+    i += static_cast<std::size_t>(extra) + 1;
+  }
+  return "";
+}
+
+// The names of the mechanism's links, joints, points and blocks become column names of the CSV
+// files and keys of summary.json: an empty one, or one holding a control character (a newline
+// would split the header line, a NUL end it), is refused where it is written.
+void check_names(const SceneNode& mechanism) {
+  if (!mechanism.is_map()) return;
+  for (const char* section : {"links", "joints", "points", "blocks"}) {
+    const auto named = mechanism.find(section);
+    if (!named || !named->is_map()) continue;
+    std::string what = section;
+    what.pop_back();  // "link", "joint", ...
+    for (const std::string& name : named->keys()) {
+      if (name.empty() || name.find_first_not_of(" ") == std::string::npos)
+        named->at(name).fail(fmt::format("a {} needs a name that is not empty or blank: the names head the columns "
+                                         "of the CSV files",
+                                         what));
+      const std::string bad = bad_name_character(name);
+      if (!bad.empty())
+        named->at(name).fail(fmt::format("the {} name '{}' holds {}: names head the columns of the CSV files; use "
+                                         "printable characters",
+                                         what, printable(name, 60), bad));
+    }
+  }
+}
+
 }  // namespace
 
 LinkSpec parse_link(const SceneNode& mechanism, const std::string& name, const std::string& form,
@@ -153,6 +204,7 @@ Scene load_scene(const SceneNode& root, const std::string& file) {
           .damping = {},
           .output = {}};
   if (!s.mechanism.is_map()) s.mechanism.fail("expected a map with a 'type'");
+  check_names(s.mechanism);
 
   if (auto m = root.find("model")) {
     m->allow({"form", "coriolis", "initial_acceleration", "torque_coupling", "geometric_stiffness", "element",

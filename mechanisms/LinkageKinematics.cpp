@@ -27,6 +27,9 @@ double deg(double rad) { return rad * 180.0 / kPi; }
 // far from the predictor or the branch indicator det(Phi_q) changes sign.
 constexpr double kMaxStep = 5.0 * kPi / 180.0;
 constexpr double kMinStep = 1e-10;
+// The largest crank rotation one evaluation continues through (rad): 100 revolutions, 7200 steps
+// at most (a few tens of milliseconds), so that an interrupt between evaluations is seen in time.
+constexpr double kMaxContinuation = 100 * 2 * kPi;
 // Below this reciprocal condition number of the scaled Jacobian the linkage is at a toggle or
 // lock-up: the joint forces grow as 1/rcond (the dedicated classes stop at sin = 1e-6 of the
 // toggle angle; rcond is of that order there).
@@ -89,8 +92,10 @@ LinkageKinematics::LinkageKinematics(LinkageSpec spec, const DriveValue& start, 
   if (newton(drawn.q, drawn_theta_, kAssemblyIterations, &res, &row) < 0)
     throw KinematicsError(fmt::format(
         "the linkage cannot assemble as drawn (crank angle {:.6g} deg, t = {:.6g} s): the loop-closure residual "
-        "stays at {:.3g} m at {} after {} Newton iterations; check the points and the link lengths",
-        deg(drawn_theta_), t_start, res, row_owner(row), kAssemblyIterations));
+        "stays at {} at {} after {} Newton iterations; check the points and the link lengths{}",
+        deg(drawn_theta_), t_start, std::isfinite(res) ? fmt::format("{:.3g} m", res) : std::string("a value that is not finite"),
+        row_owner(row), kAssemblyIterations,
+        std::isfinite(res) ? "" : " (coordinates too large for the loop equations: are they in metres?)"));
   drawn.lu = factor(drawn.q, &drawn.det_sign);
   cache_.push_back(drawn);
   // The start pose: checks the start angle can be reached on the drawn branch without a toggle.
@@ -456,6 +461,15 @@ LinkageKinematics::Factor LinkageKinematics::factor(const Eigen::VectorXd& q, do
 }
 
 LinkageKinematics::Solved LinkageKinematics::continue_to(const Solved& from, double theta, double t) const {
+  // Bounded work per evaluation: a crank that turns thousands of revolutions between two
+  // evaluated instants (omega0: 1e8 at a millisecond step) would take minutes of 5 deg steps, and
+  // no time step resolves such a motion anyway.
+  if (!(std::abs(theta - from.theta) <= kMaxContinuation))
+    throw KinematicsError(fmt::format(
+        "the crank turns {:.4g} revolutions between two evaluated instants (from {:.6g} deg to {:.6g} deg, t = "
+        "{:.6g} s), more than the {:.0f} the linkage's continuation follows at once: no time step resolves such a "
+        "motion; reduce the crank speed or the time step",
+        std::abs(theta - from.theta) / (2 * kPi), deg(from.theta), deg(theta), t, kMaxContinuation / (2 * kPi)));
   Solved cur = from;
   double step = kMaxStep;
   Eigen::VectorXd drive_unit = Eigen::VectorXd::Zero(rows_);

@@ -1,4 +1,5 @@
 #include "output/Recorder.hpp"
+#include "output/CsvField.hpp"
 
 #include <unistd.h>
 
@@ -71,7 +72,7 @@ void AtomicFile::commit() {
 namespace {
 void header(fmt::memory_buffer& b, const std::vector<std::string>& columns) {
   fmt::format_to(std::back_inserter(b), "t");
-  for (const auto& c : columns) fmt::format_to(std::back_inserter(b), ",{}", c);
+  for (const auto& c : columns) fmt::format_to(std::back_inserter(b), ",{}", csv_field(c));  // names may hold commas
   b.push_back('\n');
 }
 // The shortest text that reads back as exactly x (0.1, not 0.10000000000000001); -0 as 0. A

@@ -29,6 +29,7 @@
 #include "analyses/MotionWatch.hpp"
 #include "analyses/Simulation.hpp"
 #include "analyses/Stability.hpp"
+#include "analyses/CycleChecks.hpp"
 #include "analyses/SteadyRun.hpp"
 #include "core/Error.hpp"
 #include "core/Scene.hpp"
@@ -414,12 +415,11 @@ class MemoryRecording : public CycleRecording {
 
 // summary.json of `flexlink steady` or `modes` as a dict (same keys, no "files").
 py::dict cycle_summary_dict(const std::string& scene_file, const CycleSummary& s, const std::string& analysis) {
-  constexpr double kPi = 3.14159265358979323846;
   py::dict d;
   d["analysis"] = analysis;
   d["scene"] = scene_file;
   d["omega"] = s.omega;
-  d["rpm"] = s.omega * 30 / kPi;
+  d["rpm"] = rpm_of(s.omega);
   d["period"] = s.period;
   d["steps_per_revolution"] = s.steps;
   if (analysis == "steady") {
@@ -439,13 +439,16 @@ py::dict cycle_summary_dict(const std::string& scene_file, const CycleSummary& s
       x["rigid"] = true;
     } else {
       if (analysis == "steady") {
-        x["max_abs_deflection"] = l.peak_deflection;
-        x["point"] = l.peak_deflection_point;
-        x["crank_deg"] = l.peak_deflection_deg;
+        // No peak (a resonant speed): None, as summary.json's null.
+        auto value = [](double v) -> py::object { return std::isfinite(v) ? py::object(py::float_(v)) : py::none(); };
+        auto station = [](int p) -> py::object { return p > 0 ? py::object(py::int_(p)) : py::none(); };
+        x["max_abs_deflection"] = value(l.peak_deflection);
+        x["point"] = station(l.peak_deflection_point);
+        x["crank_deg"] = value(l.peak_deflection_deg);
         if (l.has_stress) {
-          x["max_abs_stress"] = l.peak_stress;
-          x["stress_point"] = l.peak_stress_point;
-          x["stress_crank_deg"] = l.peak_stress_deg;
+          x["max_abs_stress"] = value(l.peak_stress);
+          x["stress_point"] = station(l.peak_stress_point);
+          x["stress_crank_deg"] = value(l.peak_stress_deg);
         }
         x["rho"] = l.rho;
         x["verdict"] = l.verdict;
@@ -543,7 +546,6 @@ py::dict modes(const PyScene& ps, int modes, int angles) {
 // its verdict column apart, and the threads used. Ctrl-C in the main thread stops the sweep after
 // a whole step of the calling thread's speed (the other threads finish theirs).
 py::dict sweep(const PyScene& ps, const std::vector<double>& speeds, int jobs, long steps_per_rev, int modes, int angles) {
-  constexpr double kPi = 3.14159265358979323846;
   if (speeds.empty()) throw py::value_error("speeds must be a non-empty list of crank speeds (rad/s)");
   SignalCheck signals;
   const Scene first = ps.scene();
@@ -570,7 +572,7 @@ py::dict sweep(const PyScene& ps, const std::vector<double>& speeds, int jobs, l
   std::vector<std::string> verdicts;
   for (const CycleSummary& r : results) {
     values.push_back(r.omega);
-    values.push_back(r.omega * 30 / kPi);
+    values.push_back(rpm_of(r.omega));
     values.push_back(r.rho);
     verdicts.push_back(r.verdict);
     for (const SweepColumn& c : columns) values.push_back(c.value(r));

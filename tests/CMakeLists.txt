@@ -59,3 +59,14 @@ add_test(NAME cli.progress COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_pr
 add_test(NAME cli.output_integrity COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_output_integrity.sh
          $<TARGET_FILE:flexlink_cli> ${PROJECT_SOURCE_DIR}/input/vesal_fourbar.yaml)
 set_tests_properties(cli.output_integrity PROPERTIES TIMEOUT 300)
+# The constant-speed analyses on a new user's inputs: decimal whole numbers on the command line, no
+# peak (null, empty) where there is no cycle, sweep.csv's residual, SIGTERM in a linkage's
+# continuation within a second.
+add_test(NAME cli.cycle_inputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_cycle_inputs.sh
+         $<TARGET_FILE:flexlink_cli> ${PROJECT_SOURCE_DIR}/input)
+set_tests_properties(cli.cycle_inputs PROPERTIES TIMEOUT 300)
+# Unit slips named (every implausible length, a section deep against its link, a stress past any
+# material), and none on the shipped scenes.
+add_test(NAME cli.unit_warnings COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_unit_warnings.sh
+         $<TARGET_FILE:flexlink_cli> ${PROJECT_SOURCE_DIR}/input)
+set_tests_properties(cli.unit_warnings PROPERTIES TIMEOUT 300)

@@ -60,6 +60,8 @@ class Scene:
 
     def update(self, values: Mapping) -> "Scene":
         """Sets several keys at once (in order) and checks the scene once; returns the scene."""
+        if not isinstance(values, Mapping):
+            raise TypeError(f"update takes a mapping of keys to values, not {type(values).__name__}")
         texts = [_flexlink.Scene.override_text(str(k), _plain(v)) for k, v in values.items()]
         self._core.set_overrides(texts)
         return self
@@ -307,9 +309,39 @@ def rpm(speeds):
     import numpy as np
 
     factor = math.pi / 30
-    if isinstance(speeds, numbers.Real) and not isinstance(speeds, bool):
+    if _is_number(speeds):
         return factor * float(speeds)
-    return factor * np.asarray(speeds, dtype=np.float64)
+    return factor * _numbers_array(speeds, "rpm() takes a number of rpm or a list or array of them")
+
+
+def _is_number(x) -> bool:
+    """A real number: not a bool (True is no speed), not None, not a string."""
+    import numpy as np
+
+    return isinstance(x, (numbers.Real, np.integer, np.floating)) and not isinstance(x, (bool, np.bool_))
+
+
+def _numbers_array(values, what: str):
+    """values (a list, tuple, range or array of real numbers) as a float64 array; TypeError naming
+    the first value that is not one (a string, a bool, None), or when values is not a sequence."""
+    import numpy as np
+
+    if isinstance(values, np.ndarray):
+        if values.dtype.kind not in "iuf":
+            raise TypeError(f"{what}, not an array of {values.dtype}")
+        return values.astype(np.float64)
+    if isinstance(values, (str, bytes)) or not hasattr(values, "__iter__"):
+        raise TypeError(f"{what}, not {values!r}")
+    items = list(values)
+    for i, x in enumerate(items):
+        if isinstance(x, (list, tuple, np.ndarray)):  # nested: the caller's shape check names it
+            try:
+                return np.asarray(items, dtype=np.float64)
+            except (TypeError, ValueError):
+                raise TypeError(f"{what}: item {i} is {x!r}") from None
+        if not _is_number(x):
+            raise TypeError(f"{what}: item {i} is {x!r}, not a number")
+    return np.array([float(x) for x in items], dtype=np.float64)
 
 
 def speed_range(text: str):
@@ -337,12 +369,10 @@ def sweep(scene: Scene, speeds, jobs: int | None = None, steps_per_rev: int | No
     if isinstance(speeds, (str, bytes)):
         raise TypeError("speeds must be a list or array of crank speeds in rad/s (speed_range() reads "
                         "the CLI's FROM:TO:STEP text)")
-    try:
-        values = np.asarray(speeds, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise TypeError(f"speeds must be a list or array of numbers (rad/s), not {speeds!r}") from None
-    if values.ndim == 0:
-        values = values.reshape(1)
+    if _is_number(speeds) or (isinstance(speeds, np.ndarray) and speeds.ndim == 0):
+        raise TypeError(f"speeds must be a list or array of crank speeds in rad/s, not the number {speeds!r} "
+                        f"(write [{speeds!r}])")
+    values = _numbers_array(speeds, "speeds must be a list or array of numbers (crank speeds in rad/s)")
     if values.ndim != 1 or values.size == 0:
         raise ValueError(f"speeds must be a non-empty 1-D list of crank speeds, found shape {values.shape}")
     if values.size > 100000:

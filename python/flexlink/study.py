@@ -19,6 +19,7 @@ from collections.abc import Mapping, Sequence
 import concurrent.futures as cf
 import itertools
 import math
+import numbers
 import multiprocessing
 import os
 import signal
@@ -173,6 +174,10 @@ def study(scene, grid: Mapping[str, Sequence], analysis: str = "run", executor=N
         n_workers = getattr(executor, "_max_workers", None) or _local_workers()
     if chunksize is None:
         chunksize = max(1, min(64, math.ceil(len(cases) / (4 * n_workers))))
+    elif isinstance(chunksize, bool) or not isinstance(chunksize, numbers.Integral):
+        raise TypeError(f"chunksize must be a whole number of cases, not {chunksize!r}")
+    elif chunksize < 1:
+        raise ValueError(f"chunksize must be at least 1 case a task, found {chunksize}")
     chunks = [cases[i:i + chunksize] for i in range(0, len(cases), chunksize)]
 
     rows: list[dict] = []

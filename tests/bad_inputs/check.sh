@@ -33,7 +33,8 @@ for scene in "${scenes[@]}"; do
   mkdir "$tmp"
   args=${args//\{self\}/$scene}; args=${args//\{tmp\}/$tmp}
   # shellcheck disable=SC2086
-  (cd "$tmp" && "$bin" "$command" "$scene" $args >"$tmp/stdout" 2>"$tmp/stderr")
+  # A case that never ends (an endless loop deaf to SIGTERM) is killed after 120 s and fails.
+  (cd "$tmp" && timeout -s KILL 120 "$bin" "$command" "$scene" $args >"$tmp/stdout" 2>"$tmp/stderr")
   code=$?
   mapfile -t err_lines <"$tmp/stderr"
   err=${err_lines[0]:-}

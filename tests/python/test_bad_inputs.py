@@ -15,7 +15,10 @@ BAD = sorted((SOURCE / "tests" / "bad_inputs").glob("*.yaml"))
 # Errors of the command line and of the output directory: the Python module has neither.
 CLI_ONLY = {"63_unwritable_output_directory.yaml": "the output directory (Python results stay in memory)",
             "73_unknown_command_line_option.yaml": "a command-line option",
-            "79_unknown_command.yaml": "a subcommand of the command line"}
+            "79_unknown_command.yaml": "a subcommand of the command line",
+            "113_steady_steps_per_rev_zero.yaml": "a command-line number (steps_per_rev=0: test_steady.py)",
+            "114_sweep_jobs_negative.yaml": "a command-line number (jobs=-1: test_steady.py)",
+            "115_steady_steps_per_rev_hex.yaml": "a command-line number's text"}
 
 
 def header(scene: Path) -> dict:
@@ -54,8 +57,15 @@ def test_bad_input_raises_the_cli_message(cli, tmp_path, scene):
         s = flexlink.load(scene)
         for text in sets:
             s.override(text)  # the CLI's text as given
+        option = {a: argv[i + 1] for i, a in enumerate(argv[:-1]) if a.startswith("--")}
+        steps = int(option["--steps-per-rev"]) if "--steps-per-rev" in option else None
         if h["command"] == "run":
             flexlink.run(s)
+        elif h["command"] == "steady":
+            flexlink.steady(s, steps_per_rev=steps)
+        elif h["command"] == "sweep":
+            flexlink.sweep(s, flexlink.speed_range(option["--speed"]), steps_per_rev=steps,
+                           jobs=int(option.get("--jobs", 0)))
         else:
             s.validate()
     assert str(e.value) == expected
