@@ -66,6 +66,8 @@ def test_bad_input_raises_the_cli_message(cli, tmp_path, scene):
         elif h["command"] == "sweep":
             flexlink.sweep(s, flexlink.speed_range(option["--speed"]), steps_per_rev=steps,
                            jobs=int(option.get("--jobs", 0)))
+        elif h["command"] == "fatigue":
+            flexlink.fatigue(s)
         else:
             s.validate()
     assert str(e.value) == expected
