@@ -14,6 +14,7 @@
 #include "output/JsonText.hpp"
 #include "output/OutputDirectory.hpp"
 #include "output/Report.hpp"
+#include "analyses/Accuracy.hpp"
 #include "integrators/IntegratorRegistry.hpp"
 #include "integrators/Newmark.hpp"
 #include "mechanisms/MechanismRegistry.hpp"
@@ -48,8 +49,7 @@ Model build_model(const Scene& scene) {
     m.system = std::make_unique<ElasticModel>(m.mechanism, std::move(parts->elements), scene.damping.mass,
                                               scene.damping.stiffness, scene.model.geometric_stiffness);
   }
-  m.integrator = scene.integrator ? integrators().make(*scene.integrator)
-                                  : std::make_unique<Newmark>(0.25, 0.5);
+  m.integrator = scene.integrator ? integrators().make(*scene.integrator) : default_integrator(scene);
   m.solver = make_linear_solver(scene.solver, m.system->symmetric());
   bool any_stress = false;
   for (int k = 0; k < m.system->element_count(); ++k) any_stress |= (m.system->element(k).output_fields() & kStress) != 0;

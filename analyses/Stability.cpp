@@ -32,6 +32,7 @@ StabilityReport stability_report(const Scene& scene, Model& model, const SampleC
     const double t = t_last * static_cast<double>(k) / static_cast<double>(samples);
     if (on_sample) on_sample(k, t);
     model.system->set_time(t);
+    if (k > 0 && model.system->matrix_revision() != revision) r.time_varying = true;
     if (k == 0 || model.system->matrix_revision() != revision) w = estimate(*model.system);
     revision = model.system->matrix_revision();
     if (k == 0) r.omega_max_start = w;
@@ -58,6 +59,13 @@ StabilityReport stability_report(const Scene& scene, Model& model, const SampleC
     if (std::isfinite(bound))
       r.explicit_bounds.push_back({std::string("newmark preset=") + preset, bound, bound / r.omega_max});
   }
+  if (r.time_varying)
+    r.unconditional_note = fmt::format(
+        "unconditional stability holds for constant coefficients; this system's matrices change over the motion "
+        "(K(t)), where a scheme without numerical dissipation (newmark average acceleration, exponential_midpoint, "
+        "modal_exponential) can grow in the modes it does not resolve (omega dt > 1; omega_max dt = {:.3g} here): "
+        "the dissipative implicit schemes (generalized_alpha, hht, wilson_theta) damp them",
+        r.omega_max * r.dt);
   bool listed = false;  // the scene's scheme with the parameters of a line above (rk4, a preset)
   for (const ExplicitBound& b : r.explicit_bounds) listed |= b.integrator == r.integrator || b.omega_dt == r.integrator_omega_dt;
   if (std::isfinite(r.integrator_omega_dt) && !listed)
@@ -77,7 +85,7 @@ void require_stable_step(const Scene& scene) {
 }
 
 void require_stable_step(const Scene& scene, Model& model, const SampleCallback& on_sample) {
-  if (!scene.integrator) return;  // the default, Newmark's average acceleration, is unconditionally stable
+  if (!scene.integrator) return;  // the default (analyses/Accuracy's default_integrator) is implicit
   if (std::isinf(model.integrator->stability_limit())) return;
   const StabilityReport& r = stability_of(scene, model, on_sample);
   if (!std::isfinite(r.omega_max))

@@ -33,6 +33,10 @@ struct StabilityReport {
   double integrator_omega_dt = 0; // its bound (infinity: unconditionally stable / adaptive)
   std::vector<ExplicitBound> explicit_bounds;  // every registered scheme with a finite bound
   std::vector<std::string> unconditional;      // the registered schemes (defaults) with none
+  // The system's matrices change over the sampled motion (K(t)): "unconditionally stable" is a
+  // statement about constant coefficients, and `unconditional_note` says what holds here.
+  bool time_varying = false;
+  std::string unconditional_note;
 };
 
 struct Model;

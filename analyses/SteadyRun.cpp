@@ -12,6 +12,7 @@
 #include <optional>
 #include <thread>
 
+#include "analyses/Accuracy.hpp"
 #include "analyses/HighestFrequency.hpp"
 #include "core/Error.hpp"
 #include "output/JsonText.hpp"
@@ -59,11 +60,10 @@ class WatchedIntegrator final : public Integrator {
 
 Propagator propagator_for(const Scene& scene, const Model& model, const CycleOptions& o) {
   const LinearSolver* prototype = model.solver.get();
-  auto scheme = [&scene]() -> std::unique_ptr<Integrator> {
-    return scene.integrator ? integrators().make(*scene.integrator) : std::make_unique<Newmark>(0.25, 0.5);
-  };
-  // Decided from the scene's own scheme, the same with or without the wrapper.
-  const bool consistent = dynamic_cast<const Newmark*>(scheme().get()) != nullptr;
+  // The steady state's own scheme, chosen from the scene's physics (analyses/Accuracy), not its
+  // transient scheme; consistent steps decided from it, the same with or without the wrapper.
+  auto scheme = [&scene]() -> std::unique_ptr<Integrator> { return make_floquet_integrator(scene); };
+  const bool consistent = floquet_scheme(scene).consistent;
   return {[scheme, before = o.between_steps]() -> std::unique_ptr<Integrator> {
             std::unique_ptr<Integrator> inner = scheme();
             if (!before) return inner;
@@ -149,6 +149,20 @@ void write_cycle_summary(const Scene& scene, const CycleSummary& s, const fs::pa
                    "  \"rho\": {},\n  \"verdict\": \"{}\",\n  \"residual\": {},\n  \"replicated_copies\": {},\n"
                    "  \"krylov_revolutions\": {},\n",
                    num(s.rho), s.verdict, num(s.residual), s.copies, s.krylov_iterations);
+  if (analysis == "steady") {  // the accuracy of the steady state (analyses/Accuracy)
+    fmt::format_to(out,
+                   "  \"rho_estimated_error\": {},\n  \"accuracy\": {{\"target\": {}, \"steps\": \"{}\", "
+                   "\"refinement_steps_per_revolution\": {}, \"scheme\": \"{}\", \"dt\": {}, \"resolved_omega\": {}, "
+                   "\"lowest_first_omega\": {}, \"lowest_first_omega_dt\": {}, \"highest_first_omega\": {}, "
+                   "\"highest_first_omega_dt\": {}}},\n  \"warnings\": [",
+                   num(s.rho_estimated_error), num(s.accuracy_target), s.steps_automatic ? "automatic" : "given",
+                   s.refinement_steps, json_escape(s.floquet_scheme), num(s.period / static_cast<double>(s.steps)),
+                   num(s.resolved_omega), num(s.omega_matters), num(s.omega_matters * s.period / static_cast<double>(s.steps)),
+                   num(s.omega_highest), num(s.omega_highest * s.period / static_cast<double>(s.steps)));
+    for (std::size_t i = 0; i < s.warnings.size(); ++i)
+      fmt::format_to(out, "{}\"{}\"", i ? ", " : "", json_escape(s.warnings[i]));
+    fmt::format_to(out, "],\n");
+  }
   fmt::format_to(out, "  \"wall_seconds\": {:.6g},\n  \"links\": {{", s.wall_seconds);
   const std::vector<int> own = own_mode_sets(s.links.size(), s.modes);
   for (std::size_t k = 0; k < s.links.size(); ++k) {
@@ -160,11 +174,12 @@ void write_cycle_summary(const Scene& scene, const CycleSummary& s, const fs::pa
     }
     std::string sep;
     if (analysis == "steady") {
-      fmt::format_to(out, "\"max_abs_deflection\": {}, \"point\": {}, \"crank_deg\": {}", num(l.peak_deflection),
-                     l.peak_deflection_point, num(l.peak_deflection_deg));
+      fmt::format_to(out, "\"max_abs_deflection\": {}, \"max_abs_deflection_estimated_error\": {}, \"point\": {}, \"crank_deg\": {}",
+                     num(l.peak_deflection), num(l.peak_deflection_estimated_error), l.peak_deflection_point,
+                     num(l.peak_deflection_deg));
       if (l.has_stress)
-        fmt::format_to(out, ", \"max_abs_stress\": {}, \"stress_point\": {}, \"stress_crank_deg\": {}",
-                       num(l.peak_stress), l.peak_stress_point, num(l.peak_stress_deg));
+        fmt::format_to(out, ", \"max_abs_stress\": {}, \"max_abs_stress_estimated_error\": {}, \"stress_point\": {}, \"stress_crank_deg\": {}",
+                       num(l.peak_stress), num(l.peak_stress_estimated_error), l.peak_stress_point, num(l.peak_stress_deg));
       fmt::format_to(out, ", \"rho\": {}, \"verdict\": \"{}\"", num(l.rho), l.verdict);
       sep = ", ";
     }
@@ -192,14 +207,6 @@ ReportLines cycle_lines(const Scene& scene, const CycleSummary& s) {
           {"mechanism", s.mechanism},
           {"crank speed", fmt::format("{:.6g} rad/s ({:.6g} rpm), period {:.6g} s", s.omega, s.omega * 30 / kPi, s.period)},
           {"DOFs", std::to_string(s.dofs)}};
-}
-
-ShootingOptions shooting_options(const Scene& scene, const CycleOptions& o, double omega) {
-  ShootingOptions so;
-  so.t0 = 0;
-  so.period = 2 * kPi / omega;
-  so.steps = steps_per_revolution(scene, o);
-  return so;
 }
 
 // steady_scene's recording: the Recorder's CSV files in the (staging) directory and, for the
@@ -301,9 +308,7 @@ double constant_speed(const Scene& scene) {
 
 long steps_per_revolution(const Scene& scene, const CycleOptions& o) {
   if (o.steps_per_revolution > 0) return o.steps_per_revolution;
-  const double T = 2 * kPi / constant_speed(scene);
-  const double dt = scene.t_end / static_cast<double>(scene.steps);
-  return std::max<long>(16, std::lround(T / dt));
+  return accuracy_spec(scene).steps_per_revolution;
 }
 
 // A first frequency that rounding in K alone moves by more than 1 % (analyses/HighestFrequency's
@@ -369,33 +374,37 @@ CycleSummary steady_cycle(const Scene& scene, const CycleOptions& o, CycleRecord
   Model model = build_model(scene);
   CycleSummary s;
   s.omega = omega;
-  const ShootingOptions so = shooting_options(scene, o, omega);
-  s.period = so.period;
-  s.steps = so.steps;
+  s.period = 2 * kPi / omega;
   s.theta0 = model.mechanism->drive().at(0.0).theta;
   s.links = link_list(*model.system);
   s.mechanism = model.mechanism->describe();
   s.dofs = model.system->size();
   recording.start(scene, *model.system);
-  const SteadyState st = shoot(*model.system, propagator_for(scene, model, o), so, [&](long k, const State& x) {
+  // The steps for the accuracy target, the reported cycle last (analyses/Accuracy): only its
+  // closing revolution is recorded.
+  const StepChoice choice = accurate_cycle(scene, model, propagator_for(scene, model, o), omega, s.theta0, s.links,
+                                           steps_per_revolution(scene, o), [&](long k, long steps, const State& x) {
     recording.observe(model.system->rigid().t, x.u);  // the cycle's peaks over every computed step
-    if (k % scene.output.every == 0 || k == so.steps) recording.record(model.system->rigid(), x.u);
+    if (k % scene.output.every == 0 || k == steps) recording.record(model.system->rigid(), x.u);
   });
+  const SteadyState& st = choice.cycle.state;
+  apply_choice(choice, scene, s);
   fill_floquet(*model.system, st, s);
   for (const BlockFloquet& b : st.blocks)
     s.floquet.push_back({.name = model.system->elements_name(b.block.offset, b.block.size), .rho = b.rho, .verdict = to_string(b.verdict),
                          .ritz = b.krylov, .multipliers = b.multipliers});
+  // The peaks between the steps too (analyses/Accuracy's PeakTracker), the values the estimates are of.
   if (st.verdict != Verdict::resonant)
     for (std::size_t k = 0; k < s.links.size(); ++k) {
-      const LinkExtremes& x = recording.extremes()[k];
+      const LinkCycle& x = choice.cycle.links[k];
       LinkCycle& l = s.links[k];
-      l.peak_deflection = x.max_deflection;
-      l.peak_deflection_point = x.max_deflection_point;
-      l.peak_deflection_deg = crank_deg(s.theta0, omega, x.max_deflection_t);
-      l.has_stress = x.has_stress;
-      l.peak_stress = x.max_stress;
-      l.peak_stress_point = x.max_stress_point;
-      l.peak_stress_deg = crank_deg(s.theta0, omega, x.max_stress_t);
+      l.peak_deflection = x.peak_deflection;
+      l.peak_deflection_point = x.peak_deflection_point;
+      l.peak_deflection_deg = x.peak_deflection_deg;
+      l.has_stress = l.has_stress && recording.extremes()[k].has_stress;  // as the scene's output asks
+      l.peak_stress = x.peak_stress;
+      l.peak_stress_point = x.peak_stress_point;
+      l.peak_stress_deg = x.peak_stress_deg;
     }
   s.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return s;
@@ -516,33 +525,16 @@ CycleSummary cycle_at_speed(const Scene& scene, const CycleOptions& o) {
   Model model = build_model(scene);
   CycleSummary s;
   s.omega = omega;
-  const ShootingOptions so = shooting_options(scene, o, omega);
-  s.period = so.period;
-  s.steps = so.steps;
+  s.period = 2 * kPi / omega;
   s.links = link_list(*model.system);
-  const ElasticModel& m = *model.system;
   const double theta0 = s.theta0 = model.mechanism->drive().at(0.0).theta;
-  Eigen::VectorXd local;
-  StationOutput station;
-  const SteadyState st = shoot(*model.system, propagator_for(scene, model, o), so, [&](long, const State& x) {
-    for (int k = 0; k < m.element_count(); ++k) {
-      LinkCycle& l = s.links[k];
-      if (l.rigid) continue;
-      m.local_values(k, x.u, local);
-      m.element(k).output(local, kDeflection | (l.has_stress ? kStress : 0u), station);
-      Eigen::Index i = 0;
-      const double v = station.deflection.cwiseAbs().maxCoeff(&i);
-      if (v > l.peak_deflection)
-        l.peak_deflection = v, l.peak_deflection_point = static_cast<int>(i) + 1,
-        l.peak_deflection_deg = crank_deg(theta0, omega, x.t);
-      if (l.has_stress) {
-        const double sg = station.stress.cwiseAbs().maxCoeff(&i);
-        if (sg > l.peak_stress)
-          l.peak_stress = sg, l.peak_stress_point = static_cast<int>(i) + 1, l.peak_stress_deg = crank_deg(theta0, omega, x.t);
-      }
-    }
-  });
-  fill_floquet(m, st, s);
+  // The steps for the accuracy target (analyses/Accuracy); the peaks are the reported cycle's.
+  const StepChoice choice =
+      accurate_cycle(scene, model, propagator_for(scene, model, o), omega, theta0, s.links, steps_per_revolution(scene, o));
+  const SteadyState& st = choice.cycle.state;
+  s.links = choice.cycle.links;
+  apply_choice(choice, scene, s);
+  fill_floquet(*model.system, st, s);
   if (st.verdict == Verdict::resonant)
     for (LinkCycle& l : s.links) l.peak_deflection = l.peak_stress = std::numeric_limits<double>::quiet_NaN();
   frozen_cycle(model, omega, o, s.modes);
@@ -683,9 +675,13 @@ std::vector<SweepColumn> sweep_columns(const CycleSummary& first) {
     const LinkCycle& l = first.links[k];
     if (l.rigid) continue;
     c.push_back({l.name + ".max_abs_deflection", [k](const CycleSummary& r) { return r.links[k].peak_deflection; }});
+    c.push_back({l.name + ".max_abs_deflection_estimated_error",
+                 [k](const CycleSummary& r) { return r.links[k].peak_deflection_estimated_error; }});
     c.push_back({l.name + ".deflection_crank_deg", [k](const CycleSummary& r) { return r.links[k].peak_deflection_deg; }});
     if (l.has_stress) {
       c.push_back({l.name + ".max_abs_stress", [k](const CycleSummary& r) { return r.links[k].peak_stress; }});
+      c.push_back({l.name + ".max_abs_stress_estimated_error",
+                   [k](const CycleSummary& r) { return r.links[k].peak_stress_estimated_error; }});
       c.push_back({l.name + ".stress_crank_deg", [k](const CycleSummary& r) { return r.links[k].peak_stress_deg; }});
     }
     c.push_back({l.name + ".rho", [k](const CycleSummary& r) { return r.links[k].rho; }});
@@ -721,11 +717,12 @@ std::vector<CycleSummary> sweep_scene(const std::string& scene_file, const std::
     AtomicFile f(dir.staging(), "sweep.csv");
     auto out = std::back_inserter(f.buffer());
     const std::vector<SweepColumn> columns = sweep_columns(results.front());
-    fmt::format_to(out, "omega,rpm,rho,verdict");
+    fmt::format_to(out, "omega,rpm,rho,verdict,rho_estimated_error,steps_per_revolution");
     for (const SweepColumn& c : columns) fmt::format_to(out, ",{}", c.name);
     fmt::format_to(out, "\n");
     for (const CycleSummary& r : results) {
-      fmt::format_to(out, "{},{},{},{}", csv(r.omega), csv(r.omega * 30 / kPi), csv(r.rho), r.verdict);
+      fmt::format_to(out, "{},{},{},{},{},{}", csv(r.omega), csv(r.omega * 30 / kPi), csv(r.rho), r.verdict,
+                     csv(r.rho_estimated_error), r.steps);
       for (const SweepColumn& c : columns) fmt::format_to(out, ",{}", csv(c.value(r)));
       fmt::format_to(out, "\n");
     }

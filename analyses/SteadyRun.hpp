@@ -7,6 +7,7 @@
 // All three need `drive: {law: constant_speed}`; any other law is refused with the reason.
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -20,7 +21,8 @@
 namespace flexlink {
 
 struct CycleOptions {
-  long steps_per_revolution = 0;  // 0: the scene's dt, rounded to a whole number per revolution
+  // 0: the scene's accuracy.steps_per_revolution, or chosen for its accuracy target (analyses/Accuracy)
+  long steps_per_revolution = 0;
   int modes = 3;                  // frequencies per link
   int angles = 72;                // frozen instants per revolution for the frequencies
   bool report = false;            // also write report.html (output/AnalysisReport)
@@ -31,6 +33,8 @@ struct CycleOptions {
 
 // The crank speed of a constant_speed scene (rad/s); InputError naming drive.law otherwise.
 double constant_speed(const Scene& scene);
+// The explicit steps per revolution (options, then the scene's accuracy.steps_per_revolution), or 0:
+// chosen for the accuracy target.
 long steps_per_revolution(const Scene& scene, const CycleOptions& options);
 
 struct LinkCycle {
@@ -43,6 +47,9 @@ struct LinkCycle {
   int peak_stress_point = 0;
   double rho = 0;
   std::string verdict;
+  // Estimated relative errors (analyses/Accuracy: a refinement, Richardson); NaN: not estimated.
+  double peak_deflection_estimated_error = std::numeric_limits<double>::quiet_NaN();
+  double peak_stress_estimated_error = std::numeric_limits<double>::quiet_NaN();
 };
 
 // The natural frequencies of one independent diagonal block of the elastic system over a
@@ -75,6 +82,18 @@ struct CycleSummary {
   std::string mechanism;
   long dofs = 0;
   std::vector<MultiplierSet> floquet;
+  // The accuracy of the steady state (analyses/Accuracy; steady and sweep): the estimated relative
+  // error of rho (NaN: not estimated), the target, whether the steps were chosen for it, the
+  // refinement's partner, the scheme of the cycle and its monodromy, the frequency below which a
+  // mode has 20 steps per period, the lowest and highest first frozen frequency of the blocks at
+  // t = 0; and the warnings.
+  double rho_estimated_error = std::numeric_limits<double>::quiet_NaN();
+  double accuracy_target = 0;
+  bool steps_automatic = false;
+  long refinement_steps = 0;
+  std::string floquet_scheme;
+  double resolved_omega = 0, omega_matters = 0, omega_highest = 0;
+  std::vector<std::string> warnings;
 };
 
 // Frequencies of every diagonal block at `angles` crank angles over one revolution (theta0 + 360 k/angles):

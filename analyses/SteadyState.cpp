@@ -6,6 +6,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include "analyses/Integrate.hpp"
 #include "analyses/ReplicatedSystem.hpp"
@@ -257,6 +258,91 @@ KrylovResult gmres(HomogeneousRevolution& op, const Vector& b, double tol, int m
   return r;
 }
 
+// The largest-modulus multipliers of Phi on the chosen blocks by a shift-free Arnoldi iteration
+// on Phi's action (each product one homogeneous revolution), in the scaled state (u, dt v, dt^2 a)
+// so that the three parts have one unit. The start vector is Phi applied to a fixed pseudo-random
+// vector (in Phi's range: a has the consistent scale). The iteration stops when the Ritz value of
+// largest modulus has converged, ||Phi V y - theta V y|| <= tol |theta| ||y|| (the Arnoldi residual
+// |h_{k+1,k} y_k|), or on an invariant subspace; Ritz values of unconverged pairs are kept but the
+// verdict is taken from the largest modulus only once it has converged (else NumericalError).
+struct ArnoldiResult {
+  std::vector<std::complex<double>> ritz;  // by decreasing modulus
+  int iterations = 0;
+};
+
+ArnoldiResult dominant_multipliers(HomogeneousRevolution& op, const std::vector<DiagonalBlock>& blocks, double dt,
+                                   double tol, int max_iterations) {
+  const Eigen::Index n = op.size();
+  Vector scale(n);  // D: the scaled state is D z
+  Eigen::Index at = 0;
+  for (const DiagonalBlock& b : blocks) {
+    scale.segment(at, b.size).setConstant(1.0);
+    scale.segment(at + b.size, b.size).setConstant(dt);
+    scale.segment(at + 2 * b.size, b.size).setConstant(dt * dt);
+    at += 3 * b.size;
+  }
+  auto apply = [&](const Vector& y) -> Vector { return scale.cwiseProduct(op.apply(y.cwiseQuotient(scale))); };
+  Vector r(n);
+  std::uint64_t x = 0x9E3779B97F4A7C15ull;  // splitmix64: the same start on every machine
+  for (Eigen::Index i = 0; i < n; ++i) {
+    x += 0x9E3779B97F4A7C15ull;
+    std::uint64_t z = x;
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    z ^= z >> 31;
+    r[i] = static_cast<double>(z >> 11) * 0x1.0p-53 - 0.5;
+  }
+  r = scale.cwiseProduct(r);
+  Vector q = apply(r);
+  ArnoldiResult out;
+  double qn = q.norm();
+  if (!(qn > 0)) {  // Phi annihilates the start: every multiplier is 0 to working precision
+    out.ritz.assign(1, 0.0);
+    return out;
+  }
+  const int m = static_cast<int>(std::min<Eigen::Index>(n, max_iterations));
+  Eigen::MatrixXd V(n, m + 1);
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(m + 1, m);
+  V.col(0) = q / qn;
+  int k = 0;
+  bool converged = false;
+  while (k < m) {
+    Vector w = apply(V.col(k));
+    for (int pass = 0; pass < 2; ++pass)  // classical Gram-Schmidt, twice
+      for (int i = 0; i <= k; ++i) {
+        const double h = V.col(i).dot(w);
+        H(i, k) += h;
+        w -= h * V.col(i);
+      }
+    H(k + 1, k) = w.norm();
+    ++k;
+    const double hnorm = H.topLeftCorner(k + 1, k).norm();
+    const bool invariant = H(k, k - 1) <= 1e-14 * hnorm;
+    if (!invariant) V.col(k) = w / H(k, k - 1);
+    if (k >= 2 || invariant) {
+      Eigen::EigenSolver<Eigen::MatrixXd> es(H.topLeftCorner(k, k), true);
+      const Eigen::VectorXcd theta = es.eigenvalues();
+      Eigen::Index top = 0;
+      theta.cwiseAbs().maxCoeff(&top);
+      const Eigen::VectorXcd y = es.eigenvectors().col(top);
+      const double residual = std::abs(H(k, k - 1) * y[k - 1]) / y.norm();
+      out.ritz.assign(theta.data(), theta.data() + theta.size());
+      if (invariant || residual <= tol * std::max(std::abs(theta[top]), 1e-300)) {
+        converged = true;
+        break;
+      }
+    }
+  }
+  out.iterations = k;
+  if (!converged)
+    throw NumericalError(fmt::format(
+        "the Floquet multipliers of a block of {} states did not converge in {} revolutions of the Arnoldi iteration; "
+        "use fewer points or elements per link",
+        n, k));
+  std::sort(out.ritz.begin(), out.ritz.end(), [](const auto& a, const auto& b) { return std::abs(a) > std::abs(b); });
+  return out;
+}
+
 // Diagonal similarity D^-1 A D with powers of 2 that makes rows and columns of comparable norm
 // (B. N. Parlett, C. Reinsch, Numer. Math. 13, 1969; LAPACK dgebal without the permutation):
 // Phi mixes u, v and a, whose scales differ by powers of the block's highest frequency, and Eigen's
@@ -383,12 +469,28 @@ SteadyState shoot(SecondOrderSystem& sys, const Propagator& propagator, const Sh
     out.krylov_iterations = kr.iterations;
     const bool converged = kr.residual <= o.krylov_tolerance || kr.iterations < o.krylov_max_iterations;
     at = 0;
+    const double dt = o.period / static_cast<double>(o.steps);
     for (std::size_t k = 0; k < pass.blocks.size(); ++k) {
       if (pass.dense[k]) continue;
       BlockFloquet& f = out.blocks[k];
       f.krylov = true;
-      f.multipliers = kr.ritz;  // of the joint space: every large block gets the same estimate
-      f.rcond = converged ? kr.rcond : 0.0;
+      // The multipliers of this block alone, the largest first (the GMRES space's Ritz values are
+      // those of the modes the load excites, and miss the others).
+      HomogeneousRevolution alone(sys, propagator, o, {f.block});
+      const ArnoldiResult ar = dominant_multipliers(alone, {f.block}, dt, o.arnoldi_tolerance, o.krylov_max_iterations);
+      out.krylov_iterations += ar.iterations;
+      f.multipliers = ar.ritz;
+      // Singular to working precision only through a multiplier at 1 (decide()), or when GMRES did
+      // not converge. The smallest singular value of GMRES's Hessenberg matrix is no measure of it:
+      // it is taken in the unscaled (u, v, a), whose parts differ by powers of the block's
+      // frequencies (the dense path equilibrates rows and columns), and it reported the damped
+      // 121-point rod's I - Phi singular (rcond 1e-7 and 0). For the normal part of Phi,
+      // sigma_min / sigma_max of I - Phi is min |1 - lambda| / (1 + rho): that estimate.
+      {
+        double d = std::numeric_limits<double>::infinity(), r = 0;
+        for (const auto& l : ar.ritz) d = std::min(d, std::abs(1.0 - l)), r = std::max(r, std::abs(l));
+        f.rcond = converged ? std::min(1.0, d / (1 + r)) : 0.0;
+      }
       decide(f);
       if (f.verdict != Verdict::resonant) place(f.block, kr.z, at);
       at += 3 * f.block.size;

@@ -60,6 +60,9 @@ struct ShootingOptions {
   int dense_state_limit = 300;
   double krylov_tolerance = 1e-12;  // GMRES: relative residual of the shooting equations
   int krylov_max_iterations = 400;
+  // Arnoldi on Phi's action for a matrix-free block's multipliers: the largest-modulus Ritz value's
+  // residual relative to it.
+  double arnoldi_tolerance = 1e-11;
 };
 
 enum class Verdict { stable, neutral, unstable, resonant };

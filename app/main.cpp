@@ -32,6 +32,9 @@
 
 namespace {
 
+// An estimated relative error as the CLI prints it: "1.2e-05", or "n/a" when not estimated.
+std::string estimate_text(double e) { return std::isfinite(e) ? fmt::format("{:.2g}", e) : std::string("n/a"); }
+
 using namespace flexlink;
 
 // Set by the signal handler, read between steps. A signal handler can only talk to the program
@@ -232,6 +235,7 @@ void print_info(const std::string& scene_file, const Scene& scene, bool quiet) {
   std::string unconditional;
   for (const std::string& key : st.unconditional) unconditional += (unconditional.empty() ? "" : ", ") + key;
   if (!unconditional.empty()) fmt::print("stable_dt    any dt (unconditionally stable or step-controlled): {}\n", unconditional);
+  if (!st.unconditional_note.empty()) fmt::print("             {}\n", st.unconditional_note);
   // First natural frequency of each elastic block frozen at t = 0 (analyses/FrozenModes: banded
   // dsbgvx above its dense limit, so a 20 000-point link costs one band reduction).
   check_interrupt("before the eigen solve at t = 0");
@@ -358,15 +362,20 @@ int main(int argc, char** argv) {
       const CycleSummary r = *steady ? steady_scene(scene, dir, cycle) : modes_scene(scene, dir, cycle);
       if (!quiet) {
         fmt::print("{}: omega = {:.6g} rad/s ({:.6g} rpm){}\n", scene_file, r.omega, r.omega * 30 / 3.14159265358979323846,
-                   *steady ? fmt::format(", {} steps/rev, rho = {:.6g} ({}), residual {:.2e}", r.steps, r.rho, r.verdict, r.residual)
+                   *steady ? fmt::format(", {} steps/rev ({}), rho = {:.6g} ({}, est. error {}), residual {:.2e}", r.steps,
+                                         r.steps_automatic ? "chosen for accuracy " + fmt::format("{:g}", r.accuracy_target) : "given",
+                                         r.rho, r.verdict, estimate_text(r.rho_estimated_error), r.residual)
                            : "");
         for (const LinkCycle& l : r.links)
           if (*steady && !l.rigid)
-            fmt::print("  {:<8} max |v| = {:.6e} m at point {} ({:.1f} deg){}\n", l.name, l.peak_deflection,
-                       l.peak_deflection_point, l.peak_deflection_deg,
-                       l.has_stress ? fmt::format(", max |stress| = {:.6e} Pa at point {} ({:.1f} deg)", l.peak_stress,
+            fmt::print("  {:<8} max |v| = {:.6e} m (est. error {}) at point {} ({:.1f} deg){}\n", l.name, l.peak_deflection,
+                       estimate_text(l.peak_deflection_estimated_error), l.peak_deflection_point, l.peak_deflection_deg,
+                       l.has_stress ? fmt::format(", max |stress| = {:.6e} Pa (est. error {}) at point {} ({:.1f} deg)",
+                                                  l.peak_stress, estimate_text(l.peak_stress_estimated_error),
                                                   l.peak_stress_point, l.peak_stress_deg)
                                     : "");
+        for (const std::string& w : r.warnings)  // the accuracy's (analyses/Accuracy)
+          std::fprintf(stderr, "flexlink: warning: %s\n", printable(w, w.size()).c_str());
         // modes: the first frequency's range of every link, or of the coupled system of links
         // that share hinges.
         for (const ModeSet& set : r.modes)

@@ -140,7 +140,8 @@ Scene load_scene(const std::string& file, const std::vector<std::string>& overri
 }
 
 Scene load_scene(const SceneNode& root, const std::string& file) {
-  root.allow({"schema", "mechanism", "model", "damping", "time", "integrator", "solver", "output", "gravity"});
+  root.allow({"schema", "mechanism", "model", "damping", "time", "integrator", "solver", "output", "gravity",
+              "accuracy"});  // accuracy: read by analyses/Accuracy (steady, sweep)
   const long schema = root.at("schema").integer(1, 1000);
   if (schema != 1) root.at("schema").fail("this flexlink reads schema 1");
 

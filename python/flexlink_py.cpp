@@ -412,6 +412,9 @@ class MemoryRecording : public CycleRecording {
   std::optional<RecordRows> rows_;
 };
 
+// An estimated relative error, or None when not estimated (analyses/Accuracy).
+py::object estimate_or_none(double e) { return std::isfinite(e) ? py::object(py::float_(e)) : py::object(py::none()); }
+
 // summary.json of `flexlink steady` or `modes` as a dict (same keys, no "files").
 py::dict cycle_summary_dict(const std::string& scene_file, const CycleSummary& s, const std::string& analysis) {
   constexpr double kPi = 3.14159265358979323846;
@@ -424,6 +427,22 @@ py::dict cycle_summary_dict(const std::string& scene_file, const CycleSummary& s
   d["steps_per_revolution"] = s.steps;
   if (analysis == "steady") {
     d["rho"] = s.rho;
+    // The accuracy of the steady state (analyses/Accuracy), as summary.json has it.
+    d["rho_estimated_error"] = estimate_or_none(s.rho_estimated_error);
+    py::dict a;
+    const double dt = s.period / static_cast<double>(s.steps);
+    a["target"] = s.accuracy_target;
+    a["steps"] = s.steps_automatic ? "automatic" : "given";
+    a["refinement_steps_per_revolution"] = s.refinement_steps;
+    a["scheme"] = s.floquet_scheme;
+    a["dt"] = dt;
+    a["resolved_omega"] = s.resolved_omega;
+    a["lowest_first_omega"] = s.omega_matters;
+    a["lowest_first_omega_dt"] = s.omega_matters * s.period / static_cast<double>(s.steps);  // as summary.json
+    a["highest_first_omega"] = s.omega_highest;
+    a["highest_first_omega_dt"] = s.omega_highest * s.period / static_cast<double>(s.steps);
+    d["accuracy"] = a;
+    d["warnings"] = s.warnings;
     d["verdict"] = s.verdict;
     d["residual"] = s.residual;
     d["replicated_copies"] = s.copies;
@@ -440,10 +459,12 @@ py::dict cycle_summary_dict(const std::string& scene_file, const CycleSummary& s
     } else {
       if (analysis == "steady") {
         x["max_abs_deflection"] = l.peak_deflection;
+        x["max_abs_deflection_estimated_error"] = estimate_or_none(l.peak_deflection_estimated_error);
         x["point"] = l.peak_deflection_point;
         x["crank_deg"] = l.peak_deflection_deg;
         if (l.has_stress) {
           x["max_abs_stress"] = l.peak_stress;
+          x["max_abs_stress_estimated_error"] = estimate_or_none(l.peak_stress_estimated_error);
           x["stress_point"] = l.peak_stress_point;
           x["stress_crank_deg"] = l.peak_stress_deg;
         }
@@ -563,7 +584,7 @@ py::dict sweep(const PyScene& ps, const std::vector<double>& speeds, int jobs, l
     throw py::error_already_set();
   }
   // The columns of sweep.csv (analyses/SteadyRun.cpp, sweep_scene), verdict apart.
-  std::vector<std::string> names{"omega", "rpm", "rho"};
+  std::vector<std::string> names{"omega", "rpm", "rho", "rho_estimated_error", "steps_per_revolution"};
   const std::vector<SweepColumn> columns = sweep_columns(results.front());
   for (const SweepColumn& c : columns) names.push_back(c.name);
   std::vector<double> values;
@@ -572,6 +593,8 @@ py::dict sweep(const PyScene& ps, const std::vector<double>& speeds, int jobs, l
     values.push_back(r.omega);
     values.push_back(r.omega * 30 / kPi);
     values.push_back(r.rho);
+    values.push_back(r.rho_estimated_error);  // analyses/Accuracy
+    values.push_back(static_cast<double>(r.steps));
     verdicts.push_back(r.verdict);
     for (const SweepColumn& c : columns) values.push_back(c.value(r));
   }

@@ -47,7 +47,10 @@ TEST(AnalysesSweep, SteadyWritesTheCycleWithRunsColumns) {
   const Scene scene = load_scene(kScene, kDamped);
   const CycleSummary s = steady_scene(scene, dir, {});
   EXPECT_EQ(s.verdict, "stable");
-  EXPECT_EQ(s.steps, 720);
+  // No step count given: chosen for the accuracy target (analyses/Accuracy), no longer the scene's dt.
+  EXPECT_TRUE(s.steps_automatic);
+  EXPECT_EQ(s.steps % 8, 0);
+  EXPECT_LE(s.rho_estimated_error * s.rho, s.accuracy_target);
   const std::string deflection = read_file(dir / "deflection.csv");
   EXPECT_EQ(deflection.substr(0, deflection.find(',')), "t");
   EXPECT_NE(deflection.find("rod.11"), std::string::npos);

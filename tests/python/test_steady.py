@@ -47,8 +47,11 @@ def test_steady_equals_the_cli_files_bit_for_bit(cli, tmp_path, steps_per_rev):
     args = [] if steps_per_rev is None else ["--steps-per-rev", str(steps_per_rev)]
     cli_run(cli, "steady", tmp_path, *args)
     r = flexlink.steady(damped_seed(), steps_per_rev=steps_per_rev)
-    n = 16 if steps_per_rev is None else steps_per_rev  # the seed's dt 0.1 s: T / dt rounded, at least 16
-    assert len(r.time) == n + 1 and r.time[0] == 0 and r.time[-1] == pytest.approx(2 * math.pi / 20, abs=0)
+    # no count: chosen for the accuracy target (analyses/Accuracy), no longer from the scene's dt
+    n = r.summary["steps_per_revolution"] if steps_per_rev is None else steps_per_rev
+    assert (r.summary["accuracy"]["steps"] == "automatic") == (steps_per_rev is None)
+    # the last row at T up to the rounding of T k / n (exact for some n only)
+    assert len(r.time) == n + 1 and r.time[0] == 0 and r.time[-1] == pytest.approx(2 * math.pi / 20, rel=2e-16)
     for field, array in [("deflection", r.deflection), ("moment", r.moment), ("stress", r.stress)]:
         header, csv = read_csv(tmp_path / f"{field}.csv")
         assert header == ["t", *r.columns[field]]
@@ -73,9 +76,13 @@ def test_steady_equals_the_cli_files_bit_for_bit(cli, tmp_path, steps_per_rev):
     assert list(peaks.index) == ["crank", "coupler", "rocker"]
     coupler = summary["links"]["coupler"]
     assert peaks.loc["coupler", "max_abs_stress"] == coupler["max_abs_stress"]
+    # The summary's peak is the largest value between the steps too (the cubic through the steps'
+    # values and rates, analyses/Accuracy): at least the recorded rows' largest, and next to it.
     j = r.columns["stress"].index(f"coupler.{coupler['stress_point']}")
     k = int(np.argmax(np.abs(r.stress[:, j])))
-    assert abs(r.stress[k, j]) == coupler["max_abs_stress"] and r.crank_deg[k] == coupler["stress_crank_deg"]
+    assert coupler["max_abs_stress"] >= abs(r.stress[k, j]) > (1 - 1e-3) * coupler["max_abs_stress"]
+    step_deg = math.degrees(2 * math.pi / n)
+    assert abs((coupler["stress_crank_deg"] - r.crank_deg[k] + 180) % 360 - 180) <= step_deg
 
 
 def test_steady_output_selection_like_the_cli(cli, tmp_path):
