@@ -24,6 +24,11 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // more and converges worse: on the damped seed at 10 rad/s rho(N) at N = 250..8000 has differences
 // shrinking by 3.8-4.0 per halving at 0.8, by 2.2-3.6 at 0.5, and is not monotone at 0.
 constexpr double kDampedRhoInf = 0.8;
+// The first guess of the steps is this many times below the phase-error estimate: peaks usually
+// converge faster than that estimate says (the undamped seed's at 5..60 rad/s had estimated errors of
+// 1e-8..1e-7 at the full guess), and the refinement grows a guess that is too small at a fraction of
+// the cost of starting too high.
+constexpr double kGuessDivisor = 4;
 
 SceneNode scheme_node(const Scene& scene) {
   YAML::Node node;
@@ -251,7 +256,7 @@ CycleErrors richardson(const CycleValues* quarter, const CycleValues& half, cons
 
 long initial_steps(double omega_matters, double omega, double target) {
   const double w = std::max(omega_matters, omega);
-  const double per_revolution = 2 * std::numbers::pi * w / (omega * std::sqrt(12 * target));
+  const double per_revolution = 2 * std::numbers::pi * w / (omega * std::sqrt(12 * target)) / kGuessDivisor;
   const double n = std::clamp(std::ceil(per_revolution), 32.0, 1e8);
   const long steps = static_cast<long>(n);
   return steps + (steps % 8 ? 8 - steps % 8 : 0);
@@ -292,6 +297,12 @@ StepChoice choose_and_run(const std::function<CycleValues(long, bool)>& run, lon
   if (n <= 0) {
     choice.automatic = true;
     n = initial_steps(omega_matters, omega, target);
+    // The growth stops at 4 times the phase-error estimate's count (kGuessDivisor 4: 16 times the
+    // first guess), at least 4096: an undamped scene near a resonance has peaks that move with any
+    // change of the discrete frequencies (the damped seed's 100-speed sweep never reaches it; the
+    // undamped one went to 41 752 steps at 22.6 rad/s without it). Beyond it the values carry their
+    // estimate and a warning.
+    const long cap = std::max<long>(4096, 16 * n);
     // The cycle at n / 2 with its estimate (from n / 8 and n / 4) predicts the error at n; n grows
     // until the prediction meets the target.
     for (int refinement = 0; refinement < 6; ++refinement) {
@@ -300,7 +311,8 @@ StepChoice choose_and_run(const std::function<CycleValues(long, bool)>& run, lon
       if (at(n / 2).state.verdict == Verdict::resonant || !(predicted > target)) break;
       // Grow by the ratio the order says, with a margin; at least by half.
       const double grow = std::max(1.5, 1.2 * std::sqrt(predicted / target));
-      const double next = std::min(std::ceil(static_cast<double>(n) * grow), 4e8);
+      if (n >= cap) break;
+      const double next = std::min(std::ceil(static_cast<double>(n) * grow), static_cast<double>(cap));
       n = static_cast<long>(next);
       n += n % 8 ? 8 - n % 8 : 0;
     }
