@@ -6,8 +6,12 @@
 #    summary.json, empty fields in sweep.csv (not 0, not a crank angle of 0);
 #  - sweep.csv has a residual column: a cycle that closes has it far below 1e-6 and its peaks,
 #    one that does not (1 step per revolution) has it above and no peaks;
+#  - the steady state is computed by its own scheme (analyses/Accuracy), whatever the scene's
+#    transient integrator: an explicit scheme, rk4 at a step past its stable limit and
+#    modal_exponential give the cycle of the default scene (they were refused, or looped on an
+#    exploding map, before the steady state chose its scheme);
 #  - SIGTERM or SIGINT during the continuation of a linkage whose crank turns 16 revolutions per
-#    step (validate): exit 130 within a second.
+#    step (validate): exit 130 (SIGINT) or 143 (SIGTERM) within a second.
 #   tests/cli/check_cycle_inputs.sh build/flexlink input
 set -uo pipefail
 bin=$(realpath "$1") input=$(realpath "$2")
@@ -129,9 +133,26 @@ for sig in TERM INT; do
   code=$?
   took=$(echo "$(date +%s.%N) - $start" | bc)
   mapfile -t lines <"$work/stderr"
-  [ "$code" -eq 130 ] && [ ${#lines[@]} -eq 1 ] && [[ "${lines[0]}" == "flexlink: interrupted by SIG$sig while checking the motion"* ]] &&
+  want=130; [ "$sig" = TERM ] && want=143; [ "$code" -eq "$want" ] && [ ${#lines[@]} -eq 1 ] && [[ "${lines[0]}" == "flexlink: interrupted by SIG$sig while checking the motion"* ]] &&
     [ "$(echo "$took < 1" | bc)" -eq 1 ]
   check "validate: SIG$sig in the continuation stops within 1 s" $? "(exit $code after $took s: ${lines[0]:-})"
+done
+
+# The scene's transient scheme does not enter the steady state: the same rho and peaks.
+damped=(--set damping.rayleigh_mass=5 --set damping.rayleigh_stiffness=0)
+"$bin" steady "$scene" -q "${damped[@]}" --steps-per-rev 64 --out "$work/ref"
+check "steady, default scheme, runs" $?
+for integ in central_difference rk4 modal_exponential; do
+  "$bin" steady "$scene" -q "${damped[@]}" --steps-per-rev 64 --set "integrator.type=$integ" --out "$work/$integ"
+  check "steady with integrator $integ runs" $?
+  py "$work/ref/summary.json" "$work/$integ/summary.json" <<'EOF'
+import json, sys
+a, b = (json.load(open(f)) for f in sys.argv[1:3])
+peaks = lambda s: [l.get("max_abs_deflection") for l in s["links"].values()]
+same = a["rho"] == b["rho"] and peaks(a) == peaks(b)
+sys.exit(0 if same and 0 < a["rho"] < 1 else f"rho {a['rho']} vs {b['rho']}")
+EOF
+  check "steady with integrator $integ gives the default scene's cycle" $?
 done
 
 echo "cycle_inputs: $passed passed, $failed failed"

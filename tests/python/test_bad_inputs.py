@@ -16,9 +16,9 @@ BAD = sorted((SOURCE / "tests" / "bad_inputs").glob("*.yaml"))
 CLI_ONLY = {"63_unwritable_output_directory.yaml": "the output directory (Python results stay in memory)",
             "73_unknown_command_line_option.yaml": "a command-line option",
             "79_unknown_command.yaml": "a subcommand of the command line",
-            "113_steady_steps_per_rev_zero.yaml": "a command-line number (steps_per_rev=0: test_steady.py)",
-            "114_sweep_jobs_negative.yaml": "a command-line number (jobs=-1: test_steady.py)",
-            "115_steady_steps_per_rev_hex.yaml": "a command-line number's text"}
+            "125_steady_steps_per_rev_zero.yaml": "a command-line number (steps_per_rev=0: test_steady.py)",
+            "126_sweep_jobs_negative.yaml": "a command-line number (jobs=-1: test_steady.py)",
+            "127_steady_steps_per_rev_hex.yaml": "a command-line number's text"}
 
 
 def header(scene: Path) -> dict:
