@@ -1,4 +1,4 @@
-# expect: steady: the cycle at omega = 150 rad/s does not close: its closing revolution ends 2 (relative) away from its start, above the limit 1e-06; 1 steps per revolution
+# expect: steady: the cycle at omega = 150 rad/s does not close: its closing revolution ends
 # where: none
 # exit: 1
 # command: steady

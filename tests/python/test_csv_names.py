@@ -68,10 +68,11 @@ def expected_columns(file, links, joints, modes):
     if file == "modes.csv":
         return ["crank_deg", "t", *[f"{name}.omega{i}" for name in links for i in range(1, modes + 1)]]
     if file == "sweep.csv":
-        out = ["omega", "rpm", "rho", "verdict", "residual"]
+        out = ["omega", "rpm", "rho", "verdict", "rho_estimated_error", "steps_per_revolution", "residual"]
         for name in links:
-            out += [f"{name}.{c}" for c in ("max_abs_deflection", "deflection_crank_deg", "max_abs_stress",
-                                            "stress_crank_deg", "rho")]
+            out += [f"{name}.{c}" for c in ("max_abs_deflection", "max_abs_deflection_estimated_error",
+                                            "deflection_crank_deg", "max_abs_stress",
+                                            "max_abs_stress_estimated_error", "stress_crank_deg", "rho")]
             out += [f"{name}.omega{i}_{end}" for i in range(1, modes + 1) for end in ("min", "max")]
         return out
     raise AssertionError(f"unexpected file {file}")

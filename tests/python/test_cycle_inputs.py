@@ -73,7 +73,7 @@ def test_a_cycle_that_does_not_close_is_an_error():
 def test_sweep_frame_has_the_residual_and_no_peaks_where_the_cycle_does_not_close():
     bad = flexlink.sweep(rod(), [100, 150], steps_per_rev=1, modes=1, angles=2)
     good = flexlink.sweep(rod(), [100, 150], steps_per_rev=90, modes=1, angles=2)
-    assert list(bad.columns[:5]) == ["omega", "rpm", "rho", "verdict", "residual"]
+    assert list(bad.columns[:7]) == ["omega", "rpm", "rho", "verdict", "rho_estimated_error", "steps_per_revolution", "residual"]
     assert (bad["residual"] > 1e-6).all()
     for column in ("rod.max_abs_deflection", "rod.deflection_crank_deg", "rod.max_abs_stress", "rod.stress_crank_deg"):
         assert bad[column].isna().all(), column
