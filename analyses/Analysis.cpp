@@ -2,8 +2,11 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+#include <cstdio>
 #include <numbers>
 
+#include "analyses/CycleChecks.hpp"
 #include "core/Error.hpp"
 
 namespace flexlink {
@@ -25,6 +28,9 @@ std::string head_line(const AnalysisContext& c, const CycleSummary& r) {
   return fmt::format("{}: omega = {:.6g} rad/s ({:.6g} rpm)", c.scene_file, r.omega, r.omega * 30 / kPi);
 }
 
+// An estimated relative error as the CLI prints it: "1.2e-05", or "n/a" when not estimated.
+std::string estimate_text(double e) { return std::isfinite(e) ? fmt::format("{:.2g}", e) : std::string("n/a"); }
+
 class Steady final : public Analysis {
  public:
   std::string name() const override { return "steady"; }
@@ -32,16 +38,19 @@ class Steady final : public Analysis {
   AnalysisResult run(AnalysisContext& c) const override {
     const CycleSummary r = steady_scene(c.scene, c.out_dir, with_cancel(c, "steady"));
     AnalysisResult out{.files = r.files, .lines = {}};
-    out.lines.push_back(head_line(c, r) + fmt::format(", {} steps/rev, rho = {:.6g} ({}), residual {:.2e}", r.steps,
-                                                      r.rho, r.verdict, r.residual));
+    out.lines.push_back(head_line(c, r) +
+                        fmt::format(", {} steps/rev ({}), rho = {:.6g} ({}, est. error {}), residual {:.2e}", r.steps,
+                                    r.steps_automatic ? "chosen for accuracy " + fmt::format("{:g}", r.accuracy_target) : "given",
+                                    r.rho, r.verdict, estimate_text(r.rho_estimated_error), r.residual));
     for (const LinkCycle& l : r.links)
       if (!l.rigid)
         out.lines.push_back(fmt::format(
-            "  {:<8} max |v| = {:.6e} m at point {} ({:.1f} deg){}", l.name, l.peak_deflection, l.peak_deflection_point,
-            l.peak_deflection_deg,
-            l.has_stress ? fmt::format(", max |stress| = {:.6e} Pa at point {} ({:.1f} deg)", l.peak_stress,
-                                       l.peak_stress_point, l.peak_stress_deg)
+            "  {:<8} max |v| = {:.6e} m (est. error {}) at point {} ({:.1f} deg){}", l.name, l.peak_deflection,
+            estimate_text(l.peak_deflection_estimated_error), l.peak_deflection_point, l.peak_deflection_deg,
+            l.has_stress ? fmt::format(", max |stress| = {:.6e} Pa (est. error {}) at point {} ({:.1f} deg)", l.peak_stress,
+                                       estimate_text(l.peak_stress_estimated_error), l.peak_stress_point, l.peak_stress_deg)
                          : ""));
+    out.warnings = r.warnings;  // the accuracy's (analyses/Accuracy)
     out.lines.push_back(fmt::format("  wrote {}", c.out_dir.string()));
     return out;
   }
@@ -79,6 +88,12 @@ class Sweep final : public Analysis {
     out.lines.push_back(fmt::format("{}: {} speeds, {} not stable, {} Campbell crossings (k = 1..{}); wrote {}",
                                     c.scene_file, results.size(), unstable, crossings.size(), o.harmonics,
                                     c.out_dir.string()));
+    int open = 0;  // cycles that do not close: no peaks (sweep.csv's residual column)
+    for (const CycleSummary& r : results) open += r.verdict != "resonant" && !(r.residual <= kMaxClosingResidual);
+    if (open)
+      out.warnings.push_back(fmt::format("{} of {} speeds have a cycle that does not close (residual above {:.0e}): "
+                                         "sweep.csv leaves their peaks empty; use more --steps-per-rev",
+                                         open, results.size(), kMaxClosingResidual));
     return out;
   }
 };

@@ -54,6 +54,7 @@ struct AnalysisContext {
 struct AnalysisResult {
   std::vector<std::string> files;  // as published, summary.json last
   std::vector<std::string> lines;  // what the CLI prints on stdout, one line each
+  std::vector<std::string> warnings;  // what it prints on stderr, each as "flexlink: warning: ..."
 };
 
 class Analysis {

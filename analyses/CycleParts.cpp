@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <numbers>
 
+#include "analyses/Accuracy.hpp"
+#include "analyses/CycleChecks.hpp"
 #include "core/Error.hpp"
 #include "integrators/IntegratorRegistry.hpp"
 #include "output/Fields.hpp"
@@ -52,9 +54,10 @@ std::string csv(double x) { return csv_number(x); }
 
 Propagator propagator_for(const Scene& scene, const Model& model, const CycleOptions& o) {
   const LinearSolver* prototype = model.solver.get();
-  auto scheme = [&scene]() -> std::unique_ptr<Integrator> { return make_integrator(scene.integrator); };
-  // Decided from the scene's own scheme, the same with or without the wrapper.
-  const bool consistent = scheme()->ends_on_equilibrium();
+  // The steady state's own scheme, chosen from the scene's physics (analyses/Accuracy), not its
+  // transient scheme; consistent steps decided from it, the same with or without the wrapper.
+  auto scheme = [&scene]() -> std::unique_ptr<Integrator> { return make_floquet_integrator(scene); };
+  const bool consistent = floquet_scheme(scene).consistent;
   return {[scheme, before = o.between_steps]() -> std::unique_ptr<Integrator> {
             std::unique_ptr<Integrator> inner = scheme();
             if (!before) return inner;
@@ -89,18 +92,19 @@ void fill_floquet(const ElasticModel& m, const SteadyState& st, CycleSummary& s)
     }
 }
 
-// Each link's peaks from the extremes over the cycle, at crank angles theta0 + omega t.
-void set_peaks(CycleSummary& s, const std::vector<LinkExtremes>& extremes) {
+// Each link's peaks from the reported cycle's (analyses/Accuracy's PeakTracker: between the steps
+// too, the values the estimates are of); which link has a stress peak stays link_list's
+// (output/Extremes' rule).
+void set_peaks(CycleSummary& s, const std::vector<LinkCycle>& peaks) {
   for (std::size_t k = 0; k < s.links.size(); ++k) {
-    const LinkExtremes& x = extremes[k];
+    const LinkCycle& x = peaks[k];
     LinkCycle& l = s.links[k];
-    l.peak_deflection = x.max_deflection;
-    l.peak_deflection_point = x.max_deflection_point;
-    l.peak_deflection_deg = crank_deg(s.theta0, s.omega, x.max_deflection_t);
-    l.has_stress = x.has_stress;
-    l.peak_stress = x.max_stress;
-    l.peak_stress_point = x.max_stress_point;
-    l.peak_stress_deg = crank_deg(s.theta0, s.omega, x.max_stress_t);
+    l.peak_deflection = x.peak_deflection;
+    l.peak_deflection_point = x.peak_deflection_point;
+    l.peak_deflection_deg = x.peak_deflection_deg;
+    l.peak_stress = x.peak_stress;
+    l.peak_stress_point = x.peak_stress_point;
+    l.peak_stress_deg = x.peak_stress_deg;
   }
 }
 
@@ -123,16 +127,8 @@ void frequency_lists(ResultDoc& x, const ModeSet& set) {
 ReportLines cycle_lines(const Scene& scene, const CycleSummary& s) {
   return {{"scene", scene.file},
           {"mechanism", s.mechanism},
-          {"crank speed", fmt::format("{:.6g} rad/s ({:.6g} rpm), period {:.6g} s", s.omega, s.omega * 30 / kPi, s.period)},
+          {"crank speed", fmt::format("{:.6g} rad/s ({:.6g} rpm), period {:.6g} s", s.omega, rpm_of(s.omega), s.period)},
           {"DOFs", std::to_string(s.dofs)}};
-}
-
-ShootingOptions shooting_options(const Scene& scene, const CycleOptions& o, double omega) {
-  ShootingOptions so;
-  so.t0 = 0;
-  so.period = 2 * kPi / omega;
-  so.steps = steps_per_revolution(scene, o);
-  return so;
 }
 
 }  // namespace cycle_parts
@@ -180,9 +176,7 @@ std::vector<std::string> at_speed(const Scene& scene, double omega) {
 
 long steps_per_revolution(const Scene& scene, const CycleOptions& o) {
   if (o.steps_per_revolution > 0) return o.steps_per_revolution;
-  const double T = 2 * kPi / constant_speed(scene);
-  const double dt = scene.t_end / static_cast<double>(scene.steps);
-  return std::max<long>(16, std::lround(T / dt));
+  return accuracy_spec(scene).steps_per_revolution;
 }
 
 ResultDoc cycle_document(const std::string& scene_file, const CycleSummary& s, const std::string& analysis) {
@@ -190,7 +184,7 @@ ResultDoc cycle_document(const std::string& scene_file, const CycleSummary& s, c
   d["analysis"] = analysis;
   d["scene"] = scene_file;
   d["omega"] = s.omega;
-  d["rpm"] = s.omega * 30 / kPi;
+  d["rpm"] = rpm_of(s.omega);
   d["period"] = s.period;
   d["steps_per_revolution"] = s.steps;
   const bool steady = analysis == "steady";
@@ -200,6 +194,21 @@ ResultDoc cycle_document(const std::string& scene_file, const CycleSummary& s, c
     d["residual"] = s.residual;
     d["replicated_copies"] = s.copies;
     d["krylov_revolutions"] = s.krylov_iterations;
+    // The accuracy of the steady state (analyses/Accuracy).
+    const double dt = s.period / static_cast<double>(s.steps);
+    d["rho_estimated_error"] = s.rho_estimated_error;
+    ResultDoc& a = d["accuracy"] = ResultDoc::object();
+    a["target"] = s.accuracy_target;
+    a["steps"] = s.steps_automatic ? "automatic" : "given";
+    a["refinement_steps_per_revolution"] = s.refinement_steps;
+    a["scheme"] = s.floquet_scheme;
+    a["dt"] = dt;
+    a["resolved_omega"] = s.resolved_omega;
+    a["lowest_first_omega"] = s.omega_matters;
+    a["lowest_first_omega_dt"] = s.omega_matters * dt;
+    a["highest_first_omega"] = s.omega_highest;
+    a["highest_first_omega_dt"] = s.omega_highest * dt;
+    d["warnings"] = s.warnings;
   }
   d["wall_seconds"] = std::stod(fmt::format("{:.6g}", s.wall_seconds));
   ResultDoc& links = d["links"] = ResultDoc::object();
@@ -213,13 +222,14 @@ ResultDoc cycle_document(const std::string& scene_file, const CycleSummary& s, c
     }
     if (steady) {
       // No peak at a resonant speed: null, and no station.
-      const bool peak = std::isfinite(l.peak_deflection);
       x["max_abs_deflection"] = l.peak_deflection;
-      x["point"] = peak ? ResultDoc(l.peak_deflection_point) : ResultDoc();
+      x["max_abs_deflection_estimated_error"] = l.peak_deflection_estimated_error;
+      x["point"] = l.peak_deflection_point > 0 ? ResultDoc(l.peak_deflection_point) : ResultDoc();
       x["crank_deg"] = l.peak_deflection_deg;
       if (l.has_stress) {
         x["max_abs_stress"] = l.peak_stress;
-        x["stress_point"] = peak ? ResultDoc(l.peak_stress_point) : ResultDoc();
+        x["max_abs_stress_estimated_error"] = l.peak_stress_estimated_error;
+        x["stress_point"] = l.peak_stress_point > 0 ? ResultDoc(l.peak_stress_point) : ResultDoc();
         x["stress_crank_deg"] = l.peak_stress_deg;
       }
       x["rho"] = l.rho;

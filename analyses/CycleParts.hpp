@@ -1,7 +1,7 @@
 #pragma once
 // What the constant-speed analyses share (analyses/SteadyCycle.cpp, FrozenCycle.cpp, Sweep.cpp):
 // the scheme with the cancel check, the link list and its peaks by the one rule of output/Extremes,
-// the Floquet verdict per link, the shooting options and the report's head lines. Not a public
+// the Floquet verdict per link and the report's head lines. Not a public
 // interface: analyses/SteadyRun.hpp is.
 #include <string>
 #include <vector>
@@ -24,8 +24,9 @@ std::vector<LinkCycle> link_list(const Scene& scene, const ElasticModel& m);
 
 void fill_floquet(const ElasticModel& m, const SteadyState& st, CycleSummary& s);
 
-// Each link's peaks from the extremes over the cycle, at crank angles theta0 + omega t.
-void set_peaks(CycleSummary& s, const std::vector<LinkExtremes>& extremes);
+// Each link's peaks from the reported cycle's links (analyses/Accuracy's PeakTracker); has_stress
+// stays link_list's.
+void set_peaks(CycleSummary& s, const std::vector<LinkCycle>& peaks);
 
 // A resonant speed has no periodic solution, so no peak: NaN, written null (summary.json) or an
 // empty field (sweep.csv), never a number.
@@ -35,7 +36,5 @@ void no_peaks(CycleSummary& s);
 void frequency_lists(ResultDoc& x, const ModeSet& set);
 
 ReportLines cycle_lines(const Scene& scene, const CycleSummary& s);
-
-ShootingOptions shooting_options(const Scene& scene, const CycleOptions& o, double omega);
 
 }  // namespace flexlink::cycle_parts

@@ -1,5 +1,6 @@
 // `flexlink modes`: the frozen frequencies over a revolution, modes.csv, report and summary.
 #include "analyses/CycleParts.hpp"
+#include "output/CsvField.hpp"
 
 #include <fmt/format.h>
 
@@ -110,7 +111,8 @@ CycleSummary modes_scene(const Scene& scene, const fs::path& out_dir, const Cycl
     auto out = std::back_inserter(f.buffer());
     fmt::format_to(out, "crank_deg,t");
     for (const ModeSet& set : s.modes)
-      for (std::size_t i = 0; i < set.omega_min.size(); ++i) fmt::format_to(out, ",{}.omega{}", set.name, i + 1);
+      for (std::size_t i = 0; i < set.omega_min.size(); ++i)
+        fmt::format_to(out, ",{}", csv_field(fmt::format("{}.omega{}", set.name, i + 1)));
     fmt::format_to(out, "\n");
     for (std::size_t j = 0; j < table.t.size(); ++j) {
       fmt::format_to(out, "{},{}", csv(table.theta_deg[j]), csv(table.t[j]));

@@ -15,6 +15,7 @@
 #include "output/JsonText.hpp"
 #include "output/OutputDirectory.hpp"
 #include "output/Report.hpp"
+#include "analyses/Accuracy.hpp"
 #include "integrators/IntegratorRegistry.hpp"
 #include "mechanisms/MechanismRegistry.hpp"
 #include "model/HingeCoupling.hpp"
@@ -48,7 +49,7 @@ Model build_model(const Scene& scene) {
     m.system = std::make_unique<ElasticModel>(m.mechanism, std::move(parts->elements), scene.damping.mass,
                                               scene.damping.stiffness, scene.model.geometric_stiffness);
   }
-  m.integrator = make_integrator(scene.integrator);
+  m.integrator = scene.integrator ? integrators().make(*scene.integrator) : default_integrator(scene);
   m.solver = make_linear_solver(scene.solver, m.system->symmetric());
   bool any_stress = false;
   for (int k = 0; k < m.system->element_count(); ++k) any_stress |= (m.system->element(k).output_fields() & kStress) != 0;
@@ -160,6 +161,25 @@ void extremes_doc(ResultDoc& l, const ExtremeSet& x, const LinkExtremes& link) {
   }
 }
 
+// A linkage heading for a toggle or lock-up: its joint forces grow without bound before the
+// singular position itself, and the elastic solution explodes a few steps short of it. The motion
+// ahead of the failing step (at most 100000 steps, as validate walks it) names the toggle instead;
+// returns when it is clear.
+void explain_breakdown(const Scene& scene, const Mechanism& mechanism, long step, const NumericalError& e) {
+  const double dt = scene.dt();
+  MotionWatch toggles(mechanism);
+  RigidState r;
+  const long end = std::min(scene.steps, step + 100000);
+  try {
+    for (long n = std::max(0L, step - 1); n <= end; ++n) {
+      mechanism.evaluate(dt * static_cast<double>(n), r);
+      toggles.observe(r);
+    }
+  } catch (const KinematicsError& k) {
+    throw KinematicsError(fmt::format("{}; the elastic solution broke down on the way there ({})", k.what(), e.what()));
+  }
+}
+
 }  // namespace
 
 ResultDoc run_document(const RunSummary& r) {
@@ -201,7 +221,8 @@ std::vector<std::string> run_warnings(const Scene& scene, Model& model, const st
   std::vector<LinkDeflection> deflections;
   for (int k = 0; k < model.system->element_count(); ++k)
     deflections.push_back({links[k].name, model.system->element(k).length(), links[k].max_deflection,
-                           links[k].max_deflection_t});
+                           links[k].max_deflection_t, links[k].has_stress ? links[k].max_stress : 0.0,
+                           links[k].max_stress_t});
   for (std::string& x : result_warnings(deflections)) w.push_back(std::move(x));
   return w;
 }
@@ -220,13 +241,20 @@ void simulate(const Scene& scene, Model& model,
   check_rigid(model.system->rigid(), 0);
   toggles.observe(model.system->rigid());
   visit(s, model.system->rigid());
-  integrate(*model.system, *model.integrator, *model.solver, s, 0.0, scene.t_end, scene.steps,
-            [&](long step, const State& state) {
-              check_state(state, step);
-              check_rigid(model.system->rigid(), step);
-              toggles.observe(model.system->rigid());
-              visit(state, model.system->rigid());
-            });
+  long last = 0;
+  try {
+    integrate(*model.system, *model.integrator, *model.solver, s, 0.0, scene.t_end, scene.steps,
+              [&](long step, const State& state) {
+                last = step;
+                check_state(state, step);
+                check_rigid(model.system->rigid(), step);
+                toggles.observe(model.system->rigid());
+                visit(state, model.system->rigid());
+              });
+  } catch (const NumericalError& e) {
+    explain_breakdown(scene, *model.mechanism, last, e);
+    throw;
+  }
 }
 
 RunSummary run_scene(const Scene& scene, const fs::path& out_dir, const std::function<void(long)>& on_step,

@@ -1,5 +1,7 @@
 // `flexlink steady`: the periodic cycle by shooting, its CSV files, report and summary.
 #include "analyses/CycleParts.hpp"
+#include "analyses/Accuracy.hpp"
+#include "analyses/CycleChecks.hpp"
 #include "analyses/RoundingGuard.hpp"
 #include "analyses/SceneChecks.hpp"
 
@@ -100,24 +102,29 @@ CycleSummary steady_cycle(const Scene& scene, const CycleOptions& o, CycleRecord
   require_rounding(scene, model, o.between_steps);  // analyses/RoundingGuard
   CycleSummary s;
   s.omega = omega;
-  const ShootingOptions so = shooting_options(scene, o, omega);
-  s.period = so.period;
-  s.steps = so.steps;
+  s.period = 2 * kPi / omega;
   s.theta0 = model.mechanism->drive().at(0.0).theta;
   s.links = link_list(scene, *model.system);
   s.mechanism = model.mechanism->describe();
   s.dofs = model.system->size();
   recording.start(scene, *model.system);
-  const SteadyState st = shoot(*model.system, propagator_for(scene, model, o), so, [&](long k, const State& x) {
-    recording.observe(model.system->rigid().t, x.u);  // the cycle's peaks over every computed step
-    if (recorded_step(k, so.steps, scene.output.every)) recording.record(model.system->rigid(), x.u);
+  // The steps for the accuracy target, the reported cycle last (analyses/Accuracy): only its
+  // closing revolution is recorded.
+  const StepChoice choice = accurate_cycle(scene, model, propagator_for(scene, model, o), omega, s.theta0, s.links,
+                                           steps_per_revolution(scene, o), [&](long k, long steps, const State& x) {
+    recording.observe(model.system->rigid().t, x.u);  // the cycle's extremes over every computed step
+    if (recorded_step(k, steps, scene.output.every)) recording.record(model.system->rigid(), x.u);
   });
+  const SteadyState& st = choice.cycle.state;
+  apply_choice(choice, scene, s);
   fill_floquet(*model.system, st, s);
+  if (st.verdict != Verdict::resonant) require_closed_cycle("steady", omega, choice.steps, st.residual);
   for (const BlockFloquet& b : st.blocks)
     s.floquet.push_back({.name = model.system->elements_name(b.block.offset, b.block.size), .rho = b.rho, .verdict = to_string(b.verdict),
                          .ritz = b.krylov, .multipliers = b.multipliers});
+  // The peaks between the steps too (analyses/Accuracy's PeakTracker), the values the estimates are of.
   if (st.verdict == Verdict::resonant) no_peaks(s);
-  else set_peaks(s, recording.extremes());
+  else set_peaks(s, choice.cycle.links);
   s.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return s;
 }

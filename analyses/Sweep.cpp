@@ -13,7 +13,10 @@
 #include <mutex>
 #include <thread>
 
+#include "analyses/Accuracy.hpp"
+#include "analyses/CycleChecks.hpp"
 #include "analyses/RoundingGuard.hpp"
+#include "output/CsvField.hpp"
 #include "core/Error.hpp"
 #include "output/AnalysisReport.hpp"
 #include "output/OutputDirectory.hpp"
@@ -30,20 +33,19 @@ CycleSummary cycle_at_speed(const Scene& scene, const CycleOptions& o) {
   require_rounding(scene, model, o.between_steps);  // analyses/RoundingGuard
   CycleSummary s;
   s.omega = omega;
-  const ShootingOptions so = shooting_options(scene, o, omega);
-  s.period = so.period;
-  s.steps = so.steps;
+  s.period = 2 * kPi / omega;
   s.links = link_list(scene, *model.system);
   s.theta0 = model.mechanism->drive().at(0.0).theta;
-  // The peaks by the rule of steady's (output/Extremes), against the crank angle of their time:
-  // the step's own (drift-free) time, where steady's recording has the system's (the scheme's
-  // t + dt), which can differ from it in the last bit.
-  Extremes extremes(scene, *model.system, false);
-  const SteadyState st = shoot(*model.system, propagator_for(scene, model, o), so,
-                               [&](long, const State& x) { extremes.observe(x.t, x.u); });
+  // The steps for the accuracy target (analyses/Accuracy); the peaks are the reported cycle's, by
+  // steady's rule (the links' stress as link_list has it, between the steps too).
+  const StepChoice choice = accurate_cycle(scene, model, propagator_for(scene, model, o), omega, s.theta0, s.links,
+                                           steps_per_revolution(scene, o));
+  const SteadyState& st = choice.cycle.state;
+  set_peaks(s, choice.cycle.links);
+  apply_choice(choice, scene, s);
   fill_floquet(*model.system, st, s);
-  if (st.verdict == Verdict::resonant) no_peaks(s);
-  else set_peaks(s, extremes.links());
+  // A cycle that does not close is no result: its peaks are left empty, its residual column says why.
+  if (st.verdict == Verdict::resonant || !(st.residual <= kMaxClosingResidual)) no_peaks(s);
   frozen_cycle(model, omega, o, s.modes);
   return s;
 }
@@ -85,6 +87,8 @@ std::vector<CycleSummary> sweep_cycles(const std::function<Scene(double)>& scene
 std::vector<SweepColumn> sweep_columns(const CycleSummary& first) {
   std::vector<SweepColumn> c;
   const std::vector<int> own = own_mode_sets(first.links.size(), first.modes);
+  // The closing residual of the cycle (empty at a resonant speed: no cycle was computed).
+  c.push_back({"residual", [](const CycleSummary& r) { return r.verdict == "resonant" ? double(NAN) : r.residual; }});
   auto frequencies = [&c, &first](std::size_t set) {
     for (std::size_t i = 0; i < first.modes[set].omega_min.size(); ++i)
       for (const bool lo : {true, false})
@@ -99,9 +103,13 @@ std::vector<SweepColumn> sweep_columns(const CycleSummary& first) {
     const LinkCycle& l = first.links[k];
     if (l.rigid) continue;
     c.push_back({l.name + ".max_abs_deflection", [k](const CycleSummary& r) { return r.links[k].peak_deflection; }});
+    c.push_back({l.name + ".max_abs_deflection_estimated_error",
+                 [k](const CycleSummary& r) { return r.links[k].peak_deflection_estimated_error; }});
     c.push_back({l.name + ".deflection_crank_deg", [k](const CycleSummary& r) { return r.links[k].peak_deflection_deg; }});
     if (l.has_stress) {
       c.push_back({l.name + ".max_abs_stress", [k](const CycleSummary& r) { return r.links[k].peak_stress; }});
+      c.push_back({l.name + ".max_abs_stress_estimated_error",
+                   [k](const CycleSummary& r) { return r.links[k].peak_stress_estimated_error; }});
       c.push_back({l.name + ".stress_crank_deg", [k](const CycleSummary& r) { return r.links[k].peak_stress_deg; }});
     }
     c.push_back({l.name + ".rho", [k](const CycleSummary& r) { return r.links[k].rho; }});
@@ -137,11 +145,12 @@ std::vector<CycleSummary> sweep_scene(const std::string& scene_file, const std::
     AtomicFile f(dir.staging(), "sweep.csv");
     auto out = std::back_inserter(f.buffer());
     const std::vector<SweepColumn> columns = sweep_columns(results.front());
-    fmt::format_to(out, "omega,rpm,rho,verdict");
-    for (const SweepColumn& c : columns) fmt::format_to(out, ",{}", c.name);
+    fmt::format_to(out, "omega,rpm,rho,verdict,rho_estimated_error,steps_per_revolution");
+    for (const SweepColumn& c : columns) fmt::format_to(out, ",{}", csv_field(c.name));
     fmt::format_to(out, "\n");
     for (const CycleSummary& r : results) {
-      fmt::format_to(out, "{},{},{},{}", csv(r.omega), csv(r.omega * 30 / kPi), csv(r.rho), r.verdict);
+      fmt::format_to(out, "{},{},{},{},{},{}", csv(r.omega), csv(rpm_of(r.omega)), csv(r.rho), r.verdict,
+                     csv(r.rho_estimated_error), r.steps);
       for (const SweepColumn& c : columns) fmt::format_to(out, ",{}", csv(c.value(r)));
       fmt::format_to(out, "\n");
     }
@@ -221,7 +230,7 @@ std::vector<CycleSummary> sweep_scene(const std::string& scene_file, const std::
     e["mode"] = c.mode;
     e["k"] = c.k;
     e["omega"] = c.omega;
-    e["rpm"] = c.omega * 30 / kPi;
+    e["rpm"] = rpm_of(c.omega);
     e["frequency"] = c.frequency;
     e["band_min"] = c.band_min;
     e["band_max"] = c.band_max;

@@ -33,6 +33,7 @@
 #include "analyses/Analysis.hpp"
 #include "analyses/SteadyRun.hpp"
 #include "analyses/Fatigue.hpp"
+#include "app/CountOption.hpp"
 #include "app/SpeedRange.hpp"
 
 namespace {
@@ -148,7 +149,7 @@ void walk_motion(const Scene& scene, Model& model) {
   const double dt = scene.dt();
   MotionWatch toggles(*model.mechanism);  // and between the steps, as run does
   for (long n = 0; n <= scene.steps; ++n) {
-    if (n % 1024 == 0) check_interrupt(fmt::format("while checking the motion (step {}, t = {:.6g} s)", n, dt * static_cast<double>(n)));
+    if (g_stop_signal) check_interrupt(fmt::format("while checking the motion (step {}, t = {:.6g} s)", n, dt * static_cast<double>(n)));
     model.system->set_time(dt * static_cast<double>(n));
     toggles.observe(model.system->rigid());
   }
@@ -164,7 +165,7 @@ MotionCheck check_motion(const Scene& scene, Model& model) {
   MotionWatch toggles(*model.mechanism);
   MotionCheck r;
   for (long n = 0; n <= scene.steps; ++n) {
-    if (n % 1024 == 0) check_interrupt(fmt::format("while checking the motion (step {}, t = {:.6g} s)", n, dt * static_cast<double>(n)));
+    if (g_stop_signal) check_interrupt(fmt::format("while checking the motion (step {}, t = {:.6g} s)", n, dt * static_cast<double>(n)));
     try {
       model.system->set_time(dt * static_cast<double>(n));
       toggles.observe(model.system->rigid());
@@ -241,6 +242,7 @@ void print_info(const std::string& scene_file, const Scene& scene, bool quiet) {
   std::string unconditional;
   for (const std::string& key : st.unconditional) unconditional += (unconditional.empty() ? "" : ", ") + key;
   if (!unconditional.empty()) fmt::print("stable_dt    any dt (unconditionally stable or step-controlled): {}\n", unconditional);
+  if (!st.unconditional_note.empty()) fmt::print("             {}\n", st.unconditional_note);
   // First natural frequency of each elastic block frozen at t = 0 (analyses/FrozenModes: banded
   // dsbgvx above its dense limit, so a 20 000-point link costs one band reduction).
   check_interrupt("before the eigen solve at t = 0");
@@ -302,9 +304,9 @@ int main(int argc, char** argv) {
     sub->add_option("-o,--out", out_dir, "output directory (default out/<scene name>/<subcommand>/)");
     if (shooting)
       sub->add_option("--steps-per-rev", cycle.steps_per_revolution,
-                      "time steps per revolution (default: the scene's dt, rounded)")->check(CLI::PositiveNumber);
-    sub->add_option("--modes", cycle.modes, "frequencies per link (default 3)")->check(CLI::Range(1, 1000));
-    sub->add_option("--angles", cycle.angles, "frozen crank angles per revolution (default 72)")->check(CLI::Range(1, 100000));
+                      "time steps per revolution (default: the scene's dt, rounded)")->transform(decimal_count(1, 2000000000));
+    sub->add_option("--modes", cycle.modes, "frequencies per link (default 3)")->transform(decimal_count(1, 1000));
+    sub->add_option("--angles", cycle.angles, "frozen crank angles per revolution (default 72)")->transform(decimal_count(1, 100000));
     sub->add_flag("--report", cycle.report, "also write report.html (plots) into the output directory");
   };
   std::vector<std::pair<const Analysis*, CLI::App*>> commands;
@@ -315,22 +317,22 @@ int main(int argc, char** argv) {
   }
   CLI::App* sweep = app.get_subcommand("sweep");
   sweep->add_option("--speed", speed_range, "FROM:TO:STEP in rad/s, or FROM:TO:STEPrpm")->required();
-  sweep->add_option("--jobs", sweep_options.jobs, "parallel speeds (default: every core)")->check(CLI::NonNegativeNumber);
+  sweep->add_option("--jobs", sweep_options.jobs, "parallel speeds (default 0: every core)")->transform(decimal_count(0, 4096));
   sweep->add_option("--harmonics", sweep_options.harmonics,
-                    "crank harmonics k omega, k = 1..K, of the Campbell diagram (default 10)")->check(CLI::Range(1, 1000));
+                    "crank harmonics k omega, k = 1..K, of the Campbell diagram (default 10)")->transform(decimal_count(1, 1000));
   // The fatigue life from the steady cycle (analyses/Fatigue, docs/fatigue.md).
   CLI::App* fatigue = app.add_subcommand("fatigue", "fatigue life and safety factors of every link from its steady cycle");
   add_scene_args(fatigue);
   fatigue->add_option("-o,--out", out_dir, "output directory (default out/<scene name>/fatigue/)");
   fatigue->add_option("--steps-per-rev", cycle.steps_per_revolution,
-                      "time steps per revolution (default: the scene's dt, rounded)")->check(CLI::PositiveNumber);
+                      "time steps per revolution (default: the scene's dt, rounded)")->transform(decimal_count(1, 2000000000));
   fatigue->add_flag("--report", cycle.report, "also write report.html (the critical point's cycle, its rainflow "
                                              "histogram, the mean-stress diagram)");
   std::string fatigue_speeds;
   int fatigue_jobs = 0;
   fatigue->add_option("--speed", fatigue_speeds, "FROM:TO:STEP in rad/s, or FROM:TO:STEPrpm: the safety factor and life "
                                                  "against speed (fatigue_sweep.csv)");
-  fatigue->add_option("--jobs", fatigue_jobs, "parallel speeds with --speed (default: every core)")->check(CLI::NonNegativeNumber);
+  fatigue->add_option("--jobs", fatigue_jobs, "parallel speeds with --speed (default 0: every core)")->transform(decimal_count(0, 4096));
 
   if (unknown_command(app, argc, argv)) return 2;
   try {
@@ -427,8 +429,11 @@ int main(int argc, char** argv) {
       chosen->check(context);
       const AnalysisResult r = chosen->run(context);
       if (tty) fmt::print(stderr, "\r{:40}\r", "");
-      if (!quiet)
+      if (!quiet) {
         for (const std::string& line : r.lines) fmt::print("{}\n", line);
+        for (const std::string& w : r.warnings)  // the accuracy's (analyses/Accuracy), the sweep's open cycles
+          std::fprintf(stderr, "flexlink: warning: %s\n", printable(w, w.size()).c_str());
+      }
       return 0;
     }
     if (*info) {

@@ -30,6 +30,7 @@
 #include "analyses/SceneChecks.hpp"
 #include "analyses/Simulation.hpp"
 #include "analyses/Stability.hpp"
+#include "analyses/CycleChecks.hpp"
 #include "analyses/SteadyRun.hpp"
 #include "analyses/Fatigue.hpp"
 #include "app/SpeedRange.hpp"
@@ -550,7 +551,6 @@ py::dict modes(const PyScene& ps, int modes, int angles) {
 // its verdict column apart, and the threads used. Ctrl-C in the main thread stops the sweep after
 // a whole step of the calling thread's speed (the other threads finish theirs).
 py::dict sweep(const PyScene& ps, const std::vector<double>& speeds, int jobs, long steps_per_rev, int modes, int angles) {
-  constexpr double kPi = 3.14159265358979323846;
   if (speeds.empty()) throw py::value_error("speeds must be a non-empty list of crank speeds (rad/s)");
   SignalCheck signals;
   const Scene first = ps.scene();
@@ -570,15 +570,17 @@ py::dict sweep(const PyScene& ps, const std::vector<double>& speeds, int jobs, l
     throw py::error_already_set();
   }
   // The columns of sweep.csv (analyses/SteadyRun.cpp, sweep_scene), verdict apart.
-  std::vector<std::string> names{"omega", "rpm", "rho"};
+  std::vector<std::string> names{"omega", "rpm", "rho", "rho_estimated_error", "steps_per_revolution"};
   const std::vector<SweepColumn> columns = sweep_columns(results.front());
   for (const SweepColumn& c : columns) names.push_back(c.name);
   std::vector<double> values;
   std::vector<std::string> verdicts;
   for (const CycleSummary& r : results) {
     values.push_back(r.omega);
-    values.push_back(r.omega * 30 / kPi);
+    values.push_back(rpm_of(r.omega));
     values.push_back(r.rho);
+    values.push_back(r.rho_estimated_error);  // analyses/Accuracy
+    values.push_back(static_cast<double>(r.steps));
     verdicts.push_back(r.verdict);
     for (const SweepColumn& c : columns) values.push_back(c.value(r));
   }
