@@ -205,9 +205,9 @@ ResultDoc cycle_document(const std::string& scene_file, const CycleSummary& s, c
     a["dt"] = dt;
     a["resolved_omega"] = s.resolved_omega;
     a["lowest_first_omega"] = s.omega_matters;
-    a["lowest_first_omega_dt"] = s.omega_matters * dt;
+    a["lowest_first_omega_dt"] = s.omega_matters * s.period / static_cast<double>(s.steps);  // as main wrote it
     a["highest_first_omega"] = s.omega_highest;
-    a["highest_first_omega_dt"] = s.omega_highest * dt;
+    a["highest_first_omega_dt"] = s.omega_highest * s.period / static_cast<double>(s.steps);
     d["warnings"] = s.warnings;
   }
   d["wall_seconds"] = std::stod(fmt::format("{:.6g}", s.wall_seconds));
