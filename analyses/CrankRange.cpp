@@ -12,21 +12,11 @@ namespace flexlink {
 
 namespace {
 
-bool assembles(const Mechanism& m, double theta, double t) {
-  RigidState out;
-  try {
-    m.evaluate(DriveValue{t, theta, 0.0, 0.0}, out);
-    return true;
-  } catch (const KinematicsError&) {
-    return false;
-  }
-}
-
 // The change between a (assembles: ok_a) and b (the other way round), to 1e-12 rad.
-double boundary(const Mechanism& m, double a, double b, bool ok_a, double t) {
+double boundary(const std::function<bool(double)>& assembles, double a, double b, bool ok_a) {
   for (int i = 0; i < 60 && std::abs(b - a) > 1e-12; ++i) {
     const double mid = 0.5 * (a + b);
-    (assembles(m, mid, t) == ok_a ? a : b) = mid;
+    (assembles(mid) == ok_a ? a : b) = mid;
   }
   return ok_a ? a : b;  // the end that assembles
 }
@@ -34,24 +24,38 @@ double boundary(const Mechanism& m, double a, double b, bool ok_a, double t) {
 }  // namespace
 
 CrankRanges crank_ranges(const Mechanism& m, int samples, double t) {
+  return crank_ranges(
+      [&m, t](double theta) {
+        RigidState out;
+        try {
+          m.evaluate(DriveValue{t, theta, 0.0, 0.0}, out);
+          return true;
+        } catch (const KinematicsError&) {
+          return false;
+        }
+      },
+      m.drive().at(t).theta, samples);
+}
+
+CrankRanges crank_ranges(const std::function<bool(double)>& assembles, double theta0, int samples) {
   constexpr double turn = 2 * std::numbers::pi;
   CrankRanges r;
   r.samples = samples;
-  const double step = turn / samples, theta0 = m.drive().at(t).theta;
-  if (assembles(m, theta0, t)) {
+  const double step = turn / samples;
+  if (assembles(theta0)) {
     // From the start angle both ways, one sample at a time: a mechanism that continues its
     // position from the nearest solution found (the general linkage) stays on its branch.
     int up = 0;
-    while (up < samples && assembles(m, theta0 + (up + 1) * step, t)) ++up;
+    while (up < samples && assembles(theta0 + (up + 1) * step)) ++up;
     if (up == samples) {
       r.full_turn = true;
       r.ranges.push_back({0.0, turn});
       return r;
     }
-    const double hi = boundary(m, theta0 + up * step, theta0 + (up + 1) * step, true, t);
+    const double hi = boundary(assembles, theta0 + up * step, theta0 + (up + 1) * step, true);
     int down = 0;
-    while (down < samples - up && assembles(m, theta0 - (down + 1) * step, t)) ++down;
-    const double lo = boundary(m, theta0 - down * step, theta0 - (down + 1) * step, true, t);
+    while (down < samples - up && assembles(theta0 - (down + 1) * step)) ++down;
+    const double lo = boundary(assembles, theta0 - down * step, theta0 - (down + 1) * step, true);
     double from = std::fmod(lo, turn);
     if (from < 0) from += turn;
     r.ranges.push_back({from, from + (hi - lo)});
@@ -59,7 +63,7 @@ CrankRanges crank_ranges(const Mechanism& m, int samples, double t) {
     return r;
   }
   std::vector<char> ok(samples);
-  for (int i = 0; i < samples; ++i) ok[i] = assembles(m, turn * i / samples, t);
+  for (int i = 0; i < samples; ++i) ok[i] = assembles(turn * i / samples);
   int count = 0;
   for (char c : ok) count += c;
   if (count == samples) {
@@ -77,9 +81,9 @@ CrankRanges crank_ranges(const Mechanism& m, int samples, double t) {
     if (ok[i] == ok[prev]) continue;
     const double a = turn * (first + s - 1) / samples, b = turn * (first + s) / samples;
     if (ok[i]) {
-      from = boundary(m, b, a, true, t);
+      from = boundary(assembles, b, a, true);
     } else {
-      double to = boundary(m, a, b, true, t);
+      double to = boundary(assembles, a, b, true);
       double f = std::fmod(from, turn);
       if (f < 0) f += turn;
       to = f + (to - from);

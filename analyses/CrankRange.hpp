@@ -10,6 +10,7 @@
 // branch). Otherwise evaluate at `samples` evenly spaced angles over one turn and bisect every
 // change between a sample that assembles and one that does not: every range. A toggle position
 // counts as not assembling (evaluate throws there), so the ends of a range are the limit positions.
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,9 @@ struct CrankRanges {
 
 // evaluate(DriveValue{t, theta, 0, 0}) tried over one turn of theta. Any mechanism type.
 CrankRanges crank_ranges(const Mechanism& m, int samples = 3600, double t = 0.0);
+// The same with `assembles(theta)` saying whether the linkage closes at crank angle theta (rad),
+// starting from theta0 (a linkage that cannot be built: LinkageKinematics::assembles_at).
+CrankRanges crank_ranges(const std::function<bool(double)>& assembles, double theta0, int samples = 3600);
 
 // One line: "full turn", "none (the linkage closes at no crank angle)", or
 // "110.1 .. 249.9 deg, 300 .. 420 deg (through 0 deg)".

@@ -186,7 +186,8 @@ ResultDoc cycle_document(const std::string& scene_file, const CycleSummary& s, c
   d["omega"] = s.omega;
   d["rpm"] = rpm_of(s.omega);
   d["period"] = s.period;
-  d["steps_per_revolution"] = s.steps;
+  // modes freezes the system at `angles` crank angles; it takes no time steps.
+  d[analysis == "modes" ? "angles" : "steps_per_revolution"] = s.steps;
   const bool steady = analysis == "steady";
   if (steady) {
     d["rho"] = s.rho;

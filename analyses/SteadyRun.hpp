@@ -172,6 +172,7 @@ struct SweepOptions {
   int jobs = 0;                // 0: every core
   CycleOptions cycle;
   int harmonics = 10;          // K: the crank harmonics k omega, k = 1..K, of the Campbell diagram
+  bool rpm = false;            // the speeds were given in rpm: the report's speed axes are in rpm
 };
 // The threads a sweep of `speeds` speeds uses for jobs (0: every core).
 int sweep_jobs(int speeds, int jobs);

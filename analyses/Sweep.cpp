@@ -200,6 +200,7 @@ std::vector<CycleSummary> sweep_scene(const std::string& scene_file, const std::
       rep.campbell.push_back(std::move(c));
     }
     rep.harmonics = o.harmonics;
+    rep.rpm = o.rpm;
     rep.crossings = crossings;
     files.add({"report.html", write_sweep_report(dir.staging(), rep), -1});
   }

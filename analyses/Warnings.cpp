@@ -13,6 +13,7 @@
 #include "analyses/RoundingGuard.hpp"
 #include "core/Error.hpp"
 #include "analyses/Simulation.hpp"
+#include "mechanisms/Linkage.hpp"
 
 namespace flexlink {
 
@@ -170,9 +171,34 @@ std::vector<std::string> forced_warnings(const Scene& scene, Model& model) {
   return {};
 }
 
+std::vector<std::string> drawing_warnings(const Scene& scene, const Model& model) {
+  const auto* lk = dynamic_cast<const Linkage*>(model.mechanism.get());
+  if (!lk) return {};
+  const std::vector<PointShift> moved = moved_points(lk->kinematics());
+  if (moved.empty()) return {};
+  const double longest = lk->kinematics().longest_member();
+  std::vector<std::string> parts;
+  for (const PointShift& p : moved)
+    parts.push_back(fmt::format("{} {:.4g} m ({:.3g} % of it; drawn at [{:.6g}, {:.6g}], assembled at [{:.6g}, {:.6g}])",
+                                p.name, p.distance, 100 * p.distance / longest, p.drawn.x(), p.drawn.y(),
+                                p.assembled.x(), p.assembled.y()));
+  std::string where = "mechanism.points";
+  try {
+    where = scene.mechanism.at("points").at(moved.front().name).where();
+  } catch (const std::exception&) {
+  }
+  return {fmt::format("{}: the linkage assembles at its drawing's crank angle ({:.6g} deg) with point{} moved more than "
+                      "5 % of its longest member ({:.6g} m) from the drawing: {}; the link lengths do not fit the "
+                      "drawn points, and the linkage may run on another assembly branch than drawn (`flexlink "
+                      "assemble` prints the assembled points, ready to paste)",
+                      where, lk->kinematics().drawn_drive_angle() * 180 / std::numbers::pi, moved.size() == 1 ? "" : "s",
+                      longest, fmt::join(parts, "; "))};
+}
+
 const std::vector<std::string>& model_warnings(const Scene& scene, Model& model, const std::function<void()>& interrupt) {
   if (model.warnings) return *model.warnings;
-  std::vector<std::string> out = forced_warnings(scene, model);
+  std::vector<std::string> out = drawing_warnings(scene, model);
+  for (std::string& w : forced_warnings(scene, model)) out.push_back(std::move(w));
   for (std::string& w : resolution_warnings(scene, model, interrupt)) out.push_back(std::move(w));
   for (std::string& w : rounding_warnings(scene, model, interrupt)) out.push_back(std::move(w));
   model.warnings = std::move(out);

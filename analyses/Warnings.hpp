@@ -52,6 +52,12 @@ struct Model;
 std::vector<std::string> resolution_warnings(const Scene& scene, Model& model,
                                              const std::function<void()>& interrupt = {});
 
+// A `type: linkage` whose assembly at the drawing's crank angle moved a drawn point more than 5 %
+// of its longest member away (mechanisms/Linkage moved_points): the link lengths do not fit the
+// drawing, and the linkage may run on another assembly branch than drawn. One line naming the
+// points (file:line:col of the farthest) and the distances; nothing for other mechanisms.
+std::vector<std::string> drawing_warnings(const Scene& scene, const Model& model);
+
 // The forced-step warning when the scene's scheme is conditionally stable and dt exceeds the stable
 // step of stability_of() (which only a forced run reaches); empty otherwise.
 std::vector<std::string> forced_warnings(const Scene& scene, Model& model);

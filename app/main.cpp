@@ -10,7 +10,9 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
+#include <optional>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -181,9 +183,43 @@ MotionCheck check_motion(const Scene& scene, Model& model) {
 // `flexlink info`: describes the scene, also a linkage that cannot start or cannot make its whole
 // motion (then with the crank's reachable range and where the motion stops). Exit 0 whenever the
 // scene could be read; what run would refuse is said in the lines "start" and "motion".
+// `info` on a `type: linkage` that cannot assemble at t = 0 (its constructor refuses it): what its
+// topology gives (bodies, joints, loops, four-bar classes), the crank angles where it closes from
+// its drawing, and why it cannot start.
+void print_unassembled_linkage(const std::string& scene_file, const Scene& scene, const std::string& failure) {
+  const std::string form = scene.model.element == "hermite_fe" ? "hermite_fe" : scene.model.form;
+  const std::unique_ptr<LinkageKinematics> kin = unassembled_linkage(scene.mechanism, form);
+  fmt::print("scene        {}\n", scene_file);
+  fmt::print("mechanism    linkage, {} bodies, {} joints, {} loop{}, mobility {}, driven joint {}\n", kin->body_count(),
+             kin->spec().joints.size(), kin->loop_count(), kin->loop_count() == 1 ? "" : "s", kin->mobility(),
+             kin->spec().driven_joint);
+  fmt::print("{}", kin->topology_text());
+  check_interrupt("while reading the scene");
+  const double theta0 = make_drive_law(scene.mechanism.at("drive"))->at(0.0).theta;
+  fmt::print("crank range  {}\n", describe(crank_ranges(
+                                        [&](double theta) {
+                                          if (g_stop_signal) check_interrupt("while finding the crank range");
+                                          return kin->assembles_at(theta);
+                                        },
+                                        theta0)));
+  fmt::print("start        {}\n", printable(failure, 1000));
+  fmt::print("run          refused: the linkage cannot assemble at t = 0 (check the link lengths against the crank "
+             "range above; `flexlink assemble` prints the assembled points)\n");
+}
+
 void print_info(const std::string& scene_file, const Scene& scene, bool quiet) {
   const double dt = scene.dt();
-  std::unique_ptr<MechanismParts> parts = build_mechanism(scene);
+  std::unique_ptr<MechanismParts> parts;
+  try {
+    parts = build_mechanism(scene);
+  } catch (const InputError& e) {
+    // A linkage that cannot assemble is refused by its constructor (an InputError at `mechanism`);
+    // one whose topology is wrong, or any other bad input, is refused again by unassembled_linkage.
+    const auto type = scene.mechanism.find("type");
+    if (!type || type->text() != "linkage") throw;
+    print_unassembled_linkage(scene_file, scene, e.what());
+    return;
+  }
   const Mechanism& m = *parts->mechanism;
   fmt::print("scene        {}\n", scene_file);
   fmt::print("mechanism    {}\n", m.describe());
@@ -218,9 +254,12 @@ void print_info(const std::string& scene_file, const Scene& scene, bool quiet) {
   if (!motion.failure.empty())
     fmt::print("motion       {}\nrun          refused: the motion stops after t = {:.6g} s; the analysis below "
                "covers 0 .. {:.6g} s\n", printable(motion.failure, 1000), motion.t_good, motion.t_good);
-  if (!quiet)
+  if (!quiet) {
     for (const std::string& w : input_warnings(scene))
       std::fprintf(stderr, "flexlink: warning: %s\n", printable(w, w.size()).c_str());
+    for (const std::string& w : drawing_warnings(scene, model))
+      std::fprintf(stderr, "flexlink: warning: %s\n", printable(w, w.size()).c_str());
+  }
   fmt::print("form         {}\n", scene.model.form);
   std::string per_link;
   for (int k = 0; k < model.system->element_count(); ++k)
@@ -265,6 +304,43 @@ void print_info(const std::string& scene_file, const Scene& scene, bool quiet) {
   }
 }
 
+// A point name as a YAML key: bare when it is plain, else double-quoted with escapes.
+std::string yaml_key(const std::string& name) {
+  bool plain = !name.empty();
+  for (char c : name) plain = plain && (std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.');
+  if (plain && !std::isdigit(static_cast<unsigned char>(name[0])) && name[0] != '-' && name[0] != '.') return name;
+  std::string out = "\"";
+  for (char c : name) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+// `flexlink assemble`: every point of the linkage assembled at the crank angle, as the `points:`
+// map of `mechanism:` (indented for it); comments name the angle and how far the drawing moved.
+void print_assembly(const std::string& scene_file, const Scene& scene, std::optional<double> crank_deg,
+                    const std::vector<std::string>& flips) {
+  const auto type = scene.mechanism.find("type");
+  if (!type || type->text() != "linkage")
+    (type ? *type : scene.mechanism)
+        .fail("assemble works on a `type: linkage` (the other mechanisms assemble from their lengths and `branch`)");
+  const std::string form = scene.model.element == "hermite_fe" ? "hermite_fe" : scene.model.form;
+  constexpr double to_rad = 3.14159265358979323846 / 180;
+  const LinkageAssembly a = assemble_linkage(scene.mechanism, form,
+                                             crank_deg ? std::optional<double>(*crank_deg * to_rad) : std::nullopt, flips);
+  fmt::print("# {}: assembled from the link lengths at crank angle {:.12g} deg (driven joint {}), on the branch nearest "
+             "the drawing{}\n",
+             printable(scene_file, 1000), a.theta / to_rad, printable(a.driven_joint), flips.empty() ? "" : " with flipped dyads");
+  std::vector<std::string> moved;
+  for (const PointShift& p : a.shifts)
+    if (p.distance > 1e-6 * a.longest) moved.push_back(fmt::format("{} {:.4g} m", printable(p.name), p.distance));
+  if (!moved.empty())
+    fmt::print("# moved from the drawing (at its own crank angle): {}\n", fmt::join(moved, ", "));
+  fmt::print("  points:\n");
+  for (const auto& [name, at] : a.points) fmt::print("    {}: [{:.12g}, {:.12g}]\n", yaml_key(name), at.x(), at.y());
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -295,6 +371,14 @@ int main(int argc, char** argv) {
   validate->add_flag("--force", force, "accept an explicit integrator's dt above its stable step, as run --force does");
   CLI::App* info = app.add_subcommand("info", "describe a scene: mechanism, Grashof class, DOFs, time step, solver");
   add_scene_args(info);
+  // The assembled points of a `type: linkage` (mechanisms/Linkage assemble_linkage), as YAML.
+  CLI::App* assemble = app.add_subcommand("assemble", "print a linkage's points assembled from its link lengths, as YAML to "
+                                                      "paste into the scene");
+  add_scene_args(assemble);
+  double crank_angle_deg = 0;
+  std::vector<std::string> flips;
+  assemble->add_option("--crank-angle", crank_angle_deg, "drive angle in degrees (default: the drive's at t = 0)");
+  assemble->add_option("--flip", flips, "a point joining two links: assemble its dyad on the other branch (repeatable)");
   // The constant-speed analyses: the entries of analyses() (analyses/Analysis, docs/analyses.md).
   CycleOptions cycle;
   SweepOptions sweep_options;
@@ -421,6 +505,7 @@ int main(int argc, char** argv) {
       const bool tty = what == "sweep" && !quiet && isatty(STDERR_FILENO);
       if (what == "sweep") {
         context.sweep.speeds = parse_speed_range(speed_range);
+        context.sweep.rpm = speed_range.size() >= 3 && speed_range.compare(speed_range.size() - 3, 3, "rpm") == 0;
         context.progress = [tty](int done, int total) {
           if (g_stop_signal) check_interrupt(fmt::format("during the sweep ({} of {} speeds done)", done, total));
           if (tty) fmt::print(stderr, "\rsweep: {}/{} speeds", done, total), std::fflush(stderr);
@@ -438,6 +523,11 @@ int main(int argc, char** argv) {
     }
     if (*info) {
       print_info(scene_file, scene, quiet);
+      return 0;
+    }
+    if (*assemble) {
+      print_assembly(scene_file, scene, assemble->count("--crank-angle") ? std::optional<double>(crank_angle_deg) : std::nullopt,
+                     flips);
       return 0;
     }
     if (*validate) {
@@ -464,6 +554,7 @@ int main(int argc, char** argv) {
     // Warnings about the input and a forced step come before the run: a scene in millimetres, or a
     // forced step, that then explodes shows why next to the error; the others after it.
     std::vector<std::string> before = input_warnings(scene);
+    for (const std::string& w : drawing_warnings(scene, model)) before.push_back(w);
     for (const std::string& w : forced_warnings(scene, model)) before.push_back(w);
     model_warnings(scene, model, resolution_interrupt());  // kept in the model for run_scene
     if (!quiet)

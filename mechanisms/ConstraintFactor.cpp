@@ -19,7 +19,15 @@ class DenseFactor final : public ConstraintFactor {
   explicit DenseFactor(const Eigen::MatrixXd& Js) : lu_(Js) {}
   Eigen::VectorXd solve(const Eigen::VectorXd& b) const override { return lu_.solve(b); }
   Eigen::VectorXd solve_transpose(const Eigen::VectorXd& b) const override { return lu_.transpose().solve(b); }
-  double rcond() const override { return lu_.rcond(); }
+  double rcond() const override {
+    // Eigen's estimate runs its solves through a zero pivot (inf - inf) and can return a finite
+    // value for an exactly singular Js (a body free to move: a zero column); such a Js is rcond 0.
+    const auto d = lu_.matrixLU().diagonal();
+    for (Eigen::Index k = 0; k < d.size(); ++k)
+      if (!(std::abs(d[k]) > 0) || !std::isfinite(d[k])) return 0.0;
+    const double r = lu_.rcond();
+    return std::isfinite(r) ? r : 0.0;
+  }
   double det_sign() const override {
     double sign = lu_.permutationP().determinant();
     for (int k = 0; k < lu_.rows(); ++k) sign *= lu_.matrixLU()(k, k) < 0 ? -1.0 : 1.0;

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <numbers>
@@ -158,6 +159,83 @@ MechanismParts read_linkage(const SceneNode& node, const std::string& form) {
     for (const auto& [item, message] : linkage->finite_element_problems()) item_node(node, item).fail(message);
   parts.mechanism = std::move(linkage);
   return parts;
+}
+
+namespace {
+
+// Mirrors the drawn guess of point `name` across the line through the far ends of the two links
+// that meet there (the other branch of their dyad).
+void flip_point(LinkageSpec& spec, const std::string& name) {
+  const std::string where = "--flip " + printable(name);
+  auto at = [&](const std::string& p) -> Eigen::Vector2d& {
+    for (LinkagePoint& q : spec.points)
+      if (q.name == p) return q.at;
+    throw InputError(where, "no point of that name in mechanism.points");
+  };
+  Eigen::Vector2d& p = at(name);
+  std::vector<std::string> far;
+  for (const LinkageBody& b : spec.bodies) {
+    if (std::find(b.points.begin(), b.points.end(), name) == b.points.end()) continue;
+    if (b.kind != LinkageBodyKind::link)
+      throw InputError(where, fmt::format("the point is on the {} '{}': only a point that joins exactly two links "
+                                          "(a dyad) can be flipped; move its drawing to the other side instead",
+                                          b.kind == LinkageBodyKind::block ? "block" : "rigid body", b.name));
+    far.push_back(b.points[0] == name ? b.points[1] : b.points[0]);
+  }
+  if (far.size() != 2)
+    throw InputError(where, fmt::format("the point joins {} links: only a point that joins exactly two links (a dyad) "
+                                        "can be flipped",
+                                        far.size()));
+  const Eigen::Vector2d x = at(far[0]), y = at(far[1]);
+  if (!((y - x).norm() > 0))
+    throw InputError(where, fmt::format("the far ends '{}' and '{}' of its links coincide in the drawing: no line to "
+                                        "mirror across", far[0], far[1]));
+  const Eigen::Vector2d u = (y - x).normalized(), v = p - x;
+  p = x + 2 * v.dot(u) * u - v;
+}
+
+}  // namespace
+
+LinkageAssembly assemble_linkage(const SceneNode& node, const std::string& form, std::optional<double> theta,
+                                 const std::vector<std::string>& flip) {
+  LinkageScene scene = read_scene(node, form);
+  for (const std::string& name : flip) flip_point(scene.spec, name);
+  const auto drive = make_drive_law(node.at("drive"));
+  DriveValue start = drive->at(0.0);
+  if (theta) start = DriveValue{0.0, *theta, 0.0, 0.0};
+  std::unique_ptr<LinkageKinematics> kin;
+  try {
+    kin = std::make_unique<LinkageKinematics>(scene.spec, start, 0.0);
+  } catch (const LinkageSpecError& e) {
+    item_node(node, e.item()).fail(e.what());
+  } catch (const KinematicsError& e) {
+    node.fail(e.what());
+  }
+  LinkageAssembly out;
+  out.theta = start.theta;
+  out.driven_joint = scene.spec.driven_joint;
+  out.points = kin->points_at(kin->pose(start, 0.0));
+  out.shifts = kin->drawing_shifts();
+  out.longest = kin->longest_member();
+  return out;
+}
+
+std::unique_ptr<LinkageKinematics> unassembled_linkage(const SceneNode& node, const std::string& form) {
+  LinkageScene scene = read_scene(node, form);
+  try {
+    return std::make_unique<LinkageKinematics>(std::move(scene.spec), LinkageKinematics::Unassembled{});
+  } catch (const LinkageSpecError& e) {
+    item_node(node, e.item()).fail(e.what());
+  }
+}
+
+std::vector<PointShift> moved_points(const LinkageKinematics& kin, double fraction) {
+  std::vector<PointShift> out;
+  const double limit = fraction * kin.longest_member();
+  for (const PointShift& s : kin.drawing_shifts())
+    if (s.distance > limit) out.push_back(s);
+  std::stable_sort(out.begin(), out.end(), [](const PointShift& a, const PointShift& b) { return a.distance > b.distance; });
+  return out;
 }
 
 namespace {

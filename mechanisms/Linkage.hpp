@@ -12,6 +12,7 @@
 // joint, in the scene's order: on the joint's second member by its first (prismatic: on the block
 // by its guide).
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -73,5 +74,29 @@ class Linkage final : public Mechanism {
 // mistake reported at its entry, file:line:col), builds the link elements in the model form and the
 // mechanism. build_model() checks that it can start (check_start).
 MechanismParts read_linkage(const SceneNode& node, const std::string& form);
+
+// `flexlink assemble` (docs/cli.md): the linkage of a `type: linkage` map assembled from its link
+// lengths at drive angle `theta` (rad; none: the drive's angle at t = 0), on the branch nearest the
+// drawing (Newton from the drawn points at the drawing's own crank angle, continued to theta). Each
+// point named in `flip` joins exactly two links; its drawn guess is mirrored across the line through
+// their other ends first, which picks the dyad's other branch. Errors as read_linkage's (InputError
+// at the entry), a wrong `flip` as InputError("--flip <point>", ...).
+struct LinkageAssembly {
+  double theta = 0;  // rad
+  std::string driven_joint;
+  std::vector<std::pair<std::string, Eigen::Vector2d>> points;  // every point, in the scene's order
+  std::vector<PointShift> shifts;  // how far the drawing (flips applied) moved when assembled
+  double longest = 0;              // LinkageKinematics::longest_member
+};
+LinkageAssembly assemble_linkage(const SceneNode& node, const std::string& form, std::optional<double> theta,
+                                 const std::vector<std::string>& flip);
+
+// `flexlink info` on a linkage that cannot assemble: its topology checked (its mistakes thrown as
+// read_linkage throws them), not assembled (LinkageKinematics::Unassembled).
+std::unique_ptr<LinkageKinematics> unassembled_linkage(const SceneNode& node, const std::string& form);
+
+// The drawing check (LinkageKinematics::drawing_shifts): the points the assembly moved farther than
+// `fraction` of the longest member, farthest first.
+std::vector<PointShift> moved_points(const LinkageKinematics& kin, double fraction = 0.05);
 
 }  // namespace flexlink

@@ -52,6 +52,11 @@ int LinkageKinematics::body_index(const std::string& name) const {
   throw LinkageSpecError("", "unknown body '" + name + "'");
 }
 
+LinkageKinematics::LinkageKinematics(LinkageSpec spec, Unassembled) : spec_(std::move(spec)) {
+  check_topology();
+  set_drawing(0.0);
+}
+
 LinkageKinematics::LinkageKinematics(LinkageSpec spec, const DriveValue& start, double t_start, JacobianKind kind)
     : spec_(std::move(spec)) {
   check_topology();
@@ -63,6 +68,77 @@ LinkageKinematics::LinkageKinematics(LinkageSpec spec, const DriveValue& start, 
     });
     pattern_ = std::make_shared<const SparsePattern>(rows_, row, col, scale);
   }
+  set_drawing(start.theta);
+
+  // Close the drawing at its own drive angle (damped Newton), then continue to the start angle.
+  Solved drawn;
+  drawn.theta = drawn_theta_;
+  drawn.q = drawn_q_;
+  double res = 0;
+  int row = 0;
+  if (newton(drawn.q, drawn_theta_, kAssemblyIterations, &res, &row) < 0) {
+    // Where Newton stalls the loop that cannot close is stretched to its limit: the left null
+    // vector of the Jacobian there loads its joints (as at a toggle), and its members are named
+    // with their lengths. The largest residual row may be in another loop.
+    std::string loop;
+    if (drawn.q.allFinite()) {
+      const std::vector<int> joints = singular_joints(scaled_jacobian(drawn.q));
+      std::vector<std::string> names;
+      for (int j : joints) names.push_back(spec_.joints[j].name);
+      loop = fmt::format("the loop through joints {} does not close with its members' lengths ({}); ",
+                         fmt::join(names, ", "), loop_members(joints));
+    }
+    throw KinematicsError(fmt::format(
+        "the linkage cannot assemble as drawn (crank angle {:.6g} deg, t = {:.6g} s): {}the loop-closure residual "
+        "stays at {} after {} Newton iterations (largest at {}); check the link lengths and the points{}",
+        deg(drawn_theta_), t_start, loop,
+        std::isfinite(res) ? fmt::format("{:.3g} m", res) : std::string("a value that is not finite"),
+        kAssemblyIterations, row_owner(row),
+        std::isfinite(res) ? "" : " (coordinates too large for the loop equations: are they in metres?)"));
+  }
+  auto singular_drawing = [this](const Eigen::VectorXd& q, double t) {
+    // The smallest singular value's vectors: the left one loads the dependent joints (a self-stress:
+    // they over-constrain their members), the right one moves bodies with the crank held (a free
+    // motion). Both exist together in a square Jacobian; at a toggle they are the locked loop's.
+    const Eigen::MatrixXd Js = scaled_jacobian(q);
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(Js, Eigen::ComputeFullV);
+    const Eigen::VectorXd v = svd.matrixV().col(Js.cols() - 1);
+    std::vector<std::string> joints, bodies;
+    for (int j : singular_joints(Js)) joints.push_back(spec_.joints[j].name);
+    const double top = v.cwiseAbs().maxCoeff();
+    for (int i = 0; i < body_count(); ++i)
+      if (v.segment<3>(3 * i).cwiseAbs().maxCoeff() > 1e-3 * top) bodies.push_back(spec_.bodies[i].name);
+    const double sigma = svd.singularValues().size() ? svd.singularValues().tail(1)[0] : 0.0;
+    return fmt::format(
+        "the linkage is singular as drawn (crank angle {:.6g} deg, t = {:.6g} s): its constraint equations are "
+        "dependent (smallest singular value {:.3g} of the scaled Jacobian), so the Gruebler count (mobility {}) does not "
+        "describe it: joints {} over-constrain their members, and {} {} can move with the crank held; the drawing is at a "
+        "toggle position, or joints are redundant and bodies free (remove a redundant joint, guide or join the free "
+        "bodies)",
+        deg(drawn_theta_), t, sigma, mobility_, fmt::join(joints, ", "), bodies.size() == 1 ? "body" : "bodies",
+        fmt::join(bodies, ", "));
+  };
+  drawn.lu = factor(drawn.q, &drawn.det_sign);
+  if (!(drawn.lu->rcond() >= kToggleRcond)) throw KinematicsError(singular_drawing(drawn.q, t_start));
+  cache_.push_back(drawn);
+  // How far the assembly moved each point of the drawing (drawing_shifts()).
+  {
+    LinkagePose at_drawing;
+    at_drawing.q = drawn.q;
+    std::map<std::string, Eigen::Vector2d> drawn_at;
+    for (const auto& p : spec_.points) drawn_at[p.name] = p.at;
+    for (const auto& [name, where] : points_at(at_drawing)) {
+      bool moving = false;
+      for (const auto& b : spec_.bodies) moving = moving || std::find(b.points.begin(), b.points.end(), name) != b.points.end();
+      if (moving) shifts_.push_back({name, drawn_at[name], where, (where - drawn_at[name]).norm()});
+    }
+  }
+  // The start pose: checks the start angle can be reached on the drawn branch without a toggle.
+  (void)pose(start, t_start);
+  cache_[0] = cache_.back();
+}
+
+void LinkageKinematics::set_drawing(double start_theta) {
   // Drawn configuration: the Newton guess that picks the assembly branch.
   const int n = body_count();
   drawn_q_.resize(3 * n);
@@ -87,29 +163,59 @@ LinkageKinematics::LinkageKinematics(LinkageSpec spec, const DriveValue& start, 
   const int a = first_body_[drive_joint_], b = second_body_[drive_joint_];
   auto drive_angle = [&](const Eigen::VectorXd& q) { return (b < 0 ? 0.0 : q[3 * b + 2]) - (a < 0 ? 0.0 : q[3 * a + 2]); };
   // Take the drawn driven angle to the turn nearest the drive's start angle.
-  const double turns = std::round((start.theta - drive_angle(drawn_q_)) / (2 * kPi));
+  const double turns = std::round((start_theta - drive_angle(drawn_q_)) / (2 * kPi));
   if (b >= 0) drawn_q_[3 * b + 2] += 2 * kPi * turns;
   else drawn_q_[3 * a + 2] -= 2 * kPi * turns;  // ground listed second: theta = -phi_first
   drawn_theta_ = drive_angle(drawn_q_);
+}
 
-  // Close the drawing at its own drive angle (damped Newton), then continue to the start angle.
-  Solved drawn;
-  drawn.theta = drawn_theta_;
-  drawn.q = drawn_q_;
-  double res = 0;
-  int row = 0;
-  if (newton(drawn.q, drawn_theta_, kAssemblyIterations, &res, &row) < 0)
-    throw KinematicsError(fmt::format(
-        "the linkage cannot assemble as drawn (crank angle {:.6g} deg, t = {:.6g} s): the loop-closure residual "
-        "stays at {} at {} after {} Newton iterations; check the points and the link lengths{}",
-        deg(drawn_theta_), t_start, std::isfinite(res) ? fmt::format("{:.3g} m", res) : std::string("a value that is not finite"),
-        row_owner(row), kAssemblyIterations,
-        std::isfinite(res) ? "" : " (coordinates too large for the loop equations: are they in metres?)"));
-  drawn.lu = factor(drawn.q, &drawn.det_sign);
-  cache_.push_back(drawn);
-  // The start pose: checks the start angle can be reached on the drawn branch without a toggle.
-  (void)pose(start, t_start);
-  cache_[0] = cache_.back();
+Eigen::VectorXd LinkageKinematics::drawing_at(double theta) const {
+  // Turn the driven member about the driven joint by theta - drawn_theta_ (its frame origin moves
+  // with it when the joint is not at its origin).
+  Eigen::VectorXd q = drawn_q_;
+  const int a = first_body_[drive_joint_], b = second_body_[drive_joint_];
+  const int moved = b >= 0 ? b : a;
+  const double turn = b >= 0 ? theta - drawn_theta_ : -(theta - drawn_theta_);
+  const Eigen::Vector2d pivot = ground_point_[drive_joint_];
+  const int side = b >= 0 ? 1 : 0;
+  const Eigen::Vector2d joint_at = q.segment<2>(3 * moved) + rotate(q[3 * moved + 2], joint_local_[drive_joint_][side]);
+  const Eigen::Vector2d centre = (a < 0 || b < 0) ? pivot : joint_at;
+  q.segment<2>(3 * moved) = centre + rotate(turn, q.segment<2>(3 * moved) - centre);
+  q[3 * moved + 2] += turn;
+  return q;
+}
+
+bool LinkageKinematics::assembles_at(double theta) const {
+  if (!std::isfinite(theta)) return false;
+  Eigen::VectorXd q = drawing_at(theta);
+  if (newton(q, theta, kAssemblyIterations) < 0 || !q.allFinite()) return false;
+  double sign = 0;
+  const double rc = factor(q, &sign)->rcond();
+  return rc >= kToggleRcond;
+}
+
+double LinkageKinematics::longest_member() const {
+  double longest = 0;
+  for (int i = 0; i < body_count(); ++i)
+    for (std::size_t p = 0; p < local_[i].size(); ++p)
+      for (std::size_t r = p + 1; r < local_[i].size(); ++r) longest = std::max(longest, (local_[i][p] - local_[i][r]).norm());
+  return longest;
+}
+
+std::vector<std::pair<std::string, Eigen::Vector2d>> LinkageKinematics::points_at(const LinkagePose& pose) const {
+  std::vector<std::pair<std::string, Eigen::Vector2d>> out;
+  for (const LinkagePoint& p : spec_.points) {
+    Eigen::Vector2d where = p.at;
+    for (int i = 0; i < body_count(); ++i) {
+      const auto& pts = spec_.bodies[i].points;
+      const auto it = std::find(pts.begin(), pts.end(), p.name);
+      if (it == pts.end()) continue;
+      where = point(pose, i, local_[i][it - pts.begin()]);
+      break;
+    }
+    out.emplace_back(p.name, where);
+  }
+  return out;
 }
 
 void LinkageKinematics::check_topology() {
@@ -464,18 +570,47 @@ int LinkageKinematics::newton(Eigen::VectorXd& q, double theta, int max_iteratio
 // ----------------------------------------------------------------------------------------------
 // Motion
 
-std::string LinkageKinematics::singular_loop(const Eigen::MatrixXd& J) const {
+std::vector<int> LinkageKinematics::singular_joints(const Eigen::MatrixXd& J) const {
   // The left singular vector of the smallest singular value is a self-stress of the linkage: the
   // joints it loads form the loop that locks.
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeFullU);
   const Eigen::VectorXd u = svd.matrixU().col(J.rows() - 1);
-  std::vector<std::string> names;
+  std::vector<int> out;
   const double top = u.cwiseAbs().maxCoeff();
   for (std::size_t j = 0; j < spec_.joints.size(); ++j) {
     const auto [first, count] = joint_rows_[j];
-    if (u.segment(first, count).cwiseAbs().maxCoeff() > 1e-3 * top) names.push_back(spec_.joints[j].name);
+    if (u.segment(first, count).cwiseAbs().maxCoeff() > 1e-3 * top) out.push_back(static_cast<int>(j));
   }
+  return out;
+}
+
+std::string LinkageKinematics::singular_loop(const Eigen::MatrixXd& J) const {
+  std::vector<std::string> names;
+  for (int j : singular_joints(J)) names.push_back(spec_.joints[j].name);
   return fmt::format("the loop through joints {}", fmt::join(names, ", "));
+}
+
+std::string LinkageKinematics::loop_members(const std::vector<int>& joints) const {
+  // Every member (ground included) two or more of the joints join, with its length between the
+  // points of its first two (a prismatic joint has no point: its member is named without a length).
+  std::vector<std::string> out;
+  for (int body = -1; body < body_count(); ++body) {
+    std::vector<int> at;
+    for (int j : joints)
+      if (first_body_[j] == body || second_body_[j] == body) at.push_back(j);
+    if (at.size() < 2) continue;
+    const std::string name = body < 0 ? std::string("ground") : spec_.bodies[body].name;
+    const LinkageJoint &j1 = spec_.joints[at[0]], &j2 = spec_.joints[at[1]];
+    if (j1.kind != LinkageJointKind::revolute || j2.kind != LinkageJointKind::revolute) {
+      out.push_back(name);
+      continue;
+    }
+    auto local = [&](int j) {
+      return body < 0 ? ground_point_[j] : joint_local_[j][first_body_[j] == body ? 0 : 1];
+    };
+    out.push_back(fmt::format("{} {}-{} {:.6g} m", name, j1.point, j2.point, (local(at[0]) - local(at[1])).norm()));
+  }
+  return fmt::format("{}", fmt::join(out, ", "));
 }
 
 void LinkageKinematics::fail_motion(const std::string& what, double theta, double t) const {
@@ -584,6 +719,7 @@ LinkagePose LinkageKinematics::pose(const DriveValue& d, double t) const {
   LinkagePose s;
   s.t = t, s.drive = d;
   Factor lu;
+  if (cache_.empty()) throw KinematicsError("the linkage was not assembled");
   {
     const std::lock_guard<std::mutex> lock(mutex_);
     const Solved* from = &cache_.front();

@@ -110,6 +110,13 @@ struct LinkageReactions {
 // LU up to kDenseJacobianRows rows (one or two loops: cheapest there) and the sparse KLU above, so a
 // chain of L loops costs O(L) per pose.
 enum class JacobianKind { automatic, dense, sparse };
+
+// A point of the drawing and where the linkage assembled at the drawing's own crank angle puts it.
+struct PointShift {
+  std::string name;
+  Eigen::Vector2d drawn = Eigen::Vector2d::Zero(), assembled = Eigen::Vector2d::Zero();
+  double distance = 0;  // m
+};
 inline constexpr int kDenseJacobianRows = 24;
 
 class LinkageKinematics {
@@ -119,7 +126,26 @@ class LinkageKinematics {
   // a wrong spec, KinematicsError when the drawing cannot close (residual and joint named).
   LinkageKinematics(LinkageSpec spec, const DriveValue& start, double t_start = 0.0,
                     JacobianKind kind = JacobianKind::automatic);
+  // Only checks the topology (names, mobility, ...): for describing a linkage that cannot assemble
+  // (`flexlink info`). pose() then throws; assembles_at() and topology_text() work.
+  struct Unassembled {};
+  LinkageKinematics(LinkageSpec spec, Unassembled);
   bool sparse_jacobian() const { return pattern_ != nullptr; }
+  bool assembled() const { return !cache_.empty(); }
+
+  // Whether the loops close at drive angle theta (rad) from the drawing (damped Newton from the
+  // drawn points with the driven member turned to theta), away from a toggle (rcond as in pose()).
+  // Independent of the continuation cache: the branch nearest the drawing.
+  bool assembles_at(double theta) const;
+  // Every point of the drawing that a moving body carries, drawn and assembled at the drawing's own
+  // crank angle, in the spec's point order (empty for the Unassembled kind). A point far from its
+  // drawing means the link lengths do not fit the drawing, often another assembly branch.
+  const std::vector<PointShift>& drawing_shifts() const { return shifts_; }
+  // The longest member: a link's length or the largest distance between two points of a rigid body.
+  double longest_member() const;
+  // Every point of the spec (in its order) at the pose: a moving body's points where it carries
+  // them, the ground's as drawn.
+  std::vector<std::pair<std::string, Eigen::Vector2d>> points_at(const LinkagePose& pose) const;
 
   const LinkageSpec& spec() const { return spec_; }
   int body_count() const { return static_cast<int>(spec_.bodies.size()); }
@@ -191,6 +217,14 @@ class LinkageKinematics {
   Solved continue_to(const Solved& from, double theta, double t) const;
   std::string row_owner(int row) const;     // "joint 'B'"
   std::string singular_loop(const Eigen::MatrixXd& J) const;
+  std::vector<int> singular_joints(const Eigen::MatrixXd& J) const;
+  // "crank O1-A 0.3 m, coupler A-B 0.8 m, ground O2-O1 0.7 m": the members of a loop (the bodies
+  // two of its joints join) and their lengths between those joints.
+  std::string loop_members(const std::vector<int>& joints) const;
+  // The drawn guess drawn_q_ and drawn_theta_, its driven angle on the turn nearest start_theta.
+  void set_drawing(double start_theta);
+  // drawn_q_ with the driven member turned to drive angle theta.
+  Eigen::VectorXd drawing_at(double theta) const;
   [[noreturn]] void fail_motion(const std::string& what, double theta, double t) const;
 
   LinkageSpec spec_;
@@ -211,6 +245,7 @@ class LinkageKinematics {
 
   mutable std::mutex mutex_;
   mutable std::vector<Solved> cache_;  // solutions found: [0] the start, [1] the latest
+  std::vector<PointShift> shifts_;
 };
 
 }  // namespace flexlink

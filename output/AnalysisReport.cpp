@@ -87,22 +87,28 @@ std::size_t write_steady_report(const std::filesystem::path& dir, const SteadyRe
     for (const CycleCurves& l : r.links) {
       const std::vector<double>& v = l.*f.values;
       if (v.empty()) continue;
+      // Deflection in mm, µm or nm by its largest value, as run's report (svg::length_unit).
+      const bool length = f.values == &CycleCurves::deflection;
+      double largest = 0;
+      for (double x : v) largest = std::max(largest, std::isfinite(x) ? std::abs(x) : 0.0);
+      const LengthUnit lu = length_unit(largest);
+      const std::string unit = length ? lu.name : f.unit;
+      const double scale = length ? lu.scale : f.scale;
       Chart c;
       c.cls = f.id;
       c.xlabel = "crank angle (deg)";
-      c.ylabel = fmt::format("max |{}| ({})", f.unit == std::string("mm") ? "v" : f.unit == std::string("MPa") ? "σ" : "M",
-                             f.unit);
+      c.ylabel = fmt::format("max |{}| ({})", length ? "v" : f.unit == std::string("MPa") ? "σ" : "M", unit);
       Series s{.name = "max over stations", .x = {}, .y = {}};
       std::size_t peak = 0;
       for (std::size_t i = 0; i < v.size(); ++i)
         if (v[i] > v[peak]) peak = i;
-      for (std::size_t i : by_angle(l.crank_deg)) s.x.push_back(l.crank_deg[i]), s.y.push_back(v[i] * f.scale);
+      for (std::size_t i : by_angle(l.crank_deg)) s.x.push_back(l.crank_deg[i]), s.y.push_back(v[i] * scale);
       c.lines.push_back(std::move(s));
       const int point = (l.*f.points).size() > peak ? (l.*f.points)[peak] : 0;
-      c.markers.push_back({.x = l.crank_deg[peak], .y = v[peak] * f.scale,
-                           .label = fmt::format("{} {} at {:.1f}°, point {}", fixed(v[peak] * f.scale, 4), f.unit,
+      c.markers.push_back({.x = l.crank_deg[peak], .y = v[peak] * scale,
+                           .label = fmt::format("{} {} at {:.1f}°, point {}", fixed(v[peak] * scale, 4), unit,
                                                 l.crank_deg[peak], point)});
-      c.title = fmt::format("{}: peak {} {} at {:.1f}° (point {})", l.name, fixed(v[peak] * f.scale, 4), f.unit,
+      c.title = fmt::format("{}: peak {} {} at {:.1f}° (point {})", l.name, fixed(v[peak] * scale, 4), unit,
                             l.crank_deg[peak], point);
       c.x_lo = 0, c.x_hi = 360;
       b.append(svg_chart(c));
@@ -180,6 +186,13 @@ std::size_t write_sweep_report(const std::filesystem::path& dir, const SweepRepo
   auto out = std::back_inserter(b);
   open_page(b, r.scene_name, "speed sweep", r.summary);
   const double lo = r.omega.empty() ? 0 : r.omega.front(), hi = r.omega.empty() ? 1 : r.omega.back();
+  // The speed axes: rpm when the speeds were given in rpm, else rad/s (frequencies stay in rad/s).
+  const double per = r.rpm ? 30 / kPi : 1.0;
+  const char* speed_label = r.rpm ? "crank speed (rpm)" : "crank speed (rad/s)";
+  std::vector<double> speed;
+  for (double w : r.omega) speed.push_back(w * per);
+  std::vector<std::pair<double, double>> zones;
+  for (const auto& [a, z] : r.unstable_zones) zones.emplace_back(a * per, z * per);
 
   // Peak stress against speed.
   {
@@ -189,15 +202,19 @@ std::size_t write_sweep_report(const std::filesystem::path& dir, const SweepRepo
     Chart c;
     c.cls = "sweep-peak";
     c.title = stress ? "max |σ| over the cycle" : "max |v| over the cycle";
-    c.xlabel = "crank speed (rad/s)";
-    c.ylabel = stress ? "max |σ| (MPa)" : "max |v| (mm)";
+    c.xlabel = speed_label;
+    double largest = 0;  // deflection in mm, µm or nm by its largest value, as run's report
+    for (const SweepReport::Link& l : r.links)
+      for (double p : l.peak) largest = std::max(largest, std::isfinite(p) && l.has_stress == stress ? std::abs(p) : 0.0);
+    const LengthUnit lu = length_unit(largest);
+    c.ylabel = stress ? std::string("max |σ| (MPa)") : std::string("max |v| (") + lu.name + ")";
     for (const SweepReport::Link& l : r.links) {
       if (l.has_stress != stress) continue;
-      Series s{.name = l.name, .x = r.omega, .y = {}};
-      for (double p : l.peak) s.y.push_back(p * (stress ? 1e-6 : 1e3));
+      Series s{.name = l.name, .x = speed, .y = {}};
+      for (double p : l.peak) s.y.push_back(p * (stress ? 1e-6 : lu.scale));
       c.lines.push_back(std::move(s));
     }
-    c.zones = r.unstable_zones;
+    c.zones = zones;
     c.zone_name = "not stable";
     b.append(svg_chart(c));
     fmt::format_to(out, "</div></section>\n");
@@ -211,11 +228,11 @@ std::size_t write_sweep_report(const std::filesystem::path& dir, const SweepRepo
     Chart c;
     c.cls = "stability";
     c.title = "ρ(Φ) against speed";
-    c.xlabel = "crank speed (rad/s)";
+    c.xlabel = speed_label;
     c.ylabel = "ρ(Φ)";
-    c.lines.push_back({.name = "ρ(Φ)", .x = r.omega, .y = r.rho});
+    c.lines.push_back({.name = "ρ(Φ)", .x = speed, .y = r.rho});
     c.hlines.push_back({1.0, "ρ = 1"});
-    c.zones = r.unstable_zones;
+    c.zones = zones;
     c.zone_name = "not stable";
     b.append(svg_chart(c));
     fmt::format_to(out, "</div></section>\n");
@@ -230,14 +247,15 @@ std::size_t write_sweep_report(const std::filesystem::path& dir, const SweepRepo
     Chart c;
     c.cls = "campbell";
     c.title = l.name + ": Campbell diagram";
-    c.xlabel = "crank speed (rad/s)";
+    c.xlabel = speed_label;
     c.ylabel = "frequency (rad/s)";
     c.height = 420;
     // Up to the highest harmonic K omega at the top speed, or the first mode's band when that is
     // higher: a band above K omega cannot be crossed and is left out of the picture.
     double top = r.harmonics * hi;
+    const double harmonic_top = top;
     for (std::size_t m = 0; m < l.omega_min.size(); ++m) {
-      c.bands.push_back({.name = fmt::format("mode {}", m + 1), .x = r.omega, .lo = l.omega_min[m], .hi = l.omega_max[m]});
+      c.bands.push_back({.name = fmt::format("mode {}", m + 1), .x = speed, .lo = l.omega_min[m], .hi = l.omega_max[m]});
       if (m == 0)
         for (double w : l.omega_max[m])
           if (std::isfinite(w)) top = std::max(top, w);
@@ -247,13 +265,23 @@ std::size_t write_sweep_report(const std::filesystem::path& dir, const SweepRepo
     for (const auto& band : l.omega_min)
       for (double w : band)
         if (std::isfinite(w)) bottom = std::min(bottom, w * 1.1);
-    for (int k = 1; k <= r.harmonics; ++k)
-      c.guides.push_back({.name = fmt::format("{}ω", k), .x = {lo, hi}, .y = {k * lo, k * hi}});
-    c.guide_name = fmt::format("k ω, k = 1..{}", r.harmonics);
+    // The harmonics reach the plotted bands: a stiff link's first band far above K omega would
+    // otherwise leave them a fan at the bottom. Beyond K (where crossings are counted) every
+    // `every`-th harmonic up to the top of the plot at the lowest speed, at most about 60 lines.
+    const bool band_above = top > std::max(1.0, 1.1 * harmonic_top);  // the first band is above K omega at the top speed
+    const int reach = band_above && lo > 0 ? static_cast<int>(std::min(1e6, std::ceil(top / lo))) : r.harmonics;
+    const int k_max = std::max(r.harmonics, reach);
+    const int every = std::max(1, (k_max - r.harmonics + 59) / 60);
+    for (int k = 1; k <= k_max; k += k < r.harmonics ? 1 : every)
+      c.guides.push_back({.name = fmt::format("{}ω", k), .x = {lo * per, hi * per}, .y = {k * lo, k * hi}});
+    c.guide_name = k_max == r.harmonics ? fmt::format("k ω, k = 1..{}", r.harmonics)
+                   : every == 1 ? fmt::format("k ω, k = 1..{} (crossings for k ≤ {})", k_max, r.harmonics)
+                                : fmt::format("k ω, k = 1..{}, then every {}th to {} (crossings for k ≤ {})",
+                                              r.harmonics, every, k_max, r.harmonics);
     for (const CampbellCrossing& x : r.crossings)
       if (x.link == l.name)
-        c.markers.push_back({.x = x.omega, .y = x.frequency, .label = fmt::format("{}·{}", x.k, x.mode)});
-    c.x_lo = lo, c.x_hi = hi > lo ? hi : lo + 1;
+        c.markers.push_back({.x = x.omega * per, .y = x.frequency, .label = fmt::format("{}·{}", x.k, x.mode)});
+    c.x_lo = lo * per, c.x_hi = (hi > lo ? hi : lo + 1) * per;
     c.y_lo = bottom, c.y_hi = top > bottom ? top : bottom + 1;
     b.append(svg_chart(c));
   }

@@ -91,6 +91,7 @@ struct SweepReport {
   std::vector<Campbell> campbell;
   int harmonics = 0;
   std::vector<CampbellCrossing> crossings;
+  bool rpm = false;  // speed axes in rpm (the speeds were given in rpm), else rad/s
 };
 
 std::size_t write_steady_report(const std::filesystem::path& dir, const SteadyReport& report);

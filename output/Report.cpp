@@ -14,6 +14,7 @@
 #include "output/MinMaxEnvelope.hpp"
 #include "output/ReportAssets.hpp"
 #include "output/ReportOptions.hpp"
+#include "output/ReportPlates.hpp"
 #include "output/ReportSvg.hpp"
 
 namespace flexlink {
@@ -370,6 +371,11 @@ struct Report::Impl {
         xmin = std::min({xmin, lf.ox, ex}), xmax = std::max({xmax, lf.ox, ex});
         ymin = std::min({ymin, lf.oy, ey}), ymax = std::max({ymax, lf.oy, ey});
       }
+    // The rigid bodies of a linkage (plates): the polygons of their points, at every frame's pose.
+    std::vector<std::pair<double, double>> at;
+    for (const Frame& f : frames) at.emplace_back(f.t, f.angle);
+    const ReportPlates plates = report_plates(mech.mechanism(), at);
+    plate_extents(plates, xmin, xmax, ymin, ymax);
     if (!std::isfinite(xmin)) xmin = ymin = 0, xmax = ymax = 1;
     double span = std::max({xmax - xmin, ymax - ymin, 1e-9});
     const Decorations deco = decorations(0.08 * span);
@@ -426,6 +432,7 @@ struct Report::Impl {
                             "stroke=\"#999\" stroke-width=\"{:.4g}\"/>\n", x, p.y() - h, x - 0.35 * h, p.y() - 1.35 * h, 0.5 * sw);
       }
     }
+    b.append(plates_svg(plates, sw));
     for (std::size_t k = 0; k < links.size(); ++k)
       fmt::format_to(out,
                      "<line class=\"chord\" stroke=\"#bbb\" stroke-width=\"{0:.4g}\" stroke-dasharray=\"{1:.4g} "
@@ -452,7 +459,7 @@ struct Report::Impl {
     for (std::size_t k = 0; k < deco.blocks.size(); ++k)
       fmt::format_to(out, "{}[{},{},{},{:.9g}]", k ? "," : "", deco.blocks[k].link, deco.blocks[k].end,
                      deco.blocks[k].along, deco.blocks[k].angle);
-    fmt::format_to(out, "],\n\"frames\": [\n");
+    fmt::format_to(out, "],\n\"plates\": [{}],\n\"frames\": [\n", plates_outline_json(plates));
     for (std::size_t i = 0; i < frames.size(); ++i) {
       const Frame& f = frames[i];
       fmt::format_to(out, "{}[{:.6g},{:.6g}", i ? ",\n" : "", f.t, wrapped_degrees(f.angle));
@@ -461,6 +468,8 @@ struct Report::Impl {
         for (std::size_t j = 0; j < lf.v.size(); ++j) fmt::format_to(out, "{}{:.5g}", j ? "," : "", lf.v[j]);
         fmt::format_to(out, "]]");
       }
+      if (!plates.pose.empty())  // after the links: each plate's x, y, phi
+        for (const auto& q : plates.pose[i]) fmt::format_to(out, ",[{:.7g},{:.7g},{:.7g}]", q[0], q[1], q[2]);
       fmt::format_to(out, "]");
     }
     fmt::format_to(out, "]}};\n");

@@ -32,6 +32,7 @@ const char* report_script() {
   const flexes = document.querySelectorAll('#anim-links polyline.flex');
   const hinges = document.querySelectorAll('#anim-links circle.hinge');
   const blocks = document.querySelectorAll('#anim-links rect.block');
+  const plates = document.querySelectorAll('#anim-links polygon.plate');
   const clock = document.getElementById('clock'), scrub = document.getElementById('scrub');
   const play = document.getElementById('play');
   function draw(i) {
@@ -59,6 +60,13 @@ const char* report_script() {
       const x = ox + L * Math.cos(th), y = oy + L * Math.sin(th);
       const a = (along >= 0 ? f[2 + along][2] + angle : angle) * 180 / Math.PI;
       blocks[i].setAttribute('transform', 'translate(' + x + ' ' + y + ') rotate(' + a + ')');
+    });
+    D.plates.forEach(function (outline, i) {  // a rigid body: the polygon of its points, moved by its pose
+      const [x, y, th] = f[2 + D.links.length + i];
+      const c = Math.cos(th), s = Math.sin(th), pts = [];
+      for (let j = 0; j + 1 < outline.length; j += 2)
+        pts.push((x + c * outline[j] - s * outline[j + 1]) + ',' + (y + s * outline[j] + c * outline[j + 1]));
+      plates[i].setAttribute('points', pts.join(' '));
     });
     let angle = (f[1] % 360 + 360) % 360;  // written in [0, 360); shown to 0.1 deg, 359.96 as 0.0
     if (angle >= 359.95) angle = 0;

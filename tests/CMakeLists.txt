@@ -74,3 +74,8 @@ set_tests_properties(cli.cycle_inputs PROPERTIES TIMEOUT 300)
 add_test(NAME cli.unit_warnings COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_unit_warnings.sh
          $<TARGET_FILE:flexlink_cli> ${PROJECT_SOURCE_DIR}/input)
 set_tests_properties(cli.unit_warnings PROPERTIES TIMEOUT 300)
+# A linkage assembled from its link lengths: the drawing check's warning, `assemble` whose output
+# pasted back gives the same pose, `info` on a linkage that cannot assemble.
+add_test(NAME cli.assembly COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_assembly.sh
+         $<TARGET_FILE:flexlink_cli> ${PROJECT_SOURCE_DIR}/input ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs)
+set_tests_properties(cli.assembly PROPERTIES TIMEOUT 300)

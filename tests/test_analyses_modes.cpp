@@ -10,6 +10,7 @@
 #include "TestSupport.hpp"
 #include "analyses/FrozenModes.hpp"
 #include "analyses/Simulation.hpp"
+#include "analyses/SteadyRun.hpp"
 #include "elements/LumpedFdLink.hpp"
 
 namespace flexlink {
@@ -200,6 +201,25 @@ TEST(AnalysesModes, SliderCrankRodFrequencyFollowsItsForceOverTheCycle) {
   }
   EXPECT_GT(tension, 0);
   EXPECT_GT(compression, 0);
+}
+
+}  // namespace
+}  // namespace flexlink
+
+namespace flexlink {
+namespace {
+
+// modes' summary.json names its frozen crank angles `angles` (it takes no time steps per revolution).
+TEST(AnalysesModes, SummaryNamesItsFrozenAngles) {
+  const std::filesystem::path dir = test::fresh_dir("modes_angles");
+  CycleOptions o;
+  o.angles = 6;
+  o.modes = 1;
+  modes_scene(load_scene(test::seed_scene_path(), {"mechanism.drive={law: constant_speed, omega: 20}"}), dir, o);
+  const std::string json = test::read_file(dir / "summary.json");
+  EXPECT_NE(json.find("\"angles\": 6"), std::string::npos) << json.substr(0, 300);
+  EXPECT_EQ(json.find("steps_per_revolution"), std::string::npos);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

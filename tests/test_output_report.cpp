@@ -203,3 +203,45 @@ TEST(Report, AnimationDrawsGroundGuidesAndBlocksOfEveryMechanismType) {
     fs::remove_all(dir);
   }
 }
+
+// A rigid body of a linkage (the Stephenson six-bar's ternary coupler A, B, E) is drawn as the
+// polygon of its points: its outline in its frame (origin A, x towards B) and its pose at every
+// frame, which at t = 0 (crank angle 0, as drawn) is A = [0.1, 0] and the angle of A -> B.
+TEST(Report, AnimationDrawsTheRigidBodiesOfALinkage) {
+  const fs::path dir = fresh_dir("plates");
+  run_scene(load_scene(FLEXLINK_SOURCE_DIR "/input/stephenson_sixbar.yaml", {"time.steps=40"}), dir, {}, true);
+  const std::string html = read_file(dir / "report.html");
+  EXPECT_EQ(count(html, "<polygon class=\"plate\""), 1);
+  EXPECT_NE(html.find("<title>coupler</title>"), std::string::npos);
+  // The outline: A at the origin, B on the x axis at |AB|, E where the drawing puts it.
+  const double ax = 0.1, ay = 0.0, bx = 0.35, by = 0.244948974278, ex = 0.050210266082, ey = 0.193703336049;
+  const double phi = std::atan2(by - ay, bx - ax), c = std::cos(phi), s = std::sin(phi);
+  const double elx = c * (ex - ax) + s * (ey - ay), ely = -s * (ex - ax) + c * (ey - ay);
+  const std::size_t at = html.find("\"plates\": [[");
+  ASSERT_NE(at, std::string::npos);
+  std::istringstream outline(html.substr(at + 12));
+  double v[6];
+  char comma;
+  for (int i = 0; i < 6; ++i) outline >> v[i] >> comma;
+  EXPECT_NEAR(v[0], 0, 1e-9);
+  EXPECT_NEAR(v[1], 0, 1e-9);
+  EXPECT_NEAR(v[2], std::hypot(bx - ax, by - ay), 1e-8);
+  EXPECT_NEAR(v[3], 0, 1e-9);
+  EXPECT_NEAR(v[4], elx, 1e-8);
+  EXPECT_NEAR(v[5], ely, 1e-8);
+  // Frame 0: t, angle, the five links' [ox, oy, theta, [v]], then the plate's [x, y, phi].
+  const std::string frames = html.substr(html.find("\"frames\": [\n") + 12);
+  const std::string first = frames.substr(0, frames.find('\n'));
+  const std::size_t last = first.rfind(",[");
+  ASSERT_NE(last, std::string::npos);
+  std::istringstream pose(first.substr(last + 2));
+  double x = 0, y = 0, angle = 0;
+  pose >> x >> comma >> y >> comma >> angle;
+  EXPECT_NEAR(x, ax, 1e-6);
+  EXPECT_NEAR(y, ay, 1e-6);
+  EXPECT_NEAR(angle, phi, 1e-6);
+  // The script moves the polygon with the pose.
+  EXPECT_NE(html.find("polygon.plate"), std::string::npos);
+  EXPECT_EQ(count(html, "nan"), 0);
+  fs::remove_all(dir);
+}
