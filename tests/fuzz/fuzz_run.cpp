@@ -139,7 +139,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     std::fprintf(stderr, "fuzz_run: an exception that is not a flexlink::Error escaped: %s\n", e.what());
     std::abort();
   }
-  if (ran) check_complete(out);
+  // A resonant speed of steady and sweep is an error after its set was written (summary.json with
+  // the verdict, docs/cli.md): then the set must be complete.
+  if (ran || (size % 3 != 0 && fs::exists(out / "summary.json", ec))) check_complete(out);
   else check_empty(out);
   return 0;
 }
