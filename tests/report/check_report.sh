@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Renders report.html in headless Chromium and checks that it is complete and alive: every plot
-# is present with its data lines, the animation script ran (the deflected links have points), the
-# page logged no console error and fetched nothing. Saves a screenshot of the page and one of
+# is present with its data lines, the animation script ran (the deflected links have points, a
+# linkage's rigid body its polygon), the page logged no console error and fetched nothing. Saves a screenshot of the page and one of
 # the animation at t = 2.1 s into OUTDIR.
 #   tests/report/check_report.sh build/flexlink input/vesal_fourbar.yaml OUTDIR [chromium]
 set -uo pipefail
@@ -68,5 +68,18 @@ check "sweep: every crossing listed and marked" test "$(scount '<tr class="cross
 check "sweep: no console message" bash -c "! grep -E 'CONSOLE|Uncaught' '$outdir/sweep_console.log'"
 check "sweep: nothing fetched" bash -c "! grep -Eq '(src|href)=\"(https?:)?//' '$outdir/sweep/report.html'"
 check "sweep: screenshot" test -s "$outdir/sweep.png"
+# A linkage with a rigid body (the Stephenson six-bar's ternary coupler): the animation draws it as a
+# polygon of its three points, placed by the script at the frame shown.
+plate_scene=$(realpath "$(dirname "$0")/../../input/stephenson_sixbar.yaml")
+rm -rf "$outdir/plate"
+"$bin" run "$plate_scene" --out "$outdir/plate" --report --quiet --set time.steps=200
+check "six-bar with --report" test $? -eq 0
+timeout 120 "$chromium" "${flags[@]}" --dump-dom "file://$outdir/plate/report.html#t=0.5" >"$outdir/plate_dom.html" \
+  2>"$outdir/plate_console.log"
+timeout 120 "$chromium" "${flags[@]}" --window-size=960,1100 --screenshot="$outdir/plate.png" \
+  "file://$outdir/plate/report.html#t=0.5&animation-only" >/dev/null 2>>"$outdir/plate_console.log"
+check "six-bar: the plate drawn with its three points" \
+  grep -Eq '<polygon class="plate"[^>]*points="[-0-9.e]+,[-0-9.e]+ [-0-9.e]+,[-0-9.e]+ [-0-9.e]+,[-0-9.e]+"' "$outdir/plate_dom.html"
+check "six-bar: no console message" bash -c "! grep -E 'CONSOLE|Uncaught' '$outdir/plate_console.log'"
 echo "report: $passed passed, $failed failed"
 [ "$failed" -eq 0 ]
