@@ -240,9 +240,10 @@ std::size_t write_sweep_report(const std::filesystem::path& dir, const SweepRepo
 
   // Campbell diagrams.
   fmt::format_to(out, "<section id=\"campbell\"><h2>Campbell diagram</h2>\n<p class=\"note\">Each natural frequency's "
-                      "band (min..max over the revolution) against speed and the crank harmonics k ω, k = 1..{}; a circle "
-                      "marks where a harmonic meets a band's middle, labelled k·mode.</p><div class=\"plots\">\n",
-                 r.harmonics);
+                      "band (min..max over the revolution) against speed and the crank harmonics k ω, k = 1..{} (a link "
+                      "whose first band lies above them gets more, up to its band); a circle marks where a harmonic "
+                      "k ≤ {} meets a band's middle, labelled k·mode.</p><div class=\"plots\">\n",
+                 r.harmonics, r.harmonics);
   for (const SweepReport::Campbell& l : r.campbell) {
     Chart c;
     c.cls = "campbell";
@@ -274,10 +275,9 @@ std::size_t write_sweep_report(const std::filesystem::path& dir, const SweepRepo
     const int every = std::max(1, (k_max - r.harmonics + 59) / 60);
     for (int k = 1; k <= k_max; k += k < r.harmonics ? 1 : every)
       c.guides.push_back({.name = fmt::format("{}ω", k), .x = {lo * per, hi * per}, .y = {k * lo, k * hi}});
-    c.guide_name = k_max == r.harmonics ? fmt::format("k ω, k = 1..{}", r.harmonics)
-                   : every == 1 ? fmt::format("k ω, k = 1..{} (crossings for k ≤ {})", k_max, r.harmonics)
-                                : fmt::format("k ω, k = 1..{}, then every {}th to {} (crossings for k ≤ {})",
-                                              r.harmonics, every, k_max, r.harmonics);
+    c.guide_name = every == 1 ? fmt::format("k ω, k = 1..{}", k_max)
+                              : fmt::format("k ω, k = 1..{}, {}, {}, .., {}", r.harmonics, r.harmonics + every,
+                                            r.harmonics + 2 * every, r.harmonics + (k_max - r.harmonics) / every * every);
     for (const CampbellCrossing& x : r.crossings)
       if (x.link == l.name)
         c.markers.push_back({.x = x.omega * per, .y = x.frequency, .label = fmt::format("{}·{}", x.k, x.mode)});

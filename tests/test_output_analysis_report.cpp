@@ -68,7 +68,7 @@ TEST(AnalysisReport, StiffLinkCampbellHarmonicsReachItsBand) {
   const std::string html = test::read_file(dir / "report.html");
   const int k_top = static_cast<int>(std::ceil(1.1 * 9500 / 140));
   ASSERT_EQ(k_top, 75);
-  EXPECT_NE(html.find("k ω, k = 1..10, then every 2th to 75 (crossings for k ≤ 10)"), std::string::npos);
+  EXPECT_NE(html.find("k ω, k = 1..10, 12, 14, .., 74<"), std::string::npos);
   const std::size_t guides = count(html, "<polyline class=\"guide\"");
   EXPECT_GT(guides, 30u);  // 1..10, then 12, 14, .., 74: 42
   EXPECT_LT(guides, 71u);
