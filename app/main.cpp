@@ -217,6 +217,16 @@ void print_info(const std::string& scene_file, const Scene& scene, bool quiet) {
     // one whose topology is wrong, or any other bad input, is refused again by unassembled_linkage.
     const auto type = scene.mechanism.find("type");
     if (!type || type->text() != "linkage") throw;
+    // Only an assembly failure is described: a linkage whose loops close at its start was refused
+    // for another reason (a finite-element restriction, an element key), which stays bad input.
+    bool closes = true;
+    try {
+      const std::string form = scene.model.element == "hermite_fe" ? "hermite_fe" : scene.model.form;
+      assemble_linkage(scene.mechanism, form, std::nullopt, {});
+    } catch (const InputError&) {
+      closes = false;
+    }
+    if (closes) throw;
     print_unassembled_linkage(scene_file, scene, e.what());
     return;
   }

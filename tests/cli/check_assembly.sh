@@ -8,7 +8,8 @@
 #    --crank-angle 90 and with --flip D (the output dyad on its other branch: D mirrored across
 #    C-O3, so both links keep their lengths);
 #  - a linkage that cannot assemble (tests/bad_inputs/100): info exits 0 and describes it (four-bar
-#    loop, crank range, start, run refused); assemble exits 2 naming the loop and its links.
+#    loop, crank range, start, run refused); assemble exits 2 naming the loop and its links; one
+#    that assembles but is refused for another reason (a finite-element restriction) is exit 2.
 #   tests/cli/check_assembly.sh build/flexlink input tests/bad_inputs
 set -uo pipefail
 bin=$(realpath "$1") input=$(realpath "$2") bad=$(realpath "$3")
@@ -122,6 +123,13 @@ check "cannot assemble: stderr empty" test ! -s "$work/stderr"
 "$bin" assemble "$bad/100_linkage_cannot_assemble.yaml" >"$work/stdout" 2>"$work/stderr"
 check "cannot assemble: assemble exits 2" test $? -eq 2
 check "cannot assemble: assemble names the links" grep -q "rocker B-O2 0.1 m" "$work/stderr"
+
+# A linkage that assembles but that finite-element links cannot represent (the drive at the
+# coupler's start, on a rigid crank) stays bad input for info: only an assembly failure is described.
+"$bin" info "$input/linkage_vesal_fourbar_fe.yaml" --set 'mechanism.links.crank={points: [O1, A], length: 0.3, rigid: true, mass: 0.118}' \
+  --set mechanism.driven_joint=A >"$work/stdout" 2>"$work/stderr"
+check "finite-element restriction: info exits 2" test $? -eq 2
+check "finite-element restriction: one line, nothing on stdout" test "$(wc -l <"$work/stderr")" -eq 1 -a ! -s "$work/stdout"
 
 echo "assembly: $passed passed, $failed failed"
 test "$failed" -eq 0
