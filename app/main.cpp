@@ -180,9 +180,6 @@ MotionCheck check_motion(const Scene& scene, Model& model) {
   return r;
 }
 
-// `flexlink info`: describes the scene, also a linkage that cannot start or cannot make its whole
-// motion (then with the crank's reachable range and where the motion stops). Exit 0 whenever the
-// scene could be read; what run would refuse is said in the lines "start" and "motion".
 // `info` on a `type: linkage` that cannot assemble at t = 0 (its constructor refuses it): what its
 // topology gives (bodies, joints, loops, four-bar classes), the crank angles where it closes from
 // its drawing, and why it cannot start.
@@ -207,6 +204,9 @@ void print_unassembled_linkage(const std::string& scene_file, const Scene& scene
              "range above; `flexlink assemble` prints the assembled points)\n");
 }
 
+// `flexlink info`: describes the scene, also a linkage that cannot start or cannot make its whole
+// motion (then with the crank's reachable range and where the motion stops). Exit 0 whenever the
+// scene could be read; what run would refuse is said in the lines "start" and "motion".
 void print_info(const std::string& scene_file, const Scene& scene, bool quiet) {
   const double dt = scene.dt();
   std::unique_ptr<MechanismParts> parts;
@@ -536,6 +536,11 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*assemble) {
+      if (assemble->count("--crank-angle") && !(std::abs(crank_angle_deg) <= 1e6)) {
+        std::fprintf(stderr, "flexlink: --crank-angle: %s is not an angle in degrees within +-1e6\n",
+                     printable(fmt::format("{}", crank_angle_deg)).c_str());
+        return 2;
+      }
       print_assembly(scene_file, scene, assemble->count("--crank-angle") ? std::optional<double>(crank_angle_deg) : std::nullopt,
                      flips);
       return 0;

@@ -113,6 +113,10 @@ check "flip D: pasted, the same pose" same_points "$work/f1.yaml" "$work/f2.yaml
 check "flip B (on the rigid rocker): exit 2" test $? -eq 2
 check "flip B: one line naming the rule" grep -q "^flexlink: --flip B: the point is on the rigid body 'rocker': only a point that joins exactly two links" "$work/stderr"
 
+"$bin" assemble "$watt" --crank-angle inf >"$work/stdout" 2>"$work/stderr"
+check "crank angle inf: exit 2, one line naming the option" \
+  test $? -eq 2 -a "$(cat "$work/stderr")" = "flexlink: --crank-angle: inf is not an angle in degrees within +-1e6"
+
 "$bin" info "$bad/100_linkage_cannot_assemble.yaml" >"$work/stdout" 2>"$work/stderr"
 check "cannot assemble: info exits 0" test $? -eq 0
 check "cannot assemble: four-bar line" grep -q "^four-bar     ground-crank-coupler-rocker" "$work/stdout"
