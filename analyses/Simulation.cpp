@@ -40,8 +40,11 @@ Model build_model(const Scene& scene) {
   parts->mechanism->set_gravity(Eigen::Vector2d(scene.gravity[0], scene.gravity[1]));
   m.mechanism = std::shared_ptr<const Mechanism>(std::move(parts->mechanism));
   if (fe) {  // finite-element links share their hinge translations (model/HingeCoupling.hpp)
+    RigidState start;  // its chord frames decide which ends meeting a rigid member stay held
+    m.mechanism->evaluate(0.0, start);
     DofMap map = couple_hinges(parts->elements, m.mechanism->topology(),
-                               {.crank_clamped = scene.model.crank_root == "clamped", .lumped_mass = scene.model.mass == "lumped", .slots = {}});
+                               {.crank_clamped = scene.model.crank_root == "clamped", .lumped_mass = scene.model.mass == "lumped", .slots = {}, .start = &start,
+                                .end_forces = rigid_end_forces(*m.mechanism)});
     m.system = std::make_unique<ElasticModel>(m.mechanism, std::move(parts->elements), std::move(map),
                                               scene.damping.mass, scene.damping.stiffness,
                                               scene.model.geometric_stiffness);

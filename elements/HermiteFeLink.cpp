@@ -140,6 +140,14 @@ bool HermiteFeLink::update(const LinkMotion& motion, const LinkCoupling& couplin
   return changed;
 }
 
+void HermiteFeLink::set_hinge_forces(const std::vector<Eigen::Vector2d>& hinge_force) {
+  for (int w = 0; w < 2; ++w) {
+    end_force_[w].setZero();
+    for (const auto& [index, sign] : ends_[w].hinge_loads)
+      if (index >= 0 && index < static_cast<int>(hinge_force.size())) end_force_[w] += sign * hinge_force[index];
+  }
+}
+
 void HermiteFeLink::values(double cM, double cC, double cK, double* out) const {
   beam_.values(cM, cC, cK, scratch_.data());
   for (std::size_t k = 0; k < from_beam_.size(); ++k) out[k] = scratch_[from_beam_[k]];
@@ -168,6 +176,19 @@ void HermiteFeLink::load(Eigen::Ref<Eigen::VectorXd> f) const {
   for (std::size_t i = 0; i < kept_.size(); ++i) f[i] = full_y_[kept_[i]];
   for (int w = 0; w < 2; ++w)
     if (slide_dof_[w] >= 0) f[slide_dof_[w]] += slide_load_[w];
+  // A rigid member's force on the end, on its kept translations: the work F . d of the end's
+  // displacement d (global DOFs of a shared end; the one along the guide of a slide end).
+  for (int w = 0; w < 2; ++w) {
+    if (ends_[w].hinge_loads.empty()) continue;
+    const Eigen::Vector2d& F = end_force_[w];
+    if (ends_[w].translation == HermiteFeEnd::Translation::shared) {
+      f[translation_dof(w, 0)] += F.x();
+      f[translation_dof(w, 1)] += F.y();
+    } else if (ends_[w].translation == HermiteFeEnd::Translation::slide) {
+      const double g = guide(w);
+      f[translation_dof(w, 0)] += F.dot(Eigen::Vector2d(std::cos(g), std::sin(g)));
+    }
+  }
 }
 
 unsigned HermiteFeLink::output_fields() const {

@@ -15,6 +15,7 @@
 // updated first: the model updates the elements in link order, so it must have a lower index.
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/LinkSpec.hpp"
@@ -33,6 +34,10 @@ struct HermiteFeEnd {
   const HermiteFeLink* guide_link = nullptr;
   double slide_mass = 0;  // slide: a point mass moving with the end along the guide (kg)
   bool rotation_fixed = false;
+  // The rigid hinge forces on this end by rigid members (docs/model.md, "Load path"): the sum of
+  // sign * hinge_force[index] (global, N) acts on the end's kept translations (shared: both, slide:
+  // the component along the guide; nothing where they are held). Empty: none.
+  std::vector<std::pair<int, double>> hinge_loads;
 };
 
 class HermiteFeLink final : public LinkElement {
@@ -79,6 +84,11 @@ class HermiteFeLink final : public LinkElement {
   bool mass_is_diagonal() const override { return beam_.properties().lumped_mass; }
   void set_geometric_stiffness(bool on) override { beam_.set_geometric_stiffness(on); }
   bool update(const LinkMotion& motion, const LinkCoupling& coupling) override;
+  // The mechanism's rigid hinge forces at the instant of the next update() (RigidState::hinge_force,
+  // global, N): each end takes the sum of its hinge_loads. The elastic model calls it every step.
+  void set_hinge_forces(const std::vector<Eigen::Vector2d>& hinge_force);
+  // The rigid hinge force on the end (global, N) of the last set_hinge_forces(): zero without.
+  const Eigen::Vector2d& end_force(int which) const { return end_force_[which]; }
   const std::vector<std::pair<int, int>>& pattern() const override { return pattern_; }
   void values(double cM, double cC, double cK, double* out) const override;
   void apply(double cM, double cC, double cK, Eigen::Ref<const Eigen::VectorXd> x,
@@ -104,6 +114,7 @@ class HermiteFeLink final : public LinkElement {
   int slide_entry_[2] = {-1, -1};                 // its diagonal entry in pattern()
   double last_beta_[2] = {0, 0};                  // end frames of the previous update()
   double slide_load_[2] = {0, 0};                 // its d'Alembert load (N)
+  Eigen::Vector2d end_force_[2] = {Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};  // rigid hinge loads
   double theta_ = 0;
   mutable std::vector<double> scratch_;
   mutable Eigen::VectorXd full_x_, full_y_;
