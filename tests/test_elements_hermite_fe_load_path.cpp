@@ -67,7 +67,7 @@ std::string with_fe_crank_root(std::string text, const std::string& crank_root, 
 // Hand check: the clamped crank driving a rigid rod is a cantilever under the rod's force F on its
 // tip. Its root moment is the drive torque (seed sign M(0) = -T), its tip deflects by
 // F_perp L^3 / (3 EI) across its chord and by (F_axial L + rho A omega^2 L^3 / 3) / EA along it.
-// With K = K_e the Hermite elements are exact at the nodes for these loads.
+// With K = K_e the Hermite elements are exact at the nodes for these loads (measured: 1.5e-13).
 TEST(HermiteFeLoadPath, ClampedCrankDrivingARigidRodIsACantilever) {
   const Scene scene = load_scene(test::write_scene(slider_crank_rigid_rod("clamped", "hermite_fe", false)));
   Model m = build_model(scene);
@@ -99,28 +99,38 @@ TEST(HermiteFeLoadPath, ClampedCrankDrivingARigidRodIsACantilever) {
   }
 }
 
-// With the centrifugal and axial-force stiffness kept, the beam-column effect of the tip force and
-// the spin change the cantilever slightly: measured below 0.3 % on the root moment and the tip
-// deflection at this speed (60 rad/s; the Euler load of the cantilever is 9.9 kN, the rod's force
-// some 10 N).
-TEST(HermiteFeLoadPath, GeometricStiffnessChangesTheCantileverLittle) {
+// With the centrifugal and axial-force stiffness kept the free tip is a beam-column: the rod's force
+// on it has an axial part N = F.e_x (tension positive; 1.5 kg slider at 60 rad/s: up to 740 N, 7 % of
+// the cantilever's Euler load pi^2 EI / (4 L^2) = 9.9 kN) besides the transverse F_perp. A cantilever
+// under a constant tip tension N = EI k^2 deflects by F_perp (kL - tanh kL) / (EI k^3) (compression:
+// (tan kL - kL)), and its root moment is F_perp L - N v(L) (the tip force's moment about the root in
+// the deflected position). Here N also has the crank's own centrifugal tension rho A omega^2
+// (L^2 - x^2) / 2 (7 N at the root), taken as its mean over the length, rho A omega^2 L^2 / 3; the
+// rest (its variation, the centrifugal softening omega^2 / omega_1^2 = 3e-4) is below 0.1 %.
+// Measured: tip deflection 3.8e-4 to 4.1e-4, root moment 3e-5 to 4.9e-4 relative. Without K_g the
+// root moment would be F_perp L, 0.4 % to 6 % off: the tolerance 0.3 % sees K_g and its sign.
+TEST(HermiteFeLoadPath, FreeTipIsABeamColumnWithTheGeometricStiffness) {
   const Scene scene = load_scene(test::write_scene(slider_crank_rigid_rod("clamped", "hermite_fe", true)));
   Model m = build_model(scene);
   ElasticModel& sys = *m.system;
-  const double L = 0.1, d = 0.008, E = 2e11, I = std::numbers::pi * std::pow(d, 4) / 64;
+  const double L = 0.1, d = 0.008, E = 2e11, I = std::numbers::pi * std::pow(d, 4) / 64, A = std::numbers::pi * d * d / 4;
+  const double EI = E * I, rhoA = 7850 * A, omega = 60;
   for (double deg : {20.0, 75.0, 160.0, 250.0, 330.0}) {
-    sys.set_drive({0.0, deg * std::numbers::pi / 180, 60.0, 0.0});
+    sys.set_drive({0.0, deg * std::numbers::pi / 180, omega, 0.0});
     const Eigen::VectorXd u = static_solution(sys);
-    const double Tq = sys.rigid().drive_torque;
-    EXPECT_NEAR(root_moment(sys, 0, u), -Tq, 3e-3 * std::abs(Tq)) << deg;
     const double th = sys.rigid().motion[0].theta;
-    const Eigen::Vector2d ey(-std::sin(th), std::cos(th));
+    const Eigen::Vector2d ex(std::cos(th), std::sin(th)), ey(-ex.y(), ex.x());
+    const Eigen::Vector2d F = -sys.rigid().hinge_force[1];  // on the crank by the rod
+    const double P = F.dot(ey), N = F.dot(ex) + rhoA * omega * omega * L * L / 3;
+    const double k = std::sqrt(std::abs(N) / EI), kL = k * L;
+    const double v_hand = N > 0 ? P * (kL - std::tanh(kL)) / (EI * k * k * k) : P * (std::tan(kL) - kL) / (EI * k * k * k);
+    const double m_hand = P * L - N * v_hand;
     Eigen::VectorXd q;
     sys.local_values(0, u, q);
     Eigen::Vector2d tip;
     ASSERT_TRUE(sys.element(0).hinge_displacement(q, 1, tip));
-    const double v_hand = (-sys.rigid().hinge_force[1]).dot(ey) * L * L * L / (3 * E * I);
-    EXPECT_NEAR(tip.dot(ey), v_hand, 3e-3 * std::abs(v_hand)) << deg;
+    EXPECT_NEAR(tip.dot(ey), v_hand, 3e-3 * std::abs(v_hand)) << deg << " N = " << N;
+    EXPECT_NEAR(root_moment(sys, 0, u), m_hand, 3e-3 * std::abs(m_hand)) << deg << " N = " << N;
   }
 }
 
@@ -226,8 +236,9 @@ TEST(HermiteFeLoadPath, SixBarEndsMeetingThePlateAndTheMatrixStaysDefinite) {
     EXPECT_EQ(end(1, 1).guide_link, &sys.element(1));
     EXPECT_EQ(end(2, 0).translation, T::fixed);  // link at E
     EXPECT_EQ(end(2, 1).translation, T::shared);  // F, shared with the output
+    m.system->set_time(0.3);
     SparseMatrix K = sys.pattern();
-    sys.constant_part(0.0, 0.0, 1.0, K);
+    sys.assemble(0.0, 0.0, 1.0, K);
     const Eigen::MatrixXd Kd(K);
     EXPECT_EQ(Eigen::LLT<Eigen::MatrixXd>(Kd).info(), Eigen::Success) << root;
     const Eigen::VectorXd ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Kd).eigenvalues();
@@ -236,7 +247,9 @@ TEST(HermiteFeLoadPath, SixBarEndsMeetingThePlateAndTheMatrixStaysDefinite) {
 }
 
 // The defect this fixes: the clamped crank's root stress is the drive torque's, |T| c / I, at the
-// peak (within 5 %), and follows the plate's mass as the drive torque does.
+// peak (within 5 %), and follows the plate's mass as the drive torque does. Measured at 2000 steps:
+// -0.17 % (plate 0.2 kg) and -1.0 % (2.0 kg); root stress x 4.968 for drive torque x 5.010. Holding
+// the crank's tip, as before, gave 0.036 MPa whatever the plate.
 TEST(HermiteFeLoadPath, SixBarCrankRootStressIsTheDriveTorques) {
   const RootPeak light = crank_root_peak(stephenson_fe(0.2, 2000), "light");
   const RootPeak heavy = crank_root_peak(stephenson_fe(2.0, 2000), "heavy");
