@@ -6,7 +6,9 @@
 //    coupled) drops both; `shared` keeps both, in the global frame, for the elastic model to share
 //    with the neighbour's; `slide` keeps only the component along a guide (a slider's line, or the
 //    chord of a pinned crank), the transverse one is held;
-//  - an end's rotation is free (pinned) unless `rotation_fixed` (a crank clamped to its shaft).
+//  - an end's rotation is free (pinned) unless `rotation_fixed` (a crank clamped to its shaft);
+//  - an end that meets a rigid member carries that member's rigid hinge force on the translations
+//    it keeps (`hinge_loads`, set_hinge_forces(); a slide along its own chord: guide_link = itself).
 // Default ends: both translations fixed, rotations free: the link pinned at both hinges of its chord
 // frame, as lumped_fd (links independent, rigid-reaction coupling).
 //

@@ -1,7 +1,8 @@
 #pragma once
 // Couples finite-element links through their hinges (docs/model.md, "Finite-element links"): at a
 // revolute joint between two hermite_fe links the two ends share their translations (global frame),
-// each keeps its own rotation; ground pivots and joints to a rigid link hold the translations; a
+// each keeps its own rotation; ground pivots hold the translations; a joint to a rigid member
+// frees them as far as the rest holds the link (below) and loads them with its rigid hinge force; a
 // slider end keeps only its translation along the guide and carries the slider's mass; the driven
 // link is clamped to its shaft in rotation (crank_root clamped) or pinned, the drive torque then
 // acting on its root rotation and the joint at its far end expressed in its chord frame with the

@@ -265,3 +265,68 @@ TEST(HermiteFeLoadPath, SixBarCrankRootStressIsTheDriveTorques) {
 
 }  // namespace
 }  // namespace flexlink
+
+namespace flexlink {
+namespace {
+
+// The Watt six-bar of input/watt_sixbar.yaml with finite-element links, at constant speed, K = K_e.
+std::string watt_fe() {
+  return R"(schema: 1
+mechanism:
+  type: linkage
+  material: {E: 2.0e11, density: 7850}
+  section: {circle: {diameter: 0.008}}
+  points:
+    O1: [0.0, 0.0]
+    O2: [0.3, 0.0]
+    O3: [0.55, 0.25]
+    A:  [0.1, 0.0]
+    B:  [0.35, 0.244948974278]
+    C:  [0.497822200612, 0.029434281801]
+    D:  [0.775703396907, 0.142491969488]
+  links:
+    crank:    {points: [O1, A], length: 0.1, elements: 4}
+    coupler1: {points: [A, B], length: 0.35, elements: 8}
+    rocker:   {points: [O2, B, C], mass: 0.15, inertia: 2.0e-4}
+    coupler2: {points: [C, D], length: 0.3, elements: 8}
+    output:   {points: [O3, D], length: 0.25, elements: 6}
+  joints:
+    O1: {type: revolute, links: [ground, crank]}
+    A:  {type: revolute, links: [crank, coupler1]}
+    B:  {type: revolute, links: [coupler1, rocker]}
+    O2: {type: revolute, links: [ground, rocker]}
+    C:  {type: revolute, links: [rocker, coupler2]}
+    D:  {type: revolute, links: [coupler2, output]}
+    O3: {type: revolute, links: [ground, output]}
+  driven_joint: O1
+  drive: {law: constant_speed, theta0_deg: 0, omega: 20}
+model: {element: hermite_fe, geometric_stiffness: false}
+time: {end: 0.1, steps: 10}
+)";
+}
+
+// The Watt six-bar's clamped crank shares A with the flexible coupler, whose far end B meets the
+// rigid rocker plate: the clamp and A leave one rigid-body mode (the coupler's rotation about A), so
+// B is held across the coupler's chord only and the pair is statically determinate. At constant
+// speed (the crank has no transverse load of its own) and with K = K_e, the quasi-static root moment
+// is then exactly -T: the coupler hands the crank the rigid hinge force at A. The second loop
+// (plate -> coupler2 -> output on O3) keeps C held in both directions.
+TEST(HermiteFeLoadPath, WattCrankAndCouplerToThePlateAreDeterminate) {
+  const Scene scene = load_scene(test::write_scene(watt_fe()));
+  Model m = build_model(scene);
+  ElasticModel& sys = *m.system;
+  auto end = [&](int k, int w) { return dynamic_cast<const HermiteFeLink&>(sys.element(k)).end(w); };
+  EXPECT_EQ(end(0, 1).translation, T::shared);  // A, shared with coupler1
+  EXPECT_EQ(end(1, 1).translation, T::slide);   // B on the plate: along coupler1's chord
+  EXPECT_EQ(end(1, 1).guide_link, &sys.element(1));
+  EXPECT_EQ(end(2, 0).translation, T::fixed);   // C on the plate
+  for (double deg : {0.0, 50.0, 130.0, 220.0, 300.0}) {
+    sys.set_drive({0.0, deg * std::numbers::pi / 180, 20.0, 0.0});
+    const Eigen::VectorXd u = static_solution(sys);
+    const double Tq = sys.rigid().drive_torque;
+    EXPECT_NEAR(root_moment(sys, 0, u), -Tq, 1e-8 * std::abs(Tq)) << deg;
+  }
+}
+
+}  // namespace
+}  // namespace flexlink
