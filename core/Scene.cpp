@@ -8,6 +8,7 @@
 
 #include "core/Error.hpp"
 #include "core/FatigueMaterial.hpp"
+#include "core/LinkLayout.hpp"
 
 namespace flexlink {
 
@@ -147,6 +148,80 @@ void check_names(const SceneNode& mechanism) {
   }
 }
 
+// A link's `payloads: [{at, mass, inertia}, ...]`.
+std::vector<Payload> parse_payloads(const SceneNode& link, double length) {
+  std::vector<Payload> out;
+  const auto list = link.find("payloads");
+  if (!list) return out;
+  for (const SceneNode& item : list->items()) {
+    item.allow({"at", "mass", "inertia"});
+    Payload p;
+    p.where = item.where();
+    const SceneNode at = item.at("at");
+    p.at = at.non_negative();
+    if (p.at > length)
+      at.fail(fmt::format("a payload at {} m is off the link: 'at' is measured from the start hinge along the chord, "
+                          "0 to {} m",
+                          p.at, length));
+    p.mass = item.at("mass").positive();
+    p.inertia = item.non_negative("inertia", 0);
+    out.push_back(p);
+  }
+  return out;
+}
+
+// A flexible link's `segments: [{length, section, material, mass}, ...]`: each segment's section and
+// material default to the link's, then the mechanism's; its mass to density * area * length.
+void parse_segments(const SceneNode& mechanism, const SceneNode& l, bool fe, LinkSpec& spec) {
+  const SceneNode list = l.at("segments");
+  if (l.has("mass"))
+    l.at("mass").fail("with segments, each segment's mass is its own 'mass' or density x area x length: remove the "
+                      "link's mass");
+  const std::vector<SceneNode> items = list.items();
+  if (items.empty()) list.fail("expected at least one segment {length, section, material}");
+  std::optional<SceneNode> link_material = l.find("material"), link_section = l.find("section");
+  if (!link_material) link_material = mechanism.find("material");
+  if (!link_section) link_section = mechanism.find("section");
+  double total = 0;
+  spec.mass = 0;
+  for (const SceneNode& item : items) {
+    item.allow({"length", "section", "material", "mass"});
+    LinkSegment g;
+    g.where = item.where();
+    g.length = item.at("length").positive();
+    total += g.length;
+    auto material = item.find("material");
+    if (!material) material = link_material;
+    if (!material) item.fail("no material: give one for the segment, the link or the mechanism");
+    check_material_keys(*material);
+    g.E = material->at("E").positive();
+    const double density = material->positive("density", 0);
+    auto section = item.find("section");
+    if (!section) section = link_section;
+    if (!section) item.fail("no section: give one for the segment, the link or the mechanism");
+    const SectionProps sec = parse_section(*section);
+    if (fe && !(sec.area > 0))
+      section->fail("element hermite_fe needs the section's area (axial stiffness EA): give area, circle or rectangle");
+    g.I = sec.I;
+    g.area = sec.area;
+    g.fibre_distance = sec.fibre_distance;
+    if (item.has("mass")) {
+      g.mass = item.at("mass").positive();
+    } else {
+      if (density == 0 || sec.area == 0)
+        item.fail("no mass: give the segment's mass, or a material density with a section that has an area");
+      g.mass = density * sec.area * g.length;
+    }
+    spec.mass += g.mass;
+    spec.segments.push_back(g);
+  }
+  if (!(std::abs(total - spec.length) <= LinkLayout::kSamePoint * spec.length))
+    list.fail(fmt::format("the segments' lengths sum to {} m, but the link is {} m long: they must add up to its length",
+                          total, spec.length));
+  const LinkSegment& first = spec.segments.front();
+  spec.E = first.E, spec.I = first.I, spec.area = first.area, spec.fibre_distance = first.fibre_distance;
+}
+
 }  // namespace
 
 LinkSpec parse_link(const SceneNode& mechanism, const std::string& name, const std::string& form,
@@ -154,7 +229,8 @@ LinkSpec parse_link(const SceneNode& mechanism, const std::string& name, const s
   const SceneNode links = mechanism.at("links");
   const SceneNode l = links.at(name);
   const bool fe = form == "hermite_fe";
-  std::vector<std::string> keys{"length", "mass", fe ? "elements" : "mass_points", "rigid", "material", "section"};
+  std::vector<std::string> keys{"length", "mass", fe ? "elements" : "mass_points", "rigid", "material", "section",
+                                "payloads", "segments"};
   keys.insert(keys.end(), extra_keys.begin(), extra_keys.end());
   l.allow(keys);
   LinkSpec spec;
@@ -183,6 +259,15 @@ LinkSpec parse_link(const SceneNode& mechanism, const std::string& name, const s
                               n, bytes * 1e-9, form, cap, moment ? " (the load form allows more)" : ""));
     }
     spec.mass_points = static_cast<int>(n);
+  }
+  spec.payloads = parse_payloads(l, spec.length);
+  if (spec.rigid && l.has("segments"))
+    l.at("segments").fail("a rigid link carries its mass as a uniform rod: segments are for flexible links; give its "
+                          "mass, and payloads for what it carries");
+  if (!spec.rigid && l.has("segments")) {
+    parse_segments(mechanism, l, fe, spec);
+    LinkLayout{spec};  // a payload too close to a boundary, a segment too short: file:line:col
+    return spec;
   }
   if (spec.rigid && l.has("mass")) {  // nothing else is needed, but what is given is checked
     spec.mass = l.at("mass").positive();
@@ -218,6 +303,7 @@ LinkSpec parse_link(const SceneNode& mechanism, const std::string& name, const s
       l.fail("no mass: give mass, or material.density with a section that has an area");
     spec.mass = density * sec.area * spec.length;
   }
+  if (!spec.rigid && !spec.payloads.empty()) LinkLayout{spec};  // payloads too close: file:line:col
   return spec;
 }
 

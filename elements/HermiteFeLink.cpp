@@ -12,7 +12,9 @@ namespace {
 
 HermiteFeProperties properties_of(const LinkSpec& spec) {
   if (spec.elements < 1) throw Error("hermite_fe link '" + spec.name + "': needs elements >= 1");
-  if (!(spec.area > 0))
+  bool areas = spec.area > 0;
+  for (const LinkSegment& s : spec.segments) areas = areas && s.area > 0;
+  if (!areas)
     throw InputError(spec.where.empty() ? spec.name : spec.where,
                      "hermite_fe link '" + spec.name + "' needs the section's area (axial stiffness EA)");
   HermiteFeProperties p;
@@ -24,23 +26,36 @@ HermiteFeProperties properties_of(const LinkSpec& spec) {
   p.fibre_distance = spec.fibre_distance;
   p.elements = spec.elements;
   p.lumped_mass = spec.lumped_mass;
+  p.segments = spec.segments;
+  p.payloads = spec.payloads;
   return p;
 }
 
 }  // namespace
 
 HermiteFeLink::HermiteFeLink(const LinkSpec& spec)
-    : name_(spec.name),
-      beam_(properties_of(spec)),
-      stress_factor_(spec.fibre_distance / spec.I),
-      area_(spec.area) {
+    : name_(spec.name), beam_(properties_of(spec)) {
+  build_sections();
   build_reduction();
+}
+
+void HermiteFeLink::build_sections() {
+  const LinkLayout& layout = beam_.layout();
+  stress_factor_ = layout.max_stress_factor();
+  node_stress_factor_.resize(beam_.nodes());
+  node_area_.resize(beam_.nodes());
+  for (int i = 0; i < beam_.nodes(); ++i) {
+    const LinkSection& s = layout.sections()[beam_.node_section(i)];
+    node_stress_factor_[i] = s.stress_factor;
+    node_area_[i] = s.area;
+  }
 }
 
 void HermiteFeLink::set_lumped_mass(bool lumped) {
   HermiteFeProperties p = beam_.properties();
   p.lumped_mass = lumped;
   beam_ = HermiteFeBeam(p);
+  build_sections();
   build_reduction();
 }
 
@@ -183,9 +198,11 @@ void HermiteFeLink::output(Eigen::Ref<const Eigen::VectorXd> dofs, unsigned fiel
   if (fields & kAxialForce) out.axial_force = n.axial;
   // Bending alone, M c / I as lumped_fd's (so the two models' stress columns compare); the axial
   // part N / A is its own field, and both together are the combined extreme-fibre stresses.
-  if ((fields & kStress) && stress_factor_ > 0) out.stress = n.moment * stress_factor_;
-  if (fields & kAxialStress) out.axial_stress = n.axial / area_;
-  if ((fields & kCombinedStress) && stress_factor_ > 0) combined_stress(n.moment, n.axial, area_, stress_factor_, out);
+  // A stepped link: each node's own section (at a step, the one LinkLayout::governing picks).
+  if ((fields & kStress) && stress_factor_ > 0) out.stress = n.moment.cwiseProduct(node_stress_factor_);
+  if (fields & kAxialStress) out.axial_stress = n.axial.cwiseQuotient(node_area_);
+  if ((fields & kCombinedStress) && stress_factor_ > 0)
+    combined_stress(n.moment, n.axial, node_area_, node_stress_factor_, out);
 }
 
 bool HermiteFeLink::hinge_displacement(Eigen::Ref<const Eigen::VectorXd> dofs, int which, Eigen::Vector2d& out) const {

@@ -89,13 +89,15 @@ class HermiteFeLink final : public LinkElement {
 
  private:
   void build_reduction();
+  void build_sections();  // the stress factors and areas of the nodes
   double guide(int which) const;  // the end's guide angle (global, rad)
   Eigen::VectorXd expand(Eigen::Ref<const Eigen::VectorXd> local) const;
 
   std::string name_;
   HermiteFeBeam beam_;
   HermiteFeEnd ends_[2];
-  double stress_factor_ = 0, area_ = 0;
+  double stress_factor_ = 0;  // the largest c/I (0: a section gives no c)
+  Eigen::VectorXd node_stress_factor_, node_area_;  // c/I and A of each node's section
   double damp_a_ = 0;
   std::vector<int> kept_;                         // local -> beam DOF
   std::vector<std::pair<int, int>> pattern_;      // local pattern

@@ -47,6 +47,14 @@ inline void combined_stress(const Eigen::VectorXd& moment, const Eigen::VectorXd
   out.stress_max = (axial_part + bending).matrix();
   out.stress_min = (axial_part - bending).matrix();
 }
+// The same with a section per station (a stepped link): area and c/I of each station.
+inline void combined_stress(const Eigen::VectorXd& moment, const Eigen::VectorXd& axial, const Eigen::VectorXd& area,
+                            const Eigen::VectorXd& stress_per_moment, StationOutput& out) {
+  const Eigen::ArrayXd axial_part = axial.array() / area.array(),
+                       bending = moment.array().abs() * stress_per_moment.array();
+  out.stress_max = (axial_part + bending).matrix();
+  out.stress_min = (axial_part - bending).matrix();
+}
 
 // Rigid motion of a link's chord frame at one instant.
 struct LinkMotion {
@@ -80,7 +88,8 @@ class LinkElement {
   virtual double length() const = 0;
 
   // Rigid inertia of the element's mass distribution about its start hinge, along the chord:
-  // mass, first moment sum(m_j x_j), second moment sum(m_j x_j^2).
+  // mass, first moment sum(m_j x_j), second moment sum(m_j x_j^2); payloads included (their
+  // rotary inertia J in the second moment: sum(m_j x_j^2) + sum(J_p)).
   virtual double mass() const = 0;
   virtual double first_moment() const = 0;
   virtual double second_moment() const = 0;
@@ -128,7 +137,9 @@ class LinkElement {
   // F(t) on the element's block.
   virtual void load(Eigen::Ref<Eigen::VectorXd> f) const = 0;
 
-  // Outer-fibre bending stress per unit moment, c / I (1/m^3); 0 when the section gives no c.
+  // Outer-fibre bending stress per unit moment, c / I (1/m^3); 0 when the section gives no c. A
+  // stepped link: the largest over its sections, 0 when one gives no c (output() writes each
+  // station's own M c/I).
   virtual double stress_per_moment() const = 0;
   // Bending moment (N m) at the stations for the local DOF values v: EI times the curvature.
   virtual void moment(Eigen::Ref<const Eigen::VectorXd> v, Eigen::Ref<Eigen::VectorXd> out) const = 0;

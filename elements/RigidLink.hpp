@@ -3,7 +3,7 @@
 // nothing in the solve, but its mass still loads the rigid hinge reactions and the drive torque.
 // Its mass is spread uniformly along the chord (a uniform rod): first moment m L / 2 and second
 // moment m L^2 / 3 about the start hinge (a lumped_fd link of N points has m L^2 (4N^2-1)/(12N^2),
-// which tends to the same value).
+// which tends to the same value). Payloads add m_p, m_p x_p and m_p x_p^2 + J_p.
 #include "core/LinkSpec.hpp"
 #include "elements/LinkElement.hpp"
 
@@ -16,9 +16,9 @@ class RigidLink final : public LinkElement {
   const std::string& name() const override { return name_; }
   int dofs() const override { return 0; }
   double length() const override { return length_; }
-  double mass() const override { return mass_; }
-  double first_moment() const override { return mass_ * length_ / 2; }
-  double second_moment() const override { return mass_ * length_ * length_ / 3; }
+  double mass() const override { return mass_ + payload_mass_; }
+  double first_moment() const override { return mass_ * length_ / 2 + payload_first_; }
+  double second_moment() const override { return mass_ * length_ * length_ / 3 + payload_second_; }
   const Eigen::VectorXd& stations() const override { return none_; }
   unsigned output_fields() const override { return 0; }
   void output(Eigen::Ref<const Eigen::VectorXd>, unsigned, StationOutput&) const override {}
@@ -37,6 +37,7 @@ class RigidLink final : public LinkElement {
  private:
   std::string name_;
   double length_, mass_;
+  double payload_mass_ = 0, payload_first_ = 0, payload_second_ = 0;
   Eigen::VectorXd none_;
   std::vector<std::pair<int, int>> pattern_;
 };
