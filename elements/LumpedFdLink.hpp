@@ -89,6 +89,10 @@ class LumpedFdGeometry {
 class LumpedFdLink final : public LinkElement, private LumpedFdGeometry {
  public:
   explicit LumpedFdLink(const LinkSpec& spec);
+  // The grid (spacings, per-point masses and EI) for tests and tools.
+  using LumpedFdGeometry::h;
+  using LumpedFdGeometry::station_EI;
+  using LumpedFdGeometry::station_mass;
 
   const std::string& name() const override { return name_; }
   int dofs() const override { return n_; }
@@ -127,6 +131,10 @@ class LumpedFdLink final : public LinkElement, private LumpedFdGeometry {
 class LumpedFdMomentLink final : public LinkElement, private LumpedFdGeometry {
  public:
   explicit LumpedFdMomentLink(const LinkSpec& spec);
+  // The grid (spacings, per-point masses and EI) for tests and tools.
+  using LumpedFdGeometry::h;
+  using LumpedFdGeometry::station_EI;
+  using LumpedFdGeometry::station_mass;
 
   const std::string& name() const override { return name_; }
   int dofs() const override { return n_; }
