@@ -22,5 +22,5 @@ mechanism:
   slider: {mass: 0.033377851148064755}
   drive: {law: constant_speed, theta0_deg: 0, omega: 100}
 model: {form: load, initial_acceleration: consistent}
-time: {revolutions: 1, steps_per_revolution: 360}
+time: {end: 0.06283185307179587, steps: 360}  # one revolution at 100 rad/s
 output: {fields: [deflection, moment, stress, reactions], every: 1}
