@@ -148,6 +148,21 @@ void check_names(const SceneNode& mechanism) {
   }
 }
 
+// The layout's own checks (core/LinkLayout: file:line:col of the payload or segment), and the caps
+// on the mass points or elements it makes: one per piece at least, a point per payload inside.
+void check_layout(const SceneNode& l, const LinkSpec& spec, const std::string& form) {
+  const LinkLayout layout(spec);
+  const bool fe = form == "hermite_fe";
+  long count = 0;
+  for (int k : layout.distribute(fe ? spec.elements : spec.mass_points)) count += k;
+  if (!fe)
+    for (int b = 1; b < layout.pieces(); ++b) count += layout.payload_at_break(b) >= 0 ? 1 : 0;
+  const long cap = fe ? kMaxFiniteElements : form == "moment" ? kMaxMassPointsMomentForm : kMaxMassPointsLoadForm;
+  if (count > cap)
+    l.fail(fmt::format("with its segments and payloads the link has {} {}; at most {} per link{}", count,
+                       fe ? "elements" : "mass points", cap, fe ? "" : fmt::format(" in the {} form", form)));
+}
+
 // A link's `payloads: [{at, mass, inertia}, ...]`.
 std::vector<Payload> parse_payloads(const SceneNode& link, double length) {
   std::vector<Payload> out;
@@ -266,7 +281,7 @@ LinkSpec parse_link(const SceneNode& mechanism, const std::string& name, const s
                           "mass, and payloads for what it carries");
   if (!spec.rigid && l.has("segments")) {
     parse_segments(mechanism, l, fe, spec);
-    LinkLayout{spec};  // a payload too close to a boundary, a segment too short: file:line:col
+    check_layout(l, spec, form);  // a payload too close to a boundary, a segment too short: file:line:col
     return spec;
   }
   if (spec.rigid && l.has("mass")) {  // nothing else is needed, but what is given is checked
@@ -303,7 +318,7 @@ LinkSpec parse_link(const SceneNode& mechanism, const std::string& name, const s
       l.fail("no mass: give mass, or material.density with a section that has an area");
     spec.mass = density * sec.area * spec.length;
   }
-  if (!spec.rigid && !spec.payloads.empty()) LinkLayout{spec};  // payloads too close: file:line:col
+  if (!spec.rigid && !spec.payloads.empty()) check_layout(l, spec, form);  // payloads too close: file:line:col
   return spec;
 }
 
