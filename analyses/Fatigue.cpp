@@ -100,6 +100,14 @@ class FatigueRecording : public CycleRecording {
                                                 "and fibre_distance)",
                                                 e.name()));
       }
+      // A stepped link is assessed with the link's material: a segment of another material is not.
+      if (const auto segments = scene.mechanism.at("links").at(e.name()).find("segments"))
+        for (const SceneNode& segment : segments->items())
+          if (segment.has("material"))
+            segment.at("material").fail(fmt::format("link {}: the fatigue analysis assesses a link with the fatigue "
+                                                    "properties of its own (or the mechanism's) material; a segment "
+                                                    "of its own material is not assessed",
+                                                    e.name()));
       materials_[k] = link_material(scene, e.name(), rule_);
       stations_[k] = e.stations();
       // Both fibres of every station at steps + 1 instants, allocated once.
