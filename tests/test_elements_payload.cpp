@@ -372,6 +372,45 @@ TEST(Payload, LumpedCoupleMakesItsMomentDiagram) {
   (void)rhoA;
 }
 
+// apply() is values() times a vector with payloads and segments, moving (geometric and centrifugal
+// terms on), damped, and with end frames turned (hermite_fe's shared hinges).
+TEST(Payload, ApplyEqualsValues) {
+  LinkSpec s = rod(7, {{.at = 0.3, .mass = 0.2, .inertia = 1e-3, .where = ""},
+                       {.at = 0.0, .mass = 0.05, .inertia = 2e-4, .where = ""},
+                       {.at = 0.8, .mass = 0.04, .inertia = 1e-4, .where = ""}});
+  LinkSegment a, b;
+  a.length = 0.5, a.E = 200e9, a.I = 2e-10, a.area = 4e-5, a.fibre_distance = 0.004, a.mass = 0.2;
+  b = a;
+  b.length = 0.3, b.I = 1e-10, b.mass = 0.1;
+  s.segments = {a, b};
+  s.mass = 0.3;
+  LinkMotion mo;
+  mo.theta = 0.3, mo.omega = 20, mo.alpha = 50, mo.origin_acc = {10, -4};
+  LinkCoupling cp;
+  cp.axial_start = -7;
+  auto check = [&](LinkElement& e, const char* what) {
+    e.set_damping(3, 1e-4);
+    e.update(mo, cp);
+    const int n = e.dofs();
+    const Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(n, -1, 2);
+    Eigen::VectorXd y(n);
+    e.apply(2.0, 0.5, 1.0, x, y);
+    const Eigen::MatrixXd H = dense(e, n, 2.0, 0.5, 1.0);
+    EXPECT_LT((H * x - y).norm(), 1e-12 * (H * x).norm()) << what;
+    EXPECT_LT((H - H.transpose()).norm(), 1e-12 * H.norm()) << what;
+  };
+  LumpedFdLink l(s);
+  check(l, "lumped_fd");
+  for (bool lumped : {false, true}) {
+    s.lumped_mass = lumped;
+    HermiteFeLink f(s);
+    HermiteFeEnd start, end;
+    start.translation = end.translation = HermiteFeEnd::Translation::shared;
+    f.set_ends(start, end);
+    check(f, lumped ? "hermite_fe lumped" : "hermite_fe consistent");
+  }
+}
+
 // The four-bar's drive torque with a payload on the coupler: the extra torque times the crank's
 // speed is the payload's own rate of kinetic energy, d/dt (m |v_p|^2 / 2 + J omega2^2 / 2), with
 // v_p = v_A + a omega2 e_y2 from the rigid kinematics (fourth-order central differences in time).
