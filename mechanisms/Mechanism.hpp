@@ -40,7 +40,7 @@ struct LinkInertia {
   double length = 0;         // m, hinge to hinge
   double mass = 0;           // kg
   double first_moment = 0;   // kg m, sum m_j x_j
-  double second_moment = 0;  // kg m^2, sum m_j x_j^2 (payloads: + their rotary inertias J)
+  double second_moment = 0;  // kg m^2, sum m_j x_j^2
 };
 // The inertia of an element's mass distribution.
 LinkInertia link_inertia(const LinkElement& e);
