@@ -12,6 +12,7 @@
 
 #include "core/Error.hpp"
 #include "core/LinkLayout.hpp"
+#include "core/Scene.hpp"
 #include "elements/HermiteFeBeam.hpp"
 #include "elements/HermiteFeLink.hpp"
 #include "elements/LumpedFdLink.hpp"
@@ -269,6 +270,27 @@ TEST(SteppedLink, FiniteElementTensionUsesEachSegmentsMass) {
     const double T = 5 + 70 * mass_left(x) - 900 * moment_left(x);
     EXPECT_NEAR(e.rigid_tension(x), T, 1e-10 * 70 * s.mass) << "x " << x;
   }
+}
+
+// parse_link on the shipped scene: each segment's section (its own, else the mechanism's), its mass
+// from the material's density, the payload, and the link's mass the segments' sum.
+TEST(SteppedLink, SceneSegmentsAndPayloadsAreRead) {
+  const Scene scene = load_scene(FLEXLINK_SOURCE_DIR "/input/slider_crank_payload.yaml");
+  const LinkSpec rod = parse_link(scene.mechanism, "rod");
+  ASSERT_EQ(rod.segments.size(), 2u);
+  const double a1 = kPi * 0.008 * 0.008 / 4, a2 = kPi * 0.006 * 0.006 / 4;
+  EXPECT_DOUBLE_EQ(rod.segments[0].area, a1);
+  EXPECT_DOUBLE_EQ(rod.segments[1].area, a2);
+  EXPECT_DOUBLE_EQ(rod.segments[0].mass, 7870 * a1 * 0.1);
+  EXPECT_DOUBLE_EQ(rod.segments[1].mass, 7870 * a2 * 0.2);
+  EXPECT_DOUBLE_EQ(rod.mass, rod.segments[0].mass + rod.segments[1].mass);
+  EXPECT_DOUBLE_EQ(rod.segments[1].I, kPi * std::pow(0.006, 4) / 64);
+  ASSERT_EQ(rod.payloads.size(), 1u);
+  EXPECT_EQ(rod.payloads[0].at, 0.2);
+  EXPECT_EQ(rod.payloads[0].mass, 0.005);
+  EXPECT_EQ(rod.payloads[0].inertia, 5e-7);
+  const LumpedFdLink e(rod);
+  EXPECT_EQ(e.dofs(), 22);  // 21 mass points and the payload's
 }
 
 }  // namespace
