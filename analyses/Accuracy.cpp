@@ -30,18 +30,9 @@ constexpr double kDampedRhoInf = 0.8;
 // the cost of starting too high.
 constexpr double kGuessDivisor = 4;
 
-SceneNode scheme_node(const Scene& scene) {
-  YAML::Node node;
-  if (floquet_scheme(scene).damped) {
-    node["type"] = "generalized_alpha";
-    node["rho_inf"] = kDampedRhoInf;
-  } else {
-    node["type"] = "newmark";
-    node["beta"] = 0.25;
-    node["gamma"] = 0.5;
-  }
-  auto source = std::make_shared<SceneSource>(SceneSource{"<steady-state scheme>", {}});
-  return SceneNode(node, source, "integrator");
+IntegratorParams scheme_params(bool damped) {
+  if (damped) return GeneralizedAlphaParams{.rho_inf = kDampedRhoInf};
+  return NewmarkParams{};
 }
 
 }  // namespace
@@ -78,26 +69,17 @@ FloquetScheme floquet_scheme(const Scene& scene) {
   f.damped = scene.damping.mass > 0 || scene.damping.stiffness > 0;
   f.order = 2;  // both schemes are second order
   f.consistent = !f.damped;
-  f.name = f.damped ? fmt::format("generalized_alpha(rho_inf={:g})", kDampedRhoInf) : "newmark(beta=0.25, gamma=0.5)";
+  f.name = integrators().describe(scheme_params(f.damped));
   return f;
 }
 
 std::unique_ptr<Integrator> make_floquet_integrator(const Scene& scene) {
-  return integrators().make(scheme_node(scene));
+  return integrators().make(scheme_params(floquet_scheme(scene).damped));
 }
 
 std::unique_ptr<Integrator> default_integrator(const Scene& scene) {
-  YAML::Node node;
-  if (scene.model.element == "hermite_fe") {
-    node["type"] = "generalized_alpha";
-    node["rho_inf"] = 0.8;
-  } else {
-    node["type"] = "newmark";
-    node["beta"] = 0.25;
-    node["gamma"] = 0.5;
-  }
-  auto source = std::make_shared<SceneSource>(SceneSource{"<default integrator>", {}});
-  return integrators().make(SceneNode(node, source, "integrator"));
+  if (scene.model.element == "hermite_fe") return integrators().make(GeneralizedAlphaParams{.rho_inf = 0.8});
+  return integrators().make(default_integrator_params());
 }
 
 PeakTracker::PeakTracker(const ElasticModel& model, std::vector<LinkCycle> links, double theta0, double omega)

@@ -49,7 +49,7 @@ Model build_model(const Scene& scene) {
     m.system = std::make_unique<ElasticModel>(m.mechanism, std::move(parts->elements), scene.damping.mass,
                                               scene.damping.stiffness, scene.model.geometric_stiffness);
   }
-  m.integrator = scene.integrator ? integrators().make(*scene.integrator) : default_integrator(scene);
+  m.integrator = scene.integrator ? integrators().make(integrators().parse(*scene.integrator)) : default_integrator(scene);
   m.solver = make_linear_solver(scene.solver, m.system->symmetric());
   bool any_stress = false;
   for (int k = 0; k < m.system->element_count(); ++k) any_stress |= (m.system->element(k).output_fields() & kStress) != 0;

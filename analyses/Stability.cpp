@@ -39,11 +39,8 @@ StabilityReport stability_report(const Scene& scene, Model& model, const SampleC
     if (w > r.omega_max) r.omega_max = w, r.omega_max_time = t;
   }
   r.samples = samples + 1;
-  auto source = std::make_shared<SceneSource>(SceneSource{"<defaults>", {}});
   for (const std::string& key : integrators().keys()) {
-    YAML::Node node;
-    node["type"] = key;
-    const double bound = integrators().make(SceneNode(node, source, "integrator"))->stability_limit();
+    const double bound = integrators().make(integrators().defaults(key))->stability_limit();
     if (std::isfinite(bound))
       r.explicit_bounds.push_back({key, bound, bound / r.omega_max});
     else
@@ -52,10 +49,7 @@ StabilityReport stability_report(const Scene& scene, Model& model, const SampleC
   // Newmark is conditionally stable below beta = gamma/2: its presets with beta < 1/4, and the
   // scene's own scheme when its parameters make it so (run refuses those too).
   for (const char* preset : {"linear_acceleration", "fox_goodwin"}) {
-    YAML::Node node;
-    node["type"] = "newmark";
-    node["preset"] = preset;
-    const double bound = integrators().make(SceneNode(node, source, "integrator"))->stability_limit();
+    const double bound = integrators().make(*newmark_preset(preset))->stability_limit();
     if (std::isfinite(bound))
       r.explicit_bounds.push_back({std::string("newmark preset=") + preset, bound, bound / r.omega_max});
   }

@@ -11,7 +11,6 @@
 #include "analyses/Integrate.hpp"
 #include "analyses/ReplicatedSystem.hpp"
 #include "core/Error.hpp"
-#include "integrators/Newmark.hpp"
 
 namespace flexlink {
 
@@ -67,7 +66,7 @@ Pass replicated_pass(SecondOrderSystem& sys, const Propagator& propagator, const
   // particular solution of the zero state.
   const bool all_dense = std::all_of(pass.dense.begin(), pass.dense.end(), [](bool d) { return d; });
   const bool consistent = propagator.consistent_steps ? *propagator.consistent_steps
-                                                      : dynamic_cast<const Newmark*>(integrator.get()) != nullptr;
+                                                      : integrator->ends_on_equilibrium();
   pass.parts = reduce && all_dense && consistent ? 2 : 3;
   const int parts = pass.parts;
   const int first = forced ? 1 : 0;  // copy 0 is the particular solution when forced

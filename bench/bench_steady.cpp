@@ -78,7 +78,7 @@ double median(std::vector<double> v) {
 
 Propagator propagator(const Scene& scene, const Model& model) {
   const bool sym = model.system->symmetric();
-  return {[&scene] { return integrators().make(*scene.integrator); },
+  return {[&scene] { return integrators().make(integrators().parse(*scene.integrator)); },
           [&scene, sym] { return make_linear_solver(scene.solver, sym); }};
 }
 
@@ -136,7 +136,7 @@ int main(int argc, char** argv) {
       steady_cpu.push_back(thread_cpu() - c0);
       t0 = Clock::now();
       c0 = thread_cpu();
-      auto integrator = integrators().make(*scene.integrator);
+      auto integrator = integrators().make(integrators().parse(*scene.integrator));
       auto solver = make_linear_solver(scene.solver, model.system->symmetric());
       State s;
       s.u = Vector::Zero(model.system->size());
@@ -193,7 +193,7 @@ int main(int argc, char** argv) {
     const SteadyState st = shoot(*model.system, propagator(scene, model), o);
     const double t_steady = seconds_since(t0);
     t0 = Clock::now();
-    auto integrator = integrators().make(*scene.integrator);
+    auto integrator = integrators().make(integrators().parse(*scene.integrator));
     auto solver = make_linear_solver(scene.solver, model.system->symmetric());
     State s;
     s.u = Vector::Zero(model.system->size());

@@ -2,8 +2,6 @@
 
 namespace flexlink {
 
-CentralDifference::CentralDifference(const SceneNode& node) { node.allow({"type"}); }
-
 void CentralDifference::start(SecondOrderSystem& sys, LinearSolver& solver, State& s, bool consistent) {
   stats_ = {};
   mass_.start(sys, solver, s, consistent);
@@ -14,7 +12,7 @@ void CentralDifference::step(SecondOrderSystem& sys, LinearSolver& solver, doubl
   predicted_ = s.v + dt * s.a;
   sys.set_time(s.t + dt);
   mass_.update(sys, solver);
-  mass_.acceleration(sys, solver, s.u, predicted_, a_);
+  mass_.acceleration(sys, s.u, predicted_, a_);
   s.v += (0.5 * dt) * (s.a + a_);
   s.a = a_;
   s.t += dt;

@@ -9,15 +9,15 @@
 // and second order; undamped it is the classical central difference. M^-1 is a division for a
 // diagonal mass (load form); a dense mass (moment form) is factored once per step.
 // Stable for omega dt <= 2 (undamped).
-#include "core/SceneReader.hpp"
 #include "integrators/Integrator.hpp"
+#include "integrators/IntegratorParams.hpp"
 
 namespace flexlink {
 
 class CentralDifference final : public Integrator {
  public:
   CentralDifference() = default;
-  explicit CentralDifference(const SceneNode& node);
+  explicit CentralDifference(const CentralDifferenceParams&) {}
 
   std::string name() const override { return "central_difference"; }
   void start(SecondOrderSystem& sys, LinearSolver& solver, State& s, bool consistent) override;

@@ -27,16 +27,8 @@ constexpr double E[7] = {71.0 / 57600, 0, -71.0 / 16695, 71.0 / 1920, -17253.0 /
 DormandPrince::DormandPrince(double rtol, double atol, double atol_velocity)
     : rtol_(rtol), atol_(atol), atol_v_(atol_velocity) {}
 
-DormandPrince::DormandPrince(const SceneNode& node) {
-  node.allow({"type", "rtol", "atol", "atol_velocity"});
-  rtol_ = node.positive("rtol", 1e-6);
-  atol_ = node.positive("atol", 1e-9);
-  atol_v_ = node.positive("atol_velocity", 1e3 * atol_);
-  if (rtol_ < 1e-14) node.at("rtol").fail("rtol below 1e-14 cannot be met in double precision");
-}
-
 std::string DormandPrince::name() const {
-  return fmt::format("dopri5(rtol={:g}, atol={:g}, atol_velocity={:g})", rtol_, atol_, atol_v_);
+  return describe(DormandPrinceParams{.rtol = rtol_, .atol = atol_, .atol_velocity = atol_v_});
 }
 
 void DormandPrince::start(SecondOrderSystem& sys, LinearSolver& solver, State& s, bool consistent) {

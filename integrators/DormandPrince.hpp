@@ -11,15 +11,15 @@
 // internal steps as the control needs and lands exactly on t + dt; the step proposal carries over.
 // statistics() counts accepted internal steps and rejected attempts. Explicit: on stiff elastic
 // modes its steps are limited by stability (|h lambda| <= ~3.3), which the controller finds itself.
-#include "core/SceneReader.hpp"
 #include "integrators/Integrator.hpp"
+#include "integrators/IntegratorParams.hpp"
 
 namespace flexlink {
 
 class DormandPrince final : public Integrator {
  public:
   DormandPrince(double rtol, double atol, double atol_velocity);
-  explicit DormandPrince(const SceneNode& node);
+  explicit DormandPrince(const DormandPrinceParams& p) : DormandPrince(p.rtol, p.atol, p.velocity_tolerance()) {}
 
   std::string name() const override;
   void start(SecondOrderSystem& sys, LinearSolver& solver, State& s, bool consistent) override;

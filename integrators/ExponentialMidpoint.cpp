@@ -40,8 +40,6 @@ ModeFunctions mode_functions(double y) {
 
 }  // namespace
 
-ExponentialMidpoint::ExponentialMidpoint(const SceneNode& node) { node.allow({"type"}); }
-
 void ExponentialMidpoint::start(SecondOrderSystem& sys, LinearSolver& solver, State& s, bool consistent) {
   stats_ = {};
   blocks_ = diagonal_blocks(sys.pattern());
@@ -52,7 +50,7 @@ void ExponentialMidpoint::start(SecondOrderSystem& sys, LinearSolver& solver, St
   have_f0_ = true;
   mass_.update(sys, solver);
   if (consistent)
-    mass_.acceleration(sys, solver, s.u, s.v, s.a);
+    mass_.acceleration(sys, s.u, s.v, s.a);
   else
     s.a = Vector::Zero(sys.size());
 }
@@ -120,7 +118,7 @@ void ExponentialMidpoint::step(SecondOrderSystem& sys, LinearSolver& solver, dou
   f0_time_ = t0 + h;
   s.t = t0 + h;
   mass_.update(sys, solver);
-  mass_.acceleration(sys, solver, s.u, s.v, s.a);
+  mass_.acceleration(sys, s.u, s.v, s.a);
   ++stats_.steps;
 }
 

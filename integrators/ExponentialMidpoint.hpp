@@ -26,15 +26,15 @@
 #include <vector>
 
 #include "core/DiagonalBlocks.hpp"
-#include "core/SceneReader.hpp"
 #include "integrators/Integrator.hpp"
+#include "integrators/IntegratorParams.hpp"
 
 namespace flexlink {
 
 class ExponentialMidpoint final : public Integrator {
  public:
   ExponentialMidpoint() = default;
-  explicit ExponentialMidpoint(const SceneNode& node);
+  explicit ExponentialMidpoint(const ExponentialMidpointParams&) {}
 
   std::string name() const override { return "exponential_midpoint"; }
   void start(SecondOrderSystem& sys, LinearSolver& solver, State& s, bool consistent) override;

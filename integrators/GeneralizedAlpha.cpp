@@ -1,7 +1,5 @@
 #include "integrators/GeneralizedAlpha.hpp"
 
-#include <fmt/format.h>
-
 namespace flexlink {
 
 GeneralizedAlpha::GeneralizedAlpha(double alpha_m, double alpha_f, double beta, double gamma, std::string label)
@@ -10,26 +8,12 @@ GeneralizedAlpha::GeneralizedAlpha(double alpha_m, double alpha_f, double beta, 
 GeneralizedAlpha GeneralizedAlpha::chung_hulbert(double rho) {
   const double am = (2 * rho - 1) / (rho + 1), af = rho / (rho + 1);
   const double g = 0.5 - am + af, b = 0.25 * (1 - am + af) * (1 - am + af);
-  return GeneralizedAlpha(am, af, b, g, fmt::format("generalized_alpha(rho_inf={:g})", rho));
+  return GeneralizedAlpha(am, af, b, g, describe(GeneralizedAlphaParams{.rho_inf = rho}));
 }
 
 GeneralizedAlpha GeneralizedAlpha::hht(double alpha) {
   return GeneralizedAlpha(0.0, -alpha, 0.25 * (1 - alpha) * (1 - alpha), 0.5 - alpha,
-                          fmt::format("hht(alpha={:g})", alpha));
-}
-
-std::unique_ptr<Integrator> GeneralizedAlpha::from_yaml(const SceneNode& node, bool hht_preset) {
-  if (hht_preset) {
-    node.allow({"type", "alpha"});
-    const double alpha = node.number("alpha", -0.05);
-    if (alpha < -1.0 / 3 - 1e-15 || alpha > 0)
-      node.at("alpha").fail(fmt::format("HHT alpha {:g} is outside [-1/3, 0] (alpha <= 0 dissipates)", alpha));
-    return std::make_unique<GeneralizedAlpha>(hht(alpha));
-  }
-  node.allow({"type", "rho_inf"});
-  const double rho = node.number("rho_inf", 0.8);
-  if (rho < 0 || rho > 1) node.at("rho_inf").fail(fmt::format("rho_inf {:g} is outside [0, 1]", rho));
-  return std::make_unique<GeneralizedAlpha>(chung_hulbert(rho));
+                          describe(HhtParams{.alpha = alpha}));
 }
 
 void GeneralizedAlpha::start(SecondOrderSystem& sys, LinearSolver& solver, State& s, bool consistent) {
@@ -54,7 +38,7 @@ void GeneralizedAlpha::step(SecondOrderSystem& sys, LinearSolver& solver, double
   work_ = (1 - af) * (c1 * s.v + c2 * s.a) + af * s.v;
   sys.apply(0.0, 1.0, 0.0, work_, mw_);
   rhs_ -= mw_;
-  H_.solve(solver, rhs_, du_);
+  H_.solve(rhs_, du_);
   s.u += du_;
   a_ = a0 * du_ - a1 * s.v - a2 * s.a;
   s.v = c0 * du_ + c1 * s.v + c2 * s.a;

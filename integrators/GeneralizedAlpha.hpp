@@ -14,8 +14,8 @@
 //    gamma = (1 - 2 alpha)/2, beta = (1 - alpha)^2/4; rho_inf = (1 + alpha)/(1 - alpha).
 //    alpha = 0 is Newmark's average acceleration.
 // Solved for du = u_{n+1} - u_n. State.a carries the scheme's acceleration variable a_n.
-#include "core/SceneReader.hpp"
 #include "integrators/Integrator.hpp"
+#include "integrators/IntegratorParams.hpp"
 
 namespace flexlink {
 
@@ -24,8 +24,8 @@ class GeneralizedAlpha final : public Integrator {
   GeneralizedAlpha(double alpha_m, double alpha_f, double beta, double gamma, std::string label);
   static GeneralizedAlpha chung_hulbert(double rho_inf);
   static GeneralizedAlpha hht(double alpha);
-  // From YAML: `type: generalized_alpha` reads rho_inf; `type: hht` reads alpha.
-  static std::unique_ptr<Integrator> from_yaml(const SceneNode& node, bool hht);
+  explicit GeneralizedAlpha(const GeneralizedAlphaParams& p) : GeneralizedAlpha(chung_hulbert(p.rho_inf)) {}
+  explicit GeneralizedAlpha(const HhtParams& p) : GeneralizedAlpha(hht(p.alpha)) {}
 
   std::string name() const override { return label_; }
   void start(SecondOrderSystem& sys, LinearSolver& solver, State& s, bool consistent) override;

@@ -20,7 +20,7 @@ void FactoredOperator::update(const SecondOrderSystem& sys, LinearSolver& solver
   valid_ = true;
 }
 
-void FactoredOperator::solve(LinearSolver&, const Vector& b, Vector& x) const { own_->solve(b, x); }
+void FactoredOperator::solve(const Vector& b, Vector& x) const { own_->solve(b, x); }
 
 void MassSolver::update(const SecondOrderSystem& sys, LinearSolver& solver) {
   diagonal_ = sys.mass_is_diagonal();
@@ -32,21 +32,20 @@ void MassSolver::update(const SecondOrderSystem& sys, LinearSolver& solver) {
   }
 }
 
-void MassSolver::solve(LinearSolver& solver, const Vector& b, Vector& x) const {
+void MassSolver::solve(const Vector& b, Vector& x) const {
   if (diagonal_)
     x = inverse_diagonal_.cwiseProduct(b);
   else
-    mass_.solve(solver, b, x);
+    mass_.solve(b, x);
 }
 
-void MassSolver::acceleration(const SecondOrderSystem& sys, LinearSolver& solver, const Vector& u,
-                              const Vector& v, Vector& a) {
+void MassSolver::acceleration(const SecondOrderSystem& sys, const Vector& u, const Vector& v, Vector& a) {
   sys.load(F_);
   sys.apply(0.0, 0.0, 1.0, u, r_);
   F_ -= r_;
   sys.apply(0.0, 1.0, 0.0, v, r_);
   F_ -= r_;
-  solve(solver, F_, a);
+  solve(F_, a);
 }
 
 void consistent_acceleration(SecondOrderSystem& sys, const LinearSolver& like, State& s) {
@@ -68,14 +67,14 @@ void MassSolver::acceleration_at(SecondOrderSystem& sys, LinearSolver& solver, d
     sys.set_time(t);
     update(sys, solver);
   }
-  acceleration(sys, solver, u, v, a);
+  acceleration(sys, u, v, a);
 }
 
 void MassSolver::start(SecondOrderSystem& sys, LinearSolver& solver, State& s, bool consistent) {
   sys.set_time(s.t);
   update(sys, solver);
   if (consistent)
-    acceleration(sys, solver, s.u, s.v, s.a);
+    acceleration(sys, s.u, s.v, s.a);
   else
     s.a = Vector::Zero(sys.size());
 }

@@ -31,8 +31,8 @@ struct State {
 class FactoredOperator {
  public:
   void update(const SecondOrderSystem& sys, LinearSolver& solver, double cM, double cC, double cK);
-  // Solves H x = b with this operator's own factors (the solver argument only names the kind).
-  void solve(LinearSolver& solver, const Vector& b, Vector& x) const;
+  // Solves H x = b with this operator's own factors (those of the last update()).
+  void solve(const Vector& b, Vector& x) const;
 
  private:
   std::unique_ptr<LinearSolver> own_;
@@ -49,10 +49,10 @@ class MassSolver {
  public:
   // Reads M at sys.time(); call after every set_time().
   void update(const SecondOrderSystem& sys, LinearSolver& solver);
-  void solve(LinearSolver& solver, const Vector& b, Vector& x) const;
+  // M x = b with the mass of the last update().
+  void solve(const Vector& b, Vector& x) const;
   // a = M^-1 (F - K u - C v) at sys.time() (after update()).
-  void acceleration(const SecondOrderSystem& sys, LinearSolver& solver, const Vector& u, const Vector& v,
-                    Vector& a);
+  void acceleration(const SecondOrderSystem& sys, const Vector& u, const Vector& v, Vector& a);
   // The same at time t: moves the system there (and reads M) first if it is elsewhere.
   void acceleration_at(SecondOrderSystem& sys, LinearSolver& solver, double t, const Vector& u, const Vector& v,
                        Vector& a);

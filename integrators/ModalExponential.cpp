@@ -17,13 +17,7 @@ ModalExponential::ModalExponential(int order) : order_(order) {
   if (order != 2 && order != 4) throw Error("modal_exponential: order must be 2 or 4");
 }
 
-ModalExponential::ModalExponential(const SceneNode& node) {
-  node.allow({"type", "order"});
-  order_ = static_cast<int>(node.integer("order", 2, 2, 4));
-  if (order_ == 3) node.at("order").fail("modal_exponential has orders 2 and 4");
-}
-
-std::string ModalExponential::name() const { return fmt::format("modal_exponential(order={})", order_); }
+std::string ModalExponential::name() const { return describe(ModalExponentialParams{.order = order_}); }
 
 void ModalExponential::start(SecondOrderSystem& sys, LinearSolver& /*solver*/, State& s, bool consistent) {
   stats_ = {};

@@ -31,8 +31,8 @@
 #include <vector>
 
 #include "core/DiagonalBlocks.hpp"
-#include "core/SceneReader.hpp"
 #include "integrators/Integrator.hpp"
+#include "integrators/IntegratorParams.hpp"
 
 namespace flexlink {
 
@@ -41,7 +41,7 @@ class ModalExponential final : public Integrator {
   static constexpr int kMaxBlock = 2000;
 
   explicit ModalExponential(int order = 2);
-  explicit ModalExponential(const SceneNode& node);  // keys: order (2 or 4, default 2)
+  explicit ModalExponential(const ModalExponentialParams& p) : ModalExponential(p.order) {}
 
   std::string name() const override;
   void start(SecondOrderSystem& sys, LinearSolver& solver, State& s, bool consistent) override;

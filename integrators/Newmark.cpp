@@ -1,7 +1,5 @@
 #include "integrators/Newmark.hpp"
 
-#include <fmt/format.h>
-
 #include <cmath>
 
 #include "core/Error.hpp"
@@ -10,19 +8,7 @@ namespace flexlink {
 
 Newmark::Newmark(double beta, double gamma) : beta_(beta), gamma_(gamma) {}
 
-Newmark::Newmark(const SceneNode& node) {
-  node.allow({"type", "preset", "beta", "gamma"});
-  const std::string preset = node.choice("preset", "average_acceleration",
-                                         {"average_acceleration", "linear_acceleration", "fox_goodwin"});
-  beta_ = preset == "linear_acceleration" ? 1.0 / 6 : preset == "fox_goodwin" ? 1.0 / 12 : 0.25;
-  gamma_ = 0.5;
-  if (node.has("beta")) beta_ = node.at("beta").positive();
-  if (node.has("gamma")) gamma_ = node.at("gamma").positive();
-  if (gamma_ < 0.5) node.at("gamma").fail("gamma < 1/2 makes Newmark's method unstable");
-  if (beta_ > 0.5) node.at("beta").fail("beta must not exceed 1/2");
-}
-
-std::string Newmark::name() const { return fmt::format("newmark(beta={:g}, gamma={:g})", beta_, gamma_); }
+std::string Newmark::name() const { return describe(NewmarkParams{.beta = beta_, .gamma = gamma_}); }
 
 double Newmark::stability_limit() const {
   if (2 * beta_ >= gamma_) return std::numeric_limits<double>::infinity();
@@ -68,7 +54,7 @@ void Newmark::step(SecondOrderSystem& sys, LinearSolver& solver, double dt, Stat
   } else {
     rhs_ += mv;
   }
-  H_.solve(solver, rhs_, du_);
+  H_.solve(rhs_, du_);
   double* u = s.u.data();
   double* vn = s.v.data();
   double* an = s.a.data();

@@ -4,15 +4,15 @@
 // there, solved for the increment du = u_{n+1} - u_n (the total form loses digits to cancellation
 // at very small steps). Presets: average_acceleration (beta 1/4, gamma 1/2, default),
 // linear_acceleration (1/6, 1/2), fox_goodwin (1/12, 1/2).
-#include "core/SceneReader.hpp"
 #include "integrators/Integrator.hpp"
+#include "integrators/IntegratorParams.hpp"
 
 namespace flexlink {
 
 class Newmark final : public Integrator {
  public:
   Newmark(double beta, double gamma);
-  explicit Newmark(const SceneNode& node);
+  explicit Newmark(const NewmarkParams& p) : Newmark(p.beta, p.gamma) {}
 
   std::string name() const override;
   void start(SecondOrderSystem& sys, LinearSolver& solver, State& s, bool consistent) override;

@@ -4,8 +4,6 @@
 
 namespace flexlink {
 
-RungeKutta4::RungeKutta4(const SceneNode& node) { node.allow({"type"}); }
-
 double RungeKutta4::stability_limit() const { return 2.0 * std::sqrt(2.0); }
 
 void RungeKutta4::start(SecondOrderSystem& sys, LinearSolver& solver, State& s, bool consistent) {
@@ -33,7 +31,7 @@ void RungeKutta4::step(SecondOrderSystem& sys, LinearSolver& solver, double dt, 
   s.u += (h / 6) * (ku_[0] + 2 * ku_[1] + 2 * ku_[2] + ku_[3]);
   s.v += (h / 6) * (kv_[0] + 2 * kv_[1] + 2 * kv_[2] + kv_[3]);
   s.t = t + h;
-  mass_.acceleration(sys, solver, s.u, s.v, s.a);  // the system is at t + h
+  mass_.acceleration(sys, s.u, s.v, s.a);  // the system is at t + h
   ++stats_.steps;
 }
 

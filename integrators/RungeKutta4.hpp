@@ -4,15 +4,15 @@
 // t + dt/2 twice, t + dt); M^-1 is a division for a diagonal mass, a factorization otherwise.
 // On the undamped oscillator |R(i omega dt)| <= 1 exactly for omega dt <= 2 sqrt(2) = 2.828 (the
 // imaginary-axis bound; 2.785 is the negative-real-axis bound, relevant to an overdamped mode).
-#include "core/SceneReader.hpp"
 #include "integrators/Integrator.hpp"
+#include "integrators/IntegratorParams.hpp"
 
 namespace flexlink {
 
 class RungeKutta4 final : public Integrator {
  public:
   RungeKutta4() = default;
-  explicit RungeKutta4(const SceneNode& node);
+  explicit RungeKutta4(const RungeKutta4Params&) {}
 
   std::string name() const override { return "rk4"; }
   void start(SecondOrderSystem& sys, LinearSolver& solver, State& s, bool consistent) override;

@@ -1,31 +1,12 @@
 #include "integrators/WilsonTheta.hpp"
 
-#include <fmt/format.h>
-
 #include <cmath>
 
 namespace flexlink {
 
 WilsonTheta::WilsonTheta(double theta) : theta_(theta) {}
 
-WilsonTheta::WilsonTheta(const SceneNode& node) {
-  node.allow({"type", "theta"});
-  theta_ = node.number("theta", 1.4);
-  if (node.has("theta") && theta_ < (1.0 + std::sqrt(3.0)) / 2)
-    node.at("theta").fail(fmt::format(
-        "theta {:g} < (1 + sqrt 3)/2 = 1.366 makes Wilson's method only conditionally stable; use "
-        "theta >= 1.37 (1.4 is the usual value)",
-        theta_));
-  // Above a few the scheme is all numerical damping (and tau = theta dt leaves the motion); a huge
-  // theta (1e300) would overflow a0 = 6 / tau^2 to 0 and tau to infinity.
-  constexpr double kMaxTheta = 10;
-  if (theta_ > kMaxTheta)
-    node.at("theta").fail(fmt::format("theta {:g} is out of range: Wilson's theta lies between 1.37 and {:g} "
-                                      "(1.4 is the usual value)",
-                                      theta_, kMaxTheta));
-}
-
-std::string WilsonTheta::name() const { return fmt::format("wilson_theta(theta={:g})", theta_); }
+std::string WilsonTheta::name() const { return describe(WilsonThetaParams{.theta = theta_}); }
 
 void WilsonTheta::start(SecondOrderSystem& sys, LinearSolver& solver, State& s, bool consistent) {
   start_at_rest_or_consistent(sys, solver, s, consistent);
@@ -47,7 +28,7 @@ void WilsonTheta::step(SecondOrderSystem& sys, LinearSolver& solver, double dt, 
   work_ = 2.0 * s.v + a3 * s.a;
   sys.apply(0.0, 1.0, 0.0, work_, mw_);
   rhs_ += mw_;
-  H_.solve(solver, rhs_, du_);
+  H_.solve(rhs_, du_);
   // Back to t + dt: a_theta = a0 d - a2 v_n - 2 a_n, a_{n+1} = a_n + (a_theta - a_n) / theta.
   a_ = (a0 / th) * du_ - (a2 / th) * s.v + (1.0 - 3.0 / th) * s.a;
   s.u += dt * s.v + (dt * dt / 6) * (a_ + 2.0 * s.a);

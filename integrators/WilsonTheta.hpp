@@ -6,15 +6,15 @@
 // state at t + dt is interpolated back from the theta-point. Solved for the increment
 // u_theta - u_n. The theta-point never leaves the integrator: on return the state and the system
 // are at t + dt. Unconditionally stable for theta >= (1 + sqrt 3)/2 = 1.366; default 1.4.
-#include "core/SceneReader.hpp"
 #include "integrators/Integrator.hpp"
+#include "integrators/IntegratorParams.hpp"
 
 namespace flexlink {
 
 class WilsonTheta final : public Integrator {
  public:
   explicit WilsonTheta(double theta);
-  explicit WilsonTheta(const SceneNode& node);
+  explicit WilsonTheta(const WilsonThetaParams& p) : WilsonTheta(p.theta) {}
 
   std::string name() const override;
   void start(SecondOrderSystem& sys, LinearSolver& solver, State& s, bool consistent) override;

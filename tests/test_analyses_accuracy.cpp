@@ -74,11 +74,7 @@ TEST(AnalysesAccuracy, MassDampedRodMultipliersConvergeToExpMinusAT2) {
   ShootingOptions o;
   o.period = T;
   o.steps = 200;
-  const Propagator newmark{[] {
-                             YAML::Node n;
-                             n["type"] = "newmark";
-                             return integrators().make(SceneNode(n, std::make_shared<SceneSource>(SceneSource{"t", {}}), "i"));
-                           },
+  const Propagator newmark{[] { return integrators().make(NewmarkParams{}); },
                            [&] { return make_linear_solver(scene.solver, model.system->symmetric()); }, true};
   const SteadyState trapezoid = shoot(*model.system, newmark, o);
   EXPECT_GT(trapezoid.rho, exact + 0.1);
@@ -169,7 +165,7 @@ TEST(AnalysesAccuracy, SeedAtTenRadPerSecondMeetsItsTargetAgainstAFineTransient)
   ShootingOptions so;
   so.period = T;
   so.steps = fine;
-  Propagator newmark{[&] { return integrators().make(*scene.integrator); },
+  Propagator newmark{[&] { return integrators().make(integrators().parse(*scene.integrator)); },
                      [&] { return make_linear_solver(scene.solver, model.system->symmetric()); }};
   const SteadyState ref = shoot(*model.system, newmark, so);
   EXPECT_NEAR(s.rho, ref.rho, 1e-3) << "reference " << ref.rho;

@@ -41,7 +41,7 @@ Rates rates(double omega, double rayleigh_mass, double rayleigh_stiffness, long 
                                           "model.geometric_stiffness=true",
                                           "integrator={type: generalized_alpha, rho_inf: 0.6}"});
   Model model = build_model(scene);
-  Propagator p{[&] { return integrators().make(*scene.integrator); },
+  Propagator p{[&] { return integrators().make(integrators().parse(*scene.integrator)); },
                [&] { return make_linear_solver(scene.solver, model.system->symmetric()); }};
   ShootingOptions o;
   o.period = 2 * std::numbers::pi / omega;
@@ -52,7 +52,7 @@ Rates rates(double omega, double rayleigh_mass, double rayleigh_stiffness, long 
   r.rho = st.rho;
   r.verdict = st.verdict;
   r.floquet = std::log(st.rho) / o.period;
-  auto integrator = integrators().make(*scene.integrator);
+  auto integrator = integrators().make(integrators().parse(*scene.integrator));
   auto solver = make_linear_solver(scene.solver, model.system->symmetric());
   State s;
   s.u = Vector::Zero(model.system->size());

@@ -41,7 +41,7 @@ TEST(AnalysesSteady, SeedFourBarCycleEqualsTheSettledTransient) {
   Model model = build_model(scene);
   const double T = 2 * std::numbers::pi / 20.0;
   const long steps = 200;
-  Propagator p{[&] { return integrators().make(*scene.integrator); },
+  Propagator p{[&] { return integrators().make(integrators().parse(*scene.integrator)); },
                [&] { return make_linear_solver(scene.solver, model.system->symmetric()); }};
   ShootingOptions o;
   o.period = T;
@@ -77,7 +77,7 @@ TEST(AnalysesSteady, SeedFourBarCycleEqualsTheSettledTransient) {
 TEST(AnalysesSteady, MatrixFreeShootingEqualsTheDenseOne) {
   const Scene scene = load_scene(test::write_scene(kSteadySeed));
   Model model = build_model(scene);
-  Propagator p{[&] { return integrators().make(*scene.integrator); },
+  Propagator p{[&] { return integrators().make(integrators().parse(*scene.integrator)); },
                [&] { return make_linear_solver(scene.solver, model.system->symmetric()); }};
   ShootingOptions o;
   o.period = 2 * std::numbers::pi / 20.0;

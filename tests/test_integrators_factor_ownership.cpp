@@ -33,8 +33,8 @@ TEST(FactoredOperator, TwoOperatorsWithOneSolverKeepTheirOwnFactors) {
     sys.assemble(4.0, 0.0, 1.0, Hb);
     const Vector rhs = (Vector(3) << 1.0, -2.0, 0.5).finished();
     Vector xa, xb;
-    a.solve(*solver, rhs, xa);
-    b.solve(*solver, rhs, xb);
+    a.solve(rhs, xa);
+    b.solve(rhs, xb);
     const Vector ea = Eigen::MatrixXd(Ha).lu().solve(rhs), eb = Eigen::MatrixXd(Hb).lu().solve(rhs);
     EXPECT_LE((xa - ea).norm(), 1e-13 * ea.norm()) << kind;
     EXPECT_LE((xb - eb).norm(), 1e-13 * eb.norm()) << kind;
@@ -55,7 +55,7 @@ TEST(FactoredOperator, MassSolverAndOperatorShareASolverSafely) {
   h.update(sys, *solver, 10.0, 0.0, 1.0);
   const Vector rhs = Vector::Ones(3);
   Vector x;
-  mass.solve(*solver, rhs, x);  // must still be M^-1 rhs, not H^-1 rhs
+  mass.solve(rhs, x);  // must still be M^-1 rhs, not H^-1 rhs
   SparseMatrix M = sys.pattern();
   sys.assemble(1.0, 0.0, 0.0, M);
   const Vector expected = Eigen::MatrixXd(M).lu().solve(rhs);
