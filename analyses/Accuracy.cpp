@@ -78,7 +78,7 @@ std::unique_ptr<Integrator> make_floquet_integrator(const Scene& scene) {
 }
 
 std::unique_ptr<Integrator> default_integrator(const Scene& scene) {
-  if (scene.model.element == "hermite_fe") return integrators().make(GeneralizedAlphaParams{.rho_inf = 0.8});
+  if (scene.model.element == "hermite_fe") return integrators().make(GeneralizedAlphaParams{});  // rho_inf 0.8
   return integrators().make(default_integrator_params());
 }
 

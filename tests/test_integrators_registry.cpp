@@ -35,7 +35,7 @@ TEST(IntegratorParams, DefaultsAreTheDocumentedOnes) {
   EXPECT_EQ(dp.rtol, 1e-6);
   EXPECT_EQ(dp.atol, 1e-9);
   EXPECT_FALSE(dp.atol_velocity.has_value());
-  EXPECT_EQ(dp.velocity_tolerance(), 1e-6);  // 1000 atol
+  EXPECT_EQ(dp.velocity_tolerance(), 1e3 * dp.atol);  // 1000 atol
   EXPECT_EQ(std::get<ModalExponentialParams>(r.defaults("modal_exponential")).order, 2);
   // Newmark's presets.
   EXPECT_EQ(newmark_preset("average_acceleration")->beta, 0.25);
