@@ -118,7 +118,8 @@ file(GLOB FLEXLINK_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/model/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/analyses/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/output/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/fatigue/*.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/fatigue/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/loads/*.cpp)
 add_library(flexlink ${FLEXLINK_SOURCES})
 add_library(flexlink::flexlink ALIAS flexlink)
 if(FLEXLINK_BUILD_PYTHON)
@@ -206,7 +207,7 @@ install(TARGETS flexlink EXPORT flexlinkTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS flexlink_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY core elements integrators mechanisms model analyses output fatigue
+install(DIRECTORY core elements integrators mechanisms model analyses output fatigue loads
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/flexlink FILES_MATCHING PATTERN "*.hpp")
 set(FLEXLINK_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/flexlink)
 install(EXPORT flexlinkTargets NAMESPACE flexlink:: DESTINATION ${FLEXLINK_CMAKE_DIR})

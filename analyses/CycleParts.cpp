@@ -1,4 +1,5 @@
 #include "analyses/CycleParts.hpp"
+#include "loads/LoadSet.hpp"
 
 #include <fmt/format.h>
 
@@ -162,6 +163,9 @@ double constant_speed(const Scene& scene) {
   }
   const double omega = *drive.omega;
   if (!(omega > 0)) drive.omega_node->fail("the crank speed must be positive for a steady state (rad/s)");
+  if (const auto table = time_table(scene.mechanism))  // loads/LoadSet.hpp
+    table->fail("a load given over time is not periodic in the crank angle: the steady state, frozen frequencies "
+                "and sweeps need loads over the crank angle (angle_deg) or constant ones");
   return omega;
 }
 

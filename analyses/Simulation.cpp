@@ -38,6 +38,11 @@ Model build_model(const Scene& scene) {
   for (const auto& e : parts->elements) dofs += e->dofs();
   if (dofs == 0) scene.mechanism.at("links").fail("every link is rigid: there is no elastic motion to compute");
   parts->mechanism->set_gravity(Eigen::Vector2d(scene.gravity[0], scene.gravity[1]));
+  if (scene.mechanism.has("loads") || scene.mechanism.has("springs")) {  // loads/LoadSet.hpp
+    RigidState start;
+    parts->mechanism->evaluate(0.0, start);
+    parts->mechanism->set_loads(read_load_set(scene.mechanism, parts->mechanism->load_bodies(), start.body));
+  }
   m.mechanism = std::shared_ptr<const Mechanism>(std::move(parts->mechanism));
   if (fe) {  // finite-element links share their hinge translations (model/HingeCoupling.hpp)
     DofMap map = couple_hinges(parts->elements, m.mechanism->topology(),

@@ -174,6 +174,18 @@ bool HermiteFeBeam::update(const LinkMotion& motion, const LinkCoupling& couplin
     support_element_ = e;
     support_c_ = c;
   }
+  // Applied station forces: a change of a chord-x part changes K_g.
+  bool steps = false, steps_changed = coupling.station_forces.size() != station_forces_.size();
+  for (std::size_t i = 0; i < coupling.station_forces.size(); ++i) {
+    const LinkCoupling::StationForce& f = coupling.station_forces[i];
+    steps = steps || (f.axial != 0 && f.station < L_);
+    steps_changed = steps_changed || (i < station_forces_.size() && (f.axial != station_forces_[i].axial ||
+                                                                     f.station != station_forces_[i].station));
+  }
+  const bool had_steps = axial_steps_;
+  station_forces_ = coupling.station_forces;
+  axial_steps_ = geometric_ && steps;
+  changed = changed || ((axial_steps_ || had_steps) && steps_changed);
   // Tension of the rigid motion: T(x) = -Q_O - int_0^x d_x, d_x = -rho A (R''.e_x - omega^2 x).
   const double omega2 = geometric_ ? motion.omega * motion.omega : 0.0;
   const double t0 = geometric_ ? -coupling.axial_start : 0.0;
@@ -184,12 +196,34 @@ bool HermiteFeBeam::update(const LinkMotion& motion, const LinkCoupling& couplin
   return changed;
 }
 
+Eigen::Matrix4d HermiteFeBeam::step_stiffness(int e) const {
+  Eigen::Matrix4d g = Eigen::Matrix4d::Zero();
+  const double xe = x_[e], xf = x_[e + 1];
+  for (const LinkCoupling::StationForce& f : station_forces_) {
+    const double a = std::clamp(f.station, 0.0, L_);
+    if (f.axial == 0 || a >= xf) continue;
+    if (a <= xe) {  // the whole element lies beyond the force: its tension is lower by f
+      g -= f.axial * g_[0];
+      continue;
+    }
+    // The part [a, x_{e+1}] of the element: 4-point Gauss on it (the integrand has degree 4).
+    const double s0 = a - xe, len = xf - a;
+    for (int q = 0; q < 4; ++q) {
+      const double xi = (s0 + kGaussX[q] * len) / h_;
+      const Eigen::Vector4d d = hermite_slope(xi, h_);
+      g -= f.axial * kGaussW[q] * len * (d * d.transpose());
+    }
+  }
+  return g;
+}
+
 HermiteFeBeam::Matrix6 HermiteFeBeam::element_varying_stiffness(int e) const {
   Matrix6 k = -omega2_ * mc_;
   // T on the element as a0 + a1 s + a2 s^2, s from its start x_e.
   const double xe = x_[e];
   const double a0 = rigid_tension(xe), a1 = t1_ + 2 * t2_ * xe, a2 = t2_;
-  const Eigen::Matrix4d g = a0 * g_[0] + a1 * g_[1] + a2 * g_[2];
+  Eigen::Matrix4d g = a0 * g_[0] + a1 * g_[1] + a2 * g_[2];
+  if (axial_steps_) g += step_stiffness(e);
   for (int i = 0; i < 4; ++i)
     for (int j = 0; j < 4; ++j) k(kBend[i], kBend[j]) += g(i, j);
   return k;
@@ -246,6 +280,14 @@ void HermiteFeBeam::values(double cM, double cC, double cK, double* out) const {
   if (ne_ > 1) add(ne_ - 1, element_matrix(ne_ - 1, cM, cC, cK));
   if (cK != 0 && support_element_ > 0 && support_element_ < ne_ - 1)
     add(support_element_, (cK * support_k_) * support_c_ * support_c_.transpose());
+  if (cK != 0 && axial_steps_)  // the interior elements' tension steps (the end ones are built above)
+    for (int e = 1; e + 1 < ne_; ++e) {
+      const Eigen::Matrix4d g = cK * step_stiffness(e);
+      Matrix6 k = Matrix6::Zero();
+      for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 4; ++j) k(kBend[i], kBend[j]) = g(i, j);
+      add(e, k);
+    }
 }
 
 void HermiteFeBeam::apply(double cM, double cC, double cK, Eigen::Ref<const Eigen::VectorXd> x,
@@ -261,6 +303,15 @@ void HermiteFeBeam::load(Eigen::Ref<Eigen::VectorXd> f) const {
     const int e = std::min(static_cast<int>(point_station_ / h_), ne_ - 1);
     const Eigen::Vector4d n = hermite((point_station_ - x_[e]) / h_, h_);
     for (int i = 0; i < 4; ++i) f[3 * e + kBend[i]] += point_force_ * n[i];
+  }
+  for (const LinkCoupling::StationForce& sf : station_forces_) {  // applied loads: N_u(a), N_v(a)
+    const double a = std::clamp(sf.station, 0.0, L_);
+    const int e = std::min(static_cast<int>(a / h_), ne_ - 1);
+    const double xi = (a - x_[e]) / h_;
+    const Eigen::Vector4d n = hermite(xi, h_);
+    for (int i = 0; i < 4; ++i) f[3 * e + kBend[i]] += sf.transverse * n[i];
+    f[3 * e] += sf.axial * (1 - xi);
+    f[3 * e + 3] += sf.axial * xi;
   }
   f[phi_dof(0)] -= start_moment_;  // external moment -M(0) (the drive torque T on a pinned crank)
   // To the end nodes' DOF frames: f_dof = R(beta)^T f_chord.

@@ -152,6 +152,12 @@ class HermiteFeBeam {
   double omega_load2_ = 0;                         // omega^2 of the centrifugal load
   double acc_x_ = 0, acc_y_ = 0, alpha_ = 0;
   double start_moment_ = 0, point_force_ = 0, point_station_ = 0;
+  // Applied forces at stations (LinkCoupling::station_forces): consistent loads, and their chord-x
+  // parts step the tension T(x) down by f beyond their station (geometric stiffness).
+  std::vector<LinkCoupling::StationForce> station_forces_;
+  bool axial_steps_ = false;  // some station force has a chord-x part (with the geometric part on)
+  // The geometric stiffness of the tension steps on element e (transverse block, chord frame).
+  Eigen::Matrix4d step_stiffness(int e) const;
   double support_k_ = 0;       // moving support's stiffness, 0 = none
   int support_element_ = -1;   // element holding the station at the last update(), -1 = none yet
   Vector6 support_c_ = Vector6::Zero();  // its constraint vector in the chord frame

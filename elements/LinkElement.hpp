@@ -69,6 +69,14 @@ struct LinkCoupling {
   // 0 <= station <= L). 0 = none. Its direction comes from the rigid motion (first order).
   double point_force = 0;
   double point_station = 0;
+  // Applied forces on the link (process loads, springs and dampers: loads/LoadSet.hpp), each at a
+  // station (m from the start hinge, 0 <= station <= L) with its chord-x (axial) and chord-y
+  // (transverse) components (N). Empty without such loads. A force at a held hinge loads the
+  // rigid reactions only; the elements share the others to their DOFs like the point force.
+  struct StationForce {
+    double station = 0, axial = 0, transverse = 0;
+  };
+  std::vector<StationForce> station_forces{};
 };
 
 class LinkElement {

@@ -76,22 +76,33 @@ void LumpedFdGeometry::rigid_loads(const LinkMotion& motion, const LinkCoupling&
     dx_[p] = -point_mass_ * (acc_x - x_[p] * omega2_);
     axial_[p + 1] = axial_[p] + dx_[p];
   }
+  station_forces_ = coupling.station_forces;
+  // An applied force's chord-x part at station a acts on every segment right of it: N_k, k >= the
+  // number of mass points at or left of a (a force at the far hinge on none).
+  for (const LinkCoupling::StationForce& f : station_forces_) {
+    if (!(f.station >= 0 && f.station < length_) || f.axial == 0) continue;
+    const int k = static_cast<int>(std::upper_bound(x_.data(), x_.data() + n_, f.station) - x_.data());
+    for (int j = k; j <= n_; ++j) axial_[j] += f.axial;
+  }
 }
 
-LumpedFdGeometry::PointShare LumpedFdGeometry::point_share() const {
+LumpedFdGeometry::PointShare LumpedFdGeometry::point_share() const { return share(point_station_, point_force_); }
+
+LumpedFdGeometry::PointShare LumpedFdGeometry::share(double station, double force) const {
   PointShare s;
   s.right = n_;  // the far hinge: a -1 here would pass load()'s `right < n_` and write f[-1]
-  if (point_force_ == 0) return s;
+  if (force == 0) return s;
+  station = std::clamp(station, 0.0, length_);
   // k: number of stations at or left of the point; the point lies in [grid k, grid k+1] of the grid
   // 0, x_1..x_N, L (grid index 0 = start hinge, N+1 = far hinge).
-  const int k = static_cast<int>(std::upper_bound(x_.data(), x_.data() + n_, point_station_) - x_.data());
+  const int k = static_cast<int>(std::upper_bound(x_.data(), x_.data() + n_, station) - x_.data());
   const double left_x = k == 0 ? 0.0 : x_[k - 1];
   const double right_x = k == n_ ? length_ : x_[k];
-  const double lambda = (right_x - point_station_) / (right_x - left_x);
+  const double lambda = (right_x - station) / (right_x - left_x);
   s.left = k - 1;  // -1: the start hinge takes it
   s.right = k;     // n_: the far hinge takes it
-  s.left_force = lambda * point_force_;
-  s.right_force = (1.0 - lambda) * point_force_;
+  s.left_force = lambda * force;
+  s.right_force = (1.0 - lambda) * force;
   return s;
 }
 
@@ -212,6 +223,11 @@ void LumpedFdLink::load(Eigen::Ref<Eigen::VectorXd> f) const {
   const PointShare ps = point_share();  // shares on the hinges go straight into the supports
   if (ps.left >= 0 && ps.left < n_) f[ps.left] += ps.left_force;
   if (ps.right >= 0 && ps.right < n_) f[ps.right] += ps.right_force;
+  for (const LinkCoupling::StationForce& sf : station_forces_) {  // applied loads, shared alike
+    const PointShare as = share(sf.station, sf.transverse);
+    if (as.left >= 0 && as.left < n_) f[as.left] += as.left_force;
+    if (as.right >= 0 && as.right < n_) f[as.right] += as.right_force;
+  }
 }
 
 void LumpedFdLink::moment(Eigen::Ref<const Eigen::VectorXd> v, Eigen::Ref<Eigen::VectorXd> out) const {
@@ -269,6 +285,10 @@ bool LumpedFdMomentLink::update(const LinkMotion& motion, const LinkCoupling& co
     // Point force W at a: its exact pinned-beam moment G(x_i, a) W.
     const double a = point_station_;
     F_[i] += point_force_ * (x_[i] * (a / length_ - 1.0) + std::max(x_[i] - a, 0.0));
+    for (const LinkCoupling::StationForce& sf : station_forces_) {  // applied loads, likewise
+      const double b = std::clamp(sf.station, 0.0, length_);
+      F_[i] += sf.transverse * (x_[i] * (b / length_ - 1.0) + std::max(x_[i] - b, 0.0));
+    }
   }
   F_.noalias() -= M_ * ay_;
   return changed;

@@ -45,6 +45,8 @@ class LumpedFdGeometry {
     double left_force = 0, right_force = 0;
   };
   PointShare point_share() const;
+  // The same for a transverse force W at station a (the applied loads' station forces).
+  PointShare share(double a, double W) const;
 
   // The output mapping both forms share (docs/yaml.md, "Output"): stations = mass points = DOFs.
   // deflection: the DOF value; slope: the three-point derivative of the grid's deflection (hinges
@@ -66,6 +68,7 @@ class LumpedFdGeometry {
   double omega2_ = 0;        // chord angular velocity squared
   double start_moment_ = 0;  // M(0)
   double point_force_ = 0, point_station_ = 0;  // transverse point force (N) and its station (m)
+  std::vector<LinkCoupling::StationForce> station_forces_;  // applied loads (LinkCoupling)
   double damp_a_ = 0, damp_b_ = 0;
   bool geometric_ = true;   // centrifugal and axial-force stiffness on
   bool first_update_ = true;

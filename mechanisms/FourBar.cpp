@@ -43,7 +43,7 @@ FourBar::FourBar(const FourBarGeometry& g, std::vector<LinkInertia> links, std::
 }
 
 MechanismParts read_four_bar(const SceneNode& node, const std::string& form) {
-  node.allow({"type", "ground_length", "branch", "material", "section", "links", "drive"});
+  node.allow({"type", "ground_length", "branch", "material", "section", "links", "drive", "loads", "springs"});
   FourBarGeometry g;
   g.ground = node.at("ground_length").positive();
   g.branch = node.choice("branch", "open", {"open", "crossed"}) == "open" ? Branch::open : Branch::crossed;
@@ -114,6 +114,13 @@ double FourBar::toggle_measure(const DriveValue& d) const {
   return std::sin(k.theta[2] - k.theta[1]);
 }
 
+LoadBodies FourBar::load_bodies() const {
+  LoadBodies b = Mechanism::load_bodies();
+  // A hinge's point is taken on the first link of the link order that carries it.
+  b.points = {{"O1", {0, {0.0, 0.0}}}, {"A", {0, {L_[0], 0.0}}}, {"B", {1, {L_[1], 0.0}}}, {"O2", {2, {0.0, 0.0}}}};
+  return b;
+}
+
 void FourBar::evaluate(const DriveValue& d, RigidState& out) const {
   begin_state(d, out, 4);
   const double t = d.t;
@@ -121,26 +128,48 @@ void FourBar::evaluate(const DriveValue& d, RigidState& out) const {
   const FourBarKinematics k = kinematics(th1, w1, d.alpha, t);
   const Eigen::Vector2d origins[3] = {Eigen::Vector2d::Zero(), k.A, Eigen::Vector2d(ground_, 0)};
   const Eigen::Vector2d origin_acc[3] = {Eigen::Vector2d::Zero(), k.A_acc, Eigen::Vector2d::Zero()};
+  const Eigen::Vector2d origin_vel[3] = {Eigen::Vector2d::Zero(), L_[0] * w1 * perp(unit(th1)), Eigen::Vector2d::Zero()};
   InertiaResultant D[3];
+  out.body.resize(3);
   for (int i = 0; i < 3; ++i) {
     out.motion[i] = {k.theta[i], k.omega[i], k.alpha[i], origins[i], origin_acc[i], gravity()};
+    out.body[i] = {k.theta[i], k.omega[i], origins[i], origin_vel[i]};
     D[i] = inertia_resultant(link(i), out.motion[i]);
   }
   const Eigen::Vector2d e1 = unit(k.theta[0]), e2 = unit(k.theta[1]), e3 = unit(k.theta[2]);
-  // F_A: force of the crank on the coupler at A; F_B: force of the coupler on the rocker at B.
-  // Coupler about A: L2 e2 x F_B = D2.moment; rocker about O2: L3 e3 x F_B = -D3.moment.
-  Eigen::Matrix2d E;
-  E << -L_[1] * e2.y(), L_[1] * e2.x(), -L_[2] * e3.y(), L_[2] * e3.x();
-  const Eigen::Vector2d FB = E.inverse() * Eigen::Vector2d(D[1].moment_about_start, -D[2].moment_about_start);
-  const Eigen::Vector2d FA = FB - D[1].force;   // coupler: F_A - F_B + D2 = 0
-  const Eigen::Vector2d FO2 = -FB - D[2].force;  // rocker: F_O2 + F_B + D3 = 0
-  const Eigen::Vector2d FO1 = FA - D[0].force;   // crank: F_O1 - F_A + D1 = 0
-  const double T = L_[0] * cross(e1, FA) - D[0].moment_about_start;  // crank about O1
+  struct Reactions {
+    Eigen::Vector2d FA, FB, FO1, FO2;
+    double T;
+  };
+  // The reactions of the loads D on the three links (d'Alembert resultants and applied loads).
+  auto solve = [&](const InertiaResultant* D) {
+    // F_A: force of the crank on the coupler at A; F_B: force of the coupler on the rocker at B.
+    // Coupler about A: L2 e2 x F_B = D2.moment; rocker about O2: L3 e3 x F_B = -D3.moment.
+    Eigen::Matrix2d E;
+    E << -L_[1] * e2.y(), L_[1] * e2.x(), -L_[2] * e3.y(), L_[2] * e3.x();
+    Reactions r;
+    r.FB = E.inverse() * Eigen::Vector2d(D[1].moment_about_start, -D[2].moment_about_start);
+    r.FA = r.FB - D[1].force;    // coupler: F_A - F_B + D2 = 0
+    r.FO2 = -r.FB - D[2].force;  // rocker: F_O2 + F_B + D3 = 0
+    r.FO1 = r.FA - D[0].force;   // crank: F_O1 - F_A + D1 = 0
+    r.T = L_[0] * cross(e1, r.FA) - D[0].moment_about_start;  // crank about O1
+    return r;
+  };
+  if (evaluate_loads(out)) {  // the drive torque's parts, then every load on its link
+    AppliedLoads& a = out.applied;
+    const InertiaResultant L[3] = {as_resultant(a.loads[0]), as_resultant(a.loads[1]), as_resultant(a.loads[2])};
+    const InertiaResultant S[3] = {as_resultant(a.springs[0]), as_resultant(a.springs[1]), as_resultant(a.springs[2])};
+    a.torque_inertia = solve(D).T, a.torque_loads = solve(L).T, a.torque_springs = solve(S).T;
+    for (int i = 0; i < 3; ++i) D[i] = D[i] + a.total(i);
+  }
+  const Reactions r = solve(D);
+  const double T = r.T;
   out.drive_torque = T;
-  out.hinge_force[0] = FO1, out.hinge_force[1] = FA, out.hinge_force[2] = FB, out.hinge_force[3] = FO2;
-  out.coupling[0] = {FO1.dot(e1), -T};
-  out.coupling[1] = {FA.dot(e2), 0.0};
-  out.coupling[2] = {FO2.dot(e3), 0.0};
+  out.hinge_force[0] = r.FO1, out.hinge_force[1] = r.FA, out.hinge_force[2] = r.FB, out.hinge_force[3] = r.FO2;
+  out.coupling[0] = {r.FO1.dot(e1), -T};
+  out.coupling[1] = {r.FA.dot(e2), 0.0};
+  out.coupling[2] = {r.FO2.dot(e3), 0.0};
+  couple_loads(out);
 }
 
 }  // namespace flexlink

@@ -50,6 +50,8 @@ class FourBar final : public Mechanism {
   void evaluate(const DriveValue& drive, RigidState& out) const override;
   // sin(theta3 - theta2): coupler and rocker aligned at 0 (a change point or a dead point of the rocker).
   double toggle_measure(const DriveValue& d) const override;
+  // Bodies: crank, coupler, rocker; points O1, A (crank), B (coupler), O2.
+  LoadBodies load_bodies() const override;
 
   // Kinematics at crank angle/speed/acceleration; throws KinematicsError on failure.
   FourBarKinematics kinematics(double theta1, double omega1, double alpha1, double t) const;

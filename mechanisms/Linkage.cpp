@@ -47,7 +47,8 @@ struct LinkageScene {
 };
 
 LinkageScene read_scene(const SceneNode& node, const std::string& form) {
-  node.allow({"type", "material", "section", "points", "links", "blocks", "joints", "driven_joint", "drive"});
+  node.allow({"type", "material", "section", "points", "links", "blocks", "joints", "driven_joint", "drive", "loads",
+              "springs"});
   LinkageScene out;
   LinkageSpec& spec = out.spec;
   std::map<std::string, Eigen::Vector2d> at;
@@ -216,16 +217,65 @@ std::vector<std::string> Linkage::hinge_names() const {
 
 double Linkage::toggle_measure(const DriveValue& d) const { return kin_->toggle_measure(kin_->pose(d, d.t)); }
 
+LoadBodies Linkage::load_bodies() const {
+  const LinkageSpec& s = kin_->spec();
+  LoadBodies out;
+  std::vector<int> element(s.bodies.size(), -1);
+  for (int k = 0; k < link_count(); ++k) element[link_body_[k]] = k;
+  for (std::size_t i = 0; i < s.bodies.size(); ++i) {
+    const LinkageBody& b = s.bodies[i];
+    LoadBodies::Body lb{b.name, element[i], b.kind == LinkageBodyKind::link ? b.length : 0.0,
+                        b.kind != LinkageBodyKind::block};
+    if (b.kind == LinkageBodyKind::block)  // its forces reach the first link that ends at its point
+      for (int k = 0; k < link_count() && lb.carrier_link < 0; ++k) {
+        const LinkageBody& l = s.bodies[link_body_[k]];
+        if (l.points[0] == b.points[0]) lb.carrier_link = k, lb.carrier_station = 0.0;
+        if (l.points[1] == b.points[0]) lb.carrier_link = k, lb.carrier_station = l.length;
+      }
+    out.bodies.push_back(lb);
+  }
+  // A named point on the first body (in the scene's order: links and rigid bodies, then blocks) that
+  // has it; a point of no body is on the ground (a guide's point). A block is a point by its name.
+  for (const LinkagePoint& p : s.points) {
+    LoadPoint lp{-1, p.at};
+    for (std::size_t i = 0; i < s.bodies.size() && lp.body < 0; ++i)
+      for (const std::string& name : s.bodies[i].points)
+        if (name == p.name) lp = {static_cast<int>(i), kin_->local_point(static_cast<int>(i), name)};
+    out.points.emplace_back(p.name, lp);
+  }
+  for (std::size_t i = 0; i < s.bodies.size(); ++i)
+    if (s.bodies[i].kind == LinkageBodyKind::block) out.points.emplace_back(s.bodies[i].name, LoadPoint{static_cast<int>(i), {0.0, 0.0}});
+  return out;
+}
+
 void Linkage::evaluate(const DriveValue& d, RigidState& out) const {
   const LinkageSpec& s = kin_->spec();
   const double t = d.t;
   begin_state(d, out, static_cast<int>(s.joints.size()));
   const LinkagePose pose = kin_->pose(d, t);
-  const LinkageReactions r = kin_->reactions(pose, gravity());
+  const int bodies = kin_->body_count();
+  out.body.resize(bodies);
+  for (int i = 0; i < bodies; ++i)
+    out.body[i] = {pose.q[3 * i + 2], pose.qd[3 * i + 2], pose.q.segment<2>(3 * i), pose.qd.segment<2>(3 * i)};
   const LinkageJoint& dj = s.joints[drive_joint_];
   // The torque on the input link: the driven joint's second body, or its first when the joint
   // lists ground second (theta = -phi_first; r.drive_torque is then the ground's).
-  out.drive_torque = dj.second == "ground" ? -r.drive_torque : r.drive_torque;
+  const double input = dj.second == "ground" ? -1.0 : 1.0;
+  Eigen::VectorXd applied;
+  if (evaluate_loads(out)) {  // the loads as generalized forces, and the drive torque's parts
+    AppliedLoads& a = out.applied;
+    Eigen::VectorXd L(3 * bodies), S(3 * bodies);
+    for (int i = 0; i < bodies; ++i) {
+      L.segment<3>(3 * i) << a.loads[i].force, a.loads[i].moment;
+      S.segment<3>(3 * i) << a.springs[i].force, a.springs[i].moment;
+    }
+    a.torque_loads = input * kin_->drive_torque_of(pose, L);
+    a.torque_springs = input * kin_->drive_torque_of(pose, S);
+    a.torque_inertia = input * kin_->reactions(pose, gravity()).drive_torque;
+    applied = L + S;
+  }
+  const LinkageReactions r = kin_->reactions(pose, gravity(), applied.size() ? &applied : nullptr);
+  out.drive_torque = input * r.drive_torque;
   out.hinge_force = r.joint;
   for (int k = 0; k < link_count(); ++k) {
     const int bi = link_body_[k];
@@ -262,6 +312,7 @@ void Linkage::evaluate(const DriveValue& d, RigidState& out) const {
     }
     out.coupling[k] = c;
   }
+  couple_loads(out);
 }
 
 namespace {

@@ -38,6 +38,9 @@ class Linkage final : public Mechanism {
   // LinkageKinematics::toggle_measure of the pose at d: the Hadamard-normalised determinant of the
   // constraint Jacobian, 0 at a toggle or lock-up of any loop.
   double toggle_measure(const DriveValue& d) const override;
+  // Bodies: every body of the scene in its order (links, rigid bodies, blocks); points: the scene's
+  // points, each on the first body that has it (ground when none), and the blocks by name.
+  LoadBodies load_bodies() const override;
   // The joints between link elements, for finite-element links (model/HingeCoupling.hpp): a
   // revolute joint between two links is a shared hinge, one between a link and the ground a ground
   // pivot; a link pinned to a block that slides on a ground guide slides with the block's mass

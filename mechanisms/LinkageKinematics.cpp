@@ -661,12 +661,24 @@ double LinkageKinematics::toggle_measure(const LinkagePose& s) const {
   return lu->det_over(norms);
 }
 
-LinkageReactions LinkageKinematics::reactions(const LinkagePose& s, const Eigen::Vector2d& gravity) const {
+double LinkageKinematics::drive_torque_of(const LinkagePose& s, const Eigen::VectorXd& D) const {
+  Factor lu = s.factor;
+  if (!lu) {
+    double sign = 0;
+    lu = factor(s.q, &sign);
+  }
+  const Eigen::VectorXd mu = lu->solve_transpose(col_scale_.cwiseProduct(D));
+  return -row_scale_[drive_row_] * mu[drive_row_];
+}
+
+LinkageReactions LinkageKinematics::reactions(const LinkagePose& s, const Eigen::Vector2d& gravity,
+                                              const Eigen::VectorXd* applied) const {
   Eigen::VectorXd D(3 * body_count());
   for (int i = 0; i < body_count(); ++i) {
     const auto [f, m] = inertia_load(s, i, gravity);
     D.segment<3>(3 * i) << f.x(), f.y(), m;
   }
+  if (applied) D += *applied;
   LinkageReactions r;
   // J^T lambda = D  <=>  Js^T (Dr^-1 lambda) = Dc D, with Js = Dr J Dc.
   Factor lu = s.factor;

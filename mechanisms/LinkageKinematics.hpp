@@ -136,7 +136,13 @@ class LinkageKinematics {
 
   // Joint forces and drive torque that balance the d'Alembert loads of every body's masses and,
   // with `gravity` (global, m/s^2), their weight.
-  LinkageReactions reactions(const LinkagePose& pose, const Eigen::Vector2d& gravity = Eigen::Vector2d::Zero()) const;
+  // `applied`: further loads on the bodies (3 per body: force x, y (N, global) through its origin and
+  // moment about it (N m); process loads, springs), added to the d'Alembert loads.
+  LinkageReactions reactions(const LinkagePose& pose, const Eigen::Vector2d& gravity = Eigen::Vector2d::Zero(),
+                             const Eigen::VectorXd* applied = nullptr) const;
+  // The drive torque (as LinkageReactions::drive_torque) that balances the generalized loads D
+  // alone (3 per body, as `applied` above; no inertia).
+  double drive_torque_of(const LinkagePose& pose, const Eigen::VectorXd& D) const;
   // The toggle measure of the pose (Mechanism::toggle_measure): det(Js) / prod_j |Js e_j|, the
   // determinant of the scaled constraint Jacobian Js = Dr Phi_q Dc (driving row included) over the
   // product of its column norms (Hadamard's bound), so |g| <= 1; 0 where the joint forces are

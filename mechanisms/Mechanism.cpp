@@ -47,6 +47,30 @@ void Mechanism::begin_state(const DriveValue& d, RigidState& out, int hinges) co
   out.hinge_force.resize(hinges);
 }
 
+LoadBodies Mechanism::load_bodies() const {
+  LoadBodies b;
+  for (int k = 0; k < link_count(); ++k) b.bodies.push_back({links_[k].name, k, links_[k].length, true});
+  return b;
+}
+
+bool Mechanism::evaluate_loads(RigidState& out) const {
+  if (!loads_) {
+    out.applied = AppliedLoads{};
+    return false;
+  }
+  loads_->evaluate(out.body, out.drive_angle, out.t, out.applied);
+  return true;
+}
+
+void Mechanism::couple_loads(RigidState& out) const {
+  if (!loads_) return;
+  for (const StationLoad& s : out.applied.stations) {
+    const Eigen::Vector2d ex = unit(out.motion[s.link].theta), ey = perp(ex);
+    out.coupling[s.link].station_forces.push_back({s.station, s.force.dot(ex), s.force.dot(ey)});
+  }
+  for (std::size_t k = 0; k < out.applied.link_torque.size(); ++k) out.coupling[k].start_moment -= out.applied.link_torque[k];
+}
+
 InertiaResultant inertia_resultant(const LinkInertia& link, const LinkMotion& m) {
   const Eigen::Vector2d ex = unit(m.theta), ey(-ex.y(), ex.x());
   const double S1 = link.first_moment, S2 = link.second_moment;

@@ -21,6 +21,7 @@
 
 #include "core/SceneReader.hpp"
 #include "elements/LinkElement.hpp"
+#include "loads/LoadSet.hpp"
 #include "mechanisms/DriveLaw.hpp"
 
 namespace flexlink {
@@ -32,6 +33,11 @@ struct RigidState {
   std::vector<LinkCoupling> coupling;  // per link
   double drive_torque = 0;             // N m, acting on the input link, counter-clockwise positive
   std::vector<Eigen::Vector2d> hinge_force;  // global frame, see hinge_names()
+  // Every body of load_bodies() (links, then sliders, blocks, rigid bodies): its frame's motion.
+  std::vector<BodyMotion> body;
+  // The process loads, springs and dampers at this state, with the drive torque's parts (empty
+  // without loads; loads/LoadSet.hpp).
+  AppliedLoads applied;
 };
 
 // A link's rigid inertia along its chord, about its start hinge: what the rigid reactions need.
@@ -97,6 +103,15 @@ class Mechanism {
   void set_gravity(const Eigen::Vector2d& g) { gravity_ = g; }
   const Eigen::Vector2d& gravity() const { return gravity_; }
 
+  // Process loads, springs and dampers (the scene's mechanism.loads and mechanism.springs; none by
+  // default): evaluate() adds them to the rigid reactions and the drive torque, reports them in
+  // RigidState::applied and passes the forces on links to the elements (LinkCoupling::station_forces).
+  void set_loads(std::shared_ptr<const LoadSet> loads) { loads_ = std::move(loads); }
+  const LoadSet* loads() const { return loads_.get(); }
+  // The bodies and named points the loads may act on; documented per mechanism in docs/yaml.md.
+  // Default: the links, no named point.
+  virtual LoadBodies load_bodies() const;
+
   int link_count() const { return static_cast<int>(links_.size()); }
   const LinkInertia& link(int k) const { return links_[k]; }
   std::vector<std::string> link_names() const;
@@ -105,12 +120,19 @@ class Mechanism {
  protected:
   // Starts filling `out` for the drive value: its values and the sizes of the arrays.
   void begin_state(const DriveValue& d, RigidState& out, int hinges) const;
+  // With loads: evaluates them at out.body into out.applied and returns true; without, clears
+  // out.applied and returns false.
+  bool evaluate_loads(RigidState& out) const;
+  // After the couplings are set: the loads' forces on links as station forces in the chord frame
+  // and the torques on links as start moments (a couple C at the start hinge: M(0) -= C).
+  void couple_loads(RigidState& out) const;
 
   std::unique_ptr<DriveLaw> drive_;
 
  private:
   std::vector<LinkInertia> links_;
   Eigen::Vector2d gravity_ = Eigen::Vector2d::Zero();
+  std::shared_ptr<const LoadSet> loads_;
 };
 
 // Rigid-body d'Alembert resultant of a link's mass distribution: force (global) and moment about
@@ -121,6 +143,11 @@ struct InertiaResultant {
   double moment_about_start;
 };
 InertiaResultant inertia_resultant(const LinkInertia& link, const LinkMotion& m);
+// An applied load as a resultant (its force, its moment about the body's origin), and added to one.
+inline InertiaResultant as_resultant(const BodyLoad& b) { return {b.force, b.moment}; }
+inline InertiaResultant operator+(const InertiaResultant& d, const BodyLoad& b) {
+  return {d.force + b.force, d.moment_about_start + b.moment};
+}
 
 // What a mechanism's YAML adapter builds: the mechanism and its link elements, in link order.
 struct MechanismParts {

@@ -28,7 +28,7 @@ QuickReturn::QuickReturn(const QuickReturnGeometry& g, std::vector<LinkInertia> 
 
 MechanismParts read_quick_return(const SceneNode& node, const std::string& form) {
   node.allow({"type", "pivot_distance", "ram_height", "branch", "material", "section", "links", "block", "ram",
-              "drive"});
+              "drive", "loads", "springs"});
   node.at("links").allow({"crank", "rocker", "link"});
   QuickReturnGeometry g;
   g.side = node.choice("branch", "right", {"right", "left"}) == "right" ? 1 : -1;
@@ -106,6 +106,16 @@ double QuickReturn::toggle_measure(const DriveValue& d) const {
   return SliderDyad::toggle_measure(link);
 }
 
+LoadBodies QuickReturn::load_bodies() const {
+  LoadBodies b = Mechanism::load_bodies();
+  b.bodies.push_back({"block", -1, 0.0, false, 0, r_});                // on the crank pin A
+  b.bodies.push_back({"ram", -1, 0.0, false, 2, dyad_.rod_length()});  // on the link's end D
+  b.points = {{"O2", {0, {0.0, 0.0}}}, {"A", {0, {r_, 0.0}}},      {"block", {3, {0.0, 0.0}}},
+              {"O1", {1, {0.0, 0.0}}}, {"C", {1, {rocker_, 0.0}}}, {"D", {2, {dyad_.rod_length(), 0.0}}},
+              {"ram", {4, {0.0, 0.0}}}};
+  return b;
+}
+
 void QuickReturn::evaluate(const DriveValue& dv, RigidState& out) const {
   begin_state(dv, out, 7);
   const double t = dv.t;
@@ -114,30 +124,63 @@ void QuickReturn::evaluate(const DriveValue& dv, RigidState& out) const {
   out.motion[0] = {k.theta[0], k.omega[0], k.alpha[0], Eigen::Vector2d(0.0, d_), Eigen::Vector2d::Zero(), g};
   out.motion[1] = {k.theta[1], k.omega[1], k.alpha[1], Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(), g};
   out.motion[2] = {k.theta[2], k.omega[2], k.alpha[2], k.C.p, k.C.a, g};
+  out.body = {{k.theta[0], k.omega[0], Eigen::Vector2d(0.0, d_), Eigen::Vector2d::Zero()},
+              {k.theta[1], k.omega[1], Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()},
+              {k.theta[2], k.omega[2], k.C.p, k.C.v},
+              {k.theta[1], k.omega[1], k.A.p, k.A.v},
+              {0.0, 0.0, k.D.p, k.D.v}};
   InertiaResultant D[3];
   for (int i = 0; i < 3; ++i) D[i] = inertia_resultant(link(i), out.motion[i]);
   const Eigen::Vector2d e1 = unit(k.theta[0]), e2 = unit(k.theta[1]), n2(-e2.y(), e2.x());
   const Eigen::Vector2d e3 = unit(k.theta[2]);
-  // Link and ram.
   SliderDyadKinematics link;
   link.phi = k.theta[2], link.omega = k.omega[2], link.alpha = k.alpha[2], link.slider = k.D;
-  const SliderDyadReactions r = dyad_.reactions(link, D[2], ram_mass_, g);
-  const Eigen::Vector2d FC = r.pin;  // on the link by the rocker
-  // Rocker about O1: (L e2) x (-F_C) + (s e2) x (-P n2) + D.moment = 0, with P n2 the force on the
-  // block by the rocker (normal to the slot).
-  const double P = (D[1].moment_about_start - rocker_ * cross(e2, FC)) / k.s;
-  const Eigen::Vector2d FO1 = FC + P * n2 - D[1].force;  // rocker: F_O1 - F_C - P n2 + D = 0
-  // Block (point mass at A): F_A + P n2 - m_b (a_A - g) = 0.
-  const Eigen::Vector2d FA = block_mass_ * (k.A.a - g) - P * n2;
-  // Crank about O2: T - r e1 x F_A + D.moment = 0; forces F_O2 - F_A + D = 0.
-  const Eigen::Vector2d FO2 = FA - D[0].force;
-  const double T = r_ * cross(e1, FA) - D[0].moment_about_start;
+  struct Reactions {
+    SliderDyadReactions ram;
+    double P;
+    Eigen::Vector2d FO1, FA, FO2;
+    double T;
+  };
+  // The reactions of the loads D on the links, `block` and `ram` on the block and the ram, with the
+  // block's and ram's masses `mb`, `mr` (0: applied loads alone) under gravity `gv`.
+  auto solve = [&](const InertiaResultant* D, const Eigen::Vector2d& block, const Eigen::Vector2d& ram, double mb,
+                   double mr, const Eigen::Vector2d& gv) {
+    Reactions r;
+    // Link and ram.
+    r.ram = dyad_.reactions(link, D[2], mr, gv, ram);
+    const Eigen::Vector2d FC = r.ram.pin;  // on the link by the rocker
+    // Rocker about O1: (L e2) x (-F_C) + (s e2) x (-P n2) + D.moment = 0, with P n2 the force on the
+    // block by the rocker (normal to the slot).
+    r.P = (D[1].moment_about_start - rocker_ * cross(e2, FC)) / k.s;
+    r.FO1 = FC + r.P * n2 - D[1].force;  // rocker: F_O1 - F_C - P n2 + D = 0
+    // Block (point mass at A): F_A + P n2 + F_applied - m_b (a_A - g) = 0.
+    r.FA = mb * (k.A.a - gv) - r.P * n2 - block;
+    // Crank about O2: T - r e1 x F_A + D.moment = 0; forces F_O2 - F_A + D = 0.
+    r.FO2 = r.FA - D[0].force;
+    r.T = r_ * cross(e1, r.FA) - D[0].moment_about_start;
+    return r;
+  };
+  Eigen::Vector2d block = Eigen::Vector2d::Zero(), ram = Eigen::Vector2d::Zero();
+  if (evaluate_loads(out)) {
+    AppliedLoads& a = out.applied;
+    const Eigen::Vector2d zero = Eigen::Vector2d::Zero();
+    const InertiaResultant L[3] = {as_resultant(a.loads[0]), as_resultant(a.loads[1]), as_resultant(a.loads[2])};
+    const InertiaResultant S[3] = {as_resultant(a.springs[0]), as_resultant(a.springs[1]), as_resultant(a.springs[2])};
+    a.torque_inertia = solve(D, zero, zero, block_mass_, ram_mass_, g).T;
+    a.torque_loads = solve(L, a.loads[3].force, a.loads[4].force, 0.0, 0.0, zero).T;
+    a.torque_springs = solve(S, a.springs[3].force, a.springs[4].force, 0.0, 0.0, zero).T;
+    for (int i = 0; i < 3; ++i) D[i] = D[i] + a.total(i);
+    block = a.total(3).force, ram = a.total(4).force;
+  }
+  const Reactions r = solve(D, block, ram, block_mass_, ram_mass_, g);
+  const double T = r.T, P = r.P;
   out.drive_torque = T;
-  out.hinge_force[0] = FO2, out.hinge_force[1] = FA, out.hinge_force[2] = P * n2, out.hinge_force[3] = FO1;
-  out.hinge_force[4] = FC, out.hinge_force[5] = r.slider, out.hinge_force[6] = Eigen::Vector2d(0.0, r.guide);
-  out.coupling[0] = {FO2.dot(e1), -T};
-  out.coupling[1] = {FO1.dot(e2), 0.0, -P, k.s};  // the block pushes on the rocker with -P n2 at s
-  out.coupling[2] = {FC.dot(e3), 0.0};
+  out.hinge_force[0] = r.FO2, out.hinge_force[1] = r.FA, out.hinge_force[2] = P * n2, out.hinge_force[3] = r.FO1;
+  out.hinge_force[4] = r.ram.pin, out.hinge_force[5] = r.ram.slider, out.hinge_force[6] = Eigen::Vector2d(0.0, r.ram.guide);
+  out.coupling[0] = {r.FO2.dot(e1), -T};
+  out.coupling[1] = {r.FO1.dot(e2), 0.0, -P, k.s};  // the block pushes on the rocker with -P n2 at s
+  out.coupling[2] = {r.ram.pin.dot(e3), 0.0};
+  couple_loads(out);
 }
 
 }  // namespace flexlink

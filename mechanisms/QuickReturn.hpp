@@ -61,6 +61,8 @@ class QuickReturn final : public Mechanism {
   void evaluate(const DriveValue& drive, RigidState& out) const override;
   // cos(theta_link): the ram link perpendicular to the ram's guide at 0 (SliderDyad::toggle_measure).
   double toggle_measure(const DriveValue& d) const override;
+  // Bodies: crank, rocker, link, block, ram; points O2, A (crank), block, O1, C (rocker), D (link), ram.
+  LoadBodies load_bodies() const override;
 
   QuickReturnKinematics kinematics(double theta1, double omega1, double alpha1, double t) const;
 

@@ -20,7 +20,7 @@ SliderCrank::SliderCrank(const SliderCrankGeometry& g, std::vector<LinkInertia> 
 }
 
 MechanismParts read_slider_crank(const SceneNode& node, const std::string& form) {
-  node.allow({"type", "offset", "branch", "material", "section", "links", "slider", "drive"});
+  node.allow({"type", "offset", "branch", "material", "section", "links", "slider", "drive", "loads", "springs"});
   node.at("links").allow({"crank", "rod"});
   SliderCrankGeometry g;
   g.rod = parse_link(node, "rod", form).length;
@@ -66,18 +66,41 @@ double SliderCrank::toggle_measure(const DriveValue& d) const {
   return SliderDyad::toggle_measure(rod);
 }
 
+LoadBodies SliderCrank::load_bodies() const {
+  LoadBodies b = Mechanism::load_bodies();
+  b.bodies.push_back({"slider", -1, 0.0, false, 1, dyad_.rod_length()});  // on the rod's end B
+  b.points = {{"O", {0, {0.0, 0.0}}}, {"A", {0, {crank_, 0.0}}}, {"B", {1, {dyad_.rod_length(), 0.0}}}, {"slider", {2, {0.0, 0.0}}}};
+  return b;
+}
+
 void SliderCrank::evaluate(const DriveValue& d, RigidState& out) const {
   begin_state(d, out, 4);
   const double t = d.t;
   const SliderCrankKinematics k = kinematics(d.theta, d.omega, d.alpha, t);
   out.motion[0] = {k.theta[0], k.omega[0], k.alpha[0], Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(), gravity()};
   out.motion[1] = {k.theta[1], k.omega[1], k.alpha[1], k.A.p, k.A.a, gravity()};
-  const InertiaResultant D0 = inertia_resultant(link(0), out.motion[0]);
-  const InertiaResultant D1 = inertia_resultant(link(1), out.motion[1]);
+  out.body = {{k.theta[0], k.omega[0], Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()},
+              {k.theta[1], k.omega[1], k.A.p, k.A.v},
+              {0.0, 0.0, k.B.p, k.B.v}};
+  InertiaResultant D0 = inertia_resultant(link(0), out.motion[0]);
+  InertiaResultant D1 = inertia_resultant(link(1), out.motion[1]);
   SliderDyadKinematics rod;
   rod.phi = k.theta[1], rod.omega = k.omega[1], rod.alpha = k.alpha[1], rod.slider = k.B;
-  const SliderDyadReactions r = dyad_.reactions(rod, D1, slider_mass_, gravity());
   const Eigen::Vector2d e1 = unit(k.theta[0]), e2 = unit(k.theta[1]);
+  // The drive torque of loads on the crank, the rod and the slider (no mass: applied loads alone).
+  auto torque_of = [&](const InertiaResultant& c, const InertiaResultant& r, const Eigen::Vector2d& slider) {
+    return crank_ * cross(e1, dyad_.reactions(rod, r, 0.0, Eigen::Vector2d::Zero(), slider).pin) - c.moment_about_start;
+  };
+  Eigen::Vector2d slider_load = Eigen::Vector2d::Zero();
+  if (evaluate_loads(out)) {
+    AppliedLoads& a = out.applied;
+    a.torque_loads = torque_of(as_resultant(a.loads[0]), as_resultant(a.loads[1]), a.loads[2].force);
+    a.torque_springs = torque_of(as_resultant(a.springs[0]), as_resultant(a.springs[1]), a.springs[2].force);
+    a.torque_inertia = crank_ * cross(e1, dyad_.reactions(rod, D1, slider_mass_, gravity()).pin) - D0.moment_about_start;
+    D0 = D0 + a.total(0), D1 = D1 + a.total(1);
+    slider_load = a.total(2).force;
+  }
+  const SliderDyadReactions r = dyad_.reactions(rod, D1, slider_mass_, gravity(), slider_load);
   const Eigen::Vector2d FA = r.pin;              // on the rod by the crank
   const Eigen::Vector2d FO = FA - D0.force;       // crank: F_O - F_A + D1 = 0
   const double T = crank_ * cross(e1, FA) - D0.moment_about_start;  // crank about O
@@ -86,6 +109,7 @@ void SliderCrank::evaluate(const DriveValue& d, RigidState& out) const {
   out.hinge_force[3] = Eigen::Vector2d(0.0, r.guide);
   out.coupling[0] = {FO.dot(e1), -T};
   out.coupling[1] = {FA.dot(e2), 0.0};
+  couple_loads(out);
 }
 
 }  // namespace flexlink

@@ -40,6 +40,8 @@ class SliderCrank final : public Mechanism {
   void evaluate(const DriveValue& drive, RigidState& out) const override;
   // cos(theta_rod): the rod perpendicular to the guide at 0 (SliderDyad::toggle_measure).
   double toggle_measure(const DriveValue& d) const override;
+  // Bodies: crank, rod, slider; points O, A (crank), B (rod), slider.
+  LoadBodies load_bodies() const override;
 
   // Kinematics at crank angle/speed/acceleration; throws KinematicsError on failure.
   SliderCrankKinematics kinematics(double theta1, double omega1, double alpha1, double t) const;

@@ -44,16 +44,19 @@ SliderDyadKinematics SliderDyad::kinematics(const PointMotion& pin, double input
 }
 
 SliderDyadReactions SliderDyad::reactions(const SliderDyadKinematics& k, const InertiaResultant& rod,
-                                          double slider_mass, const Eigen::Vector2d& gravity) const {
+                                          double slider_mass, const Eigen::Vector2d& gravity,
+                                          const Eigen::Vector2d& slider_load) const {
   const Eigen::Vector2d e(std::cos(k.phi), std::sin(k.phi));
   const Eigen::Vector2d a = k.slider.a - gravity;  // the slider's weight m_s g with its d'Alembert load
+  // What the rod and the guide must apply to the slider: m_s (a_B - g) - F_applied.
+  const Eigen::Vector2d need(slider_mass * a.x() - slider_load.x(), slider_mass * a.y() - slider_load.y());
   SliderDyadReactions r;
-  // Slider along the guide: F_B.x - m_s (a_B.x - g.x) = 0.
-  r.slider.x() = slider_mass * a.x();
+  // Slider along the guide: F_B.x + F_applied.x - m_s (a_B.x - g.x) = 0.
+  r.slider.x() = need.x();
   // Rod about P: (l e) x (-F_B) + D.moment = 0  ->  e.x F_B.y = e.y F_B.x + D.moment / l.
   r.slider.y() = (e.y() * r.slider.x() + rod.moment_about_start / l_) / e.x();
-  // Slider across the guide: F_B.y + N - m_s (a_B.y - g.y) = 0.
-  r.guide = slider_mass * a.y() - r.slider.y();
+  // Slider across the guide: F_B.y + N + F_applied.y - m_s (a_B.y - g.y) = 0.
+  r.guide = need.y() - r.slider.y();
   // Rod forces: F_P - F_B + D.force = 0.
   r.pin = r.slider - rod.force;
   return r;

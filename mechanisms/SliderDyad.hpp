@@ -46,8 +46,10 @@ class SliderDyad {
   // Rigid reactions from the rod's inertia resultant about P (inertia_resultant of its element,
   // with the rod's LinkMotion, weight included) and the slider's mass under gravity g: rod about P,
   // rod forces, slider forces.
+  // `slider_load`: an applied force on the slider (global, N; a process load, a spring).
   SliderDyadReactions reactions(const SliderDyadKinematics& k, const InertiaResultant& rod, double slider_mass,
-                                const Eigen::Vector2d& gravity = Eigen::Vector2d::Zero()) const;
+                                const Eigen::Vector2d& gravity = Eigen::Vector2d::Zero(),
+                                const Eigen::Vector2d& slider_load = Eigen::Vector2d::Zero()) const;
 
  private:
   double l_, e_;

@@ -53,7 +53,8 @@ const std::vector<std::string>& OutputDirectory::known_names() {
   static const std::vector<std::string> names{
       "deflection.csv", "moment.csv",     "stress.csv",     "slope.csv",   "axial.csv",
       "axial_stress.csv", "stress_max.csv", "stress_min.csv", "hinges.csv",  "reactions.csv",
-      "report.html",    "summary.json",   "modes.csv",      "sweep.csv",   "fatigue.csv", "fatigue_sweep.csv"};
+      "report.html",    "summary.json",   "modes.csv",      "sweep.csv",   "fatigue.csv", "fatigue_sweep.csv",
+      "loads.csv"};
   return names;
 }
 

@@ -121,6 +121,7 @@ RecordRows::RecordRows(const Scene& scene, const ElasticModel& model)
   if (spec_.moment) moment_.resize(columns_.size());
   if (spec_.stress) stress_.resize(stress_columns_.size());
   if (spec_.reactions) reactions_.resize(1 + 2 * model.mechanism().hinge_names().size());
+  if (spec_.reactions && model.mechanism().loads()) loads_.resize(load_columns().size());
 }
 
 std::vector<std::string> RecordRows::names(const std::vector<Column>& columns) const {
@@ -196,6 +197,19 @@ std::vector<std::string> RecordRows::reaction_columns() const {
   return out;
 }
 
+std::vector<std::string> RecordRows::load_columns() const {
+  const LoadSet* set = model_.mechanism().loads();
+  if (!set) return {};
+  std::vector<std::string> out{"T", "T_inertia", "T_loads", "T_springs"};
+  for (const ProcessLoad& l : set->loads()) {
+    if (l.torque) out.push_back(l.name + ".torque");
+    else out.push_back(l.name + ".x"), out.push_back(l.name + ".y");
+  }
+  for (const SpringDamper& s : set->springs()) out.push_back(s.name + ".length"), out.push_back(s.name + ".tension");
+  out.push_back("V_springs");
+  return out;
+}
+
 void RecordRows::observe(double t, const Vector& u) { extremes_.observe(t, u); }
 
 void RecordRows::compute(const RigidState& rigid, const Vector& u) {
@@ -234,6 +248,15 @@ void RecordRows::compute(const RigidState& rigid, const Vector& u) {
     std::size_t i = 1;
     for (const auto& f : rigid.hinge_force) reactions_[i++] = z(f.x()), reactions_[i++] = z(f.y());
   }
+  if (!loads_.empty()) {
+    const AppliedLoads& a = rigid.applied;
+    std::size_t i = 0;
+    for (const double x : {rigid.drive_torque, a.torque_inertia, a.torque_loads, a.torque_springs}) loads_[i++] = z(x);
+    for (const double x : a.load_values) loads_[i++] = z(x);
+    for (std::size_t s = 0; s < a.spring_length.size(); ++s)
+      loads_[i++] = z(a.spring_length[s]), loads_[i++] = z(a.spring_tension[s]);
+    loads_[i++] = z(a.spring_energy);
+  }
 }
 
 Recorder::Recorder(const Scene& scene, const ElasticModel& model, const fs::path& dir)
@@ -248,6 +271,7 @@ Recorder::Recorder(const Scene& scene, const ElasticModel& model, const fs::path
   if (spec.moment) moment_ = open("moment.csv", rows_.field_columns());
   if (spec.stress) stress_ = open("stress.csv", rows_.stress_columns());
   if (spec.reactions) reactions_ = open("reactions.csv", rows_.reaction_columns());
+  if (!rows_.loads().empty()) loads_ = open("loads.csv", rows_.load_columns());
   for (int x = 0; x < RecordRows::kExtraRows; ++x)
     if (rows_.extra_asked(x)) extra_[x] = open(RecordRows::extra_file(x), rows_.extra_columns(x));
   if (spec.hinges) hinges_ = open("hinges.csv", rows_.hinge_columns());
@@ -267,6 +291,7 @@ void Recorder::record(const RigidState& rigid, const Vector& u) {
   row(moment_, rows_.moment());
   row(stress_, rows_.stress());
   row(reactions_, rows_.reactions());
+  row(loads_, rows_.loads());
   for (int x = 0; x < RecordRows::kExtraRows; ++x) row(extra_[x], rows_.extra(x));
   row(hinges_, rows_.hinges());
 }

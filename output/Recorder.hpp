@@ -65,6 +65,12 @@ class RecordRows {
   std::vector<std::string> field_columns() const;
   std::vector<std::string> stress_columns() const;
   std::vector<std::string> reaction_columns() const;  // "T", then "<hinge>.x", "<hinge>.y"
+  // loads.csv (with reactions, when the mechanism has process loads or springs): "T", its parts
+  // "T_inertia", "T_loads", "T_springs", every load's "<load>.x", "<load>.y" (N, global) or
+  // "<load>.torque" (N m), every spring's "<spring>.length" (m) and "<spring>.tension" (N), and
+  // "V_springs" (J). Empty without loads.
+  std::vector<std::string> load_columns() const;
+  const std::vector<double>& loads() const { return loads_; }
   // The per-station fields beyond deflection, moment and stress (output.fields slope, axial,
   // axial_stress, combined: two files), each over the selected links that provide it.
   enum Extra { kSlopeRow, kAxialRow, kAxialStressRow, kStressMaxRow, kStressMinRow, kExtraRows };
@@ -102,7 +108,7 @@ class RecordRows {
   std::vector<StationOutput> values_;  // per link, at the current recorded step
   Eigen::VectorXd local_;
   double t_ = 0;
-  std::vector<double> deflection_, moment_, stress_, reactions_;
+  std::vector<double> deflection_, moment_, stress_, reactions_, loads_;
   struct ExtraRow {
     unsigned field = 0;            // the element field behind it
     std::vector<Column> columns;   // the selected links' stations that provide it
@@ -135,6 +141,7 @@ class Recorder {
   RecordRows rows_;
   std::vector<std::unique_ptr<AtomicFile>> files_;
   AtomicFile *deflection_ = nullptr, *moment_ = nullptr, *stress_ = nullptr, *reactions_ = nullptr;
+  AtomicFile* loads_ = nullptr;
   AtomicFile* extra_[RecordRows::kExtraRows] = {};
   AtomicFile* hinges_ = nullptr;
 };

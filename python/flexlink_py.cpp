@@ -235,9 +235,10 @@ class SignalCheck {
 struct RunData {
   long rows = 0;
   std::vector<double> time, deflection, moment, stress, reactions;  // reactions: T, then hinges
+  std::vector<double> loads;  // loads.csv's columns (a mechanism with loads or springs)
   std::vector<double> crank_deg;  // steady: the crank angle of each row (deg)
-  std::vector<std::string> field_columns, stress_columns, reaction_columns;
-  bool has_deflection = false, has_moment = false, has_stress = false, has_reactions = false;
+  std::vector<std::string> field_columns, stress_columns, reaction_columns, load_columns;
+  bool has_deflection = false, has_moment = false, has_stress = false, has_reactions = false, has_loads = false;
   py::dict summary;
 };
 
@@ -249,6 +250,8 @@ void start_rows(const RecordRows& rows, long expected, RunData& out) {
   out.reaction_columns = rows.reaction_columns();
   out.has_deflection = spec.deflection, out.has_moment = spec.moment;
   out.has_stress = spec.stress, out.has_reactions = spec.reactions;
+  out.load_columns = rows.load_columns();
+  out.has_loads = !rows.loads().empty();
   if (expected > 0) {
     // A run's recording: build_model() has checked that it fits kMaxOutputBytes.
     const auto n = static_cast<std::size_t>(expected);
@@ -257,6 +260,7 @@ void start_rows(const RecordRows& rows, long expected, RunData& out) {
     out.moment.reserve(n * rows.moment().size());
     out.stress.reserve(n * rows.stress().size());
     out.reactions.reserve(n * rows.reactions().size());
+    out.loads.reserve(n * rows.loads().size());
   }
 }
 
@@ -268,6 +272,7 @@ void append_rows(const RecordRows& rows, RunData& out) {
   append(out.moment, rows.moment());
   append(out.stress, rows.stress());
   append(out.reactions, rows.reactions());
+  append(out.loads, rows.loads());
   ++out.rows;
 }
 
@@ -685,6 +690,7 @@ PYBIND11_MODULE(_flexlink, m) {
                                if (d.has_moment) c["moment"] = d.field_columns;
                                if (d.has_stress) c["stress"] = d.stress_columns;
                                if (d.has_reactions) c["reactions"] = d.reaction_columns;
+                               if (d.has_loads) c["loads"] = d.load_columns;
                                return c;
                              })
       .def_property_readonly("arrays", [](const py::object& self) {
@@ -697,6 +703,7 @@ PYBIND11_MODULE(_flexlink, m) {
         if (d.has_stress) a["stress"] = view(self, d.stress, d.rows, static_cast<long>(d.stress_columns.size()), true);
         if (d.has_reactions)
           a["reactions"] = view(self, d.reactions, d.rows, static_cast<long>(d.reaction_columns.size()), true);
+        if (d.has_loads) a["loads"] = view(self, d.loads, d.rows, static_cast<long>(d.load_columns.size()), true);
         return a;
       });
 

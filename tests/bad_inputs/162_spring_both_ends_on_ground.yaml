@@ -1,0 +1,31 @@
+# expect: both ends on the ground
+# A spring between two ground points does nothing to the mechanism.
+schema: 1
+mechanism:
+  type: slider_crank
+  offset: 0.0
+  branch: right
+  material: {E: 2.0e11, density: 7870}
+  section: {circle: {diameter: 0.008}}
+  links:
+    crank: {length: 0.05, rigid: true}
+    rod:   {length: 0.2, mass_points: 15}
+  slider: {mass: 1.2}
+  drive: {law: constant_speed, theta0_deg: 0, omega: 60}
+  loads:
+    press:
+      at: slider
+      force: [{angle_deg: [0, 300, 330, 355], values: [0, 0, -1500, -1500]}, 0]
+  springs:
+    return:
+      between: [{ground: [0.5, 0.0]}, {ground: [-0.1, 0.0]}]
+      stiffness: 2000
+      free_length: 0.3
+      preload: 50
+      damping: 5
+model: {form: load, initial_acceleration: consistent}
+damping: {rayleigh_mass: 20.0, rayleigh_stiffness: 0.0}
+time: {revolutions: 2, steps_per_revolution: 360}
+integrator: {type: newmark, beta: 0.25, gamma: 0.5}
+solver: {type: auto}
+output: {fields: [deflection, moment, stress, reactions], every: 1}
