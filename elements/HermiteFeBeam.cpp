@@ -178,7 +178,7 @@ bool HermiteFeBeam::update(const LinkMotion& motion, const LinkCoupling& couplin
   bool steps = false, steps_changed = coupling.station_forces.size() != station_forces_.size();
   for (std::size_t i = 0; i < coupling.station_forces.size(); ++i) {
     const LinkCoupling::StationForce& f = coupling.station_forces[i];
-    steps = steps || (f.axial != 0 && f.station < L_);
+    steps = steps || (f.axial != 0 && f.station < L_ && !f.carried);
     steps_changed = steps_changed || (i < station_forces_.size() && (f.axial != station_forces_[i].axial ||
                                                                      f.station != station_forces_[i].station));
   }
@@ -201,7 +201,7 @@ Eigen::Matrix4d HermiteFeBeam::step_stiffness(int e) const {
   const double xe = x_[e], xf = x_[e + 1];
   for (const LinkCoupling::StationForce& f : station_forces_) {
     const double a = std::clamp(f.station, 0.0, L_);
-    if (f.axial == 0 || a >= xf) continue;
+    if (f.axial == 0 || f.carried || a >= xf) continue;
     if (a <= xe) {  // the whole element lies beyond the force: its tension is lower by f
       g -= f.axial * g_[0];
       continue;

@@ -75,6 +75,9 @@ struct LinkCoupling {
   // rigid reactions only; the elements share the others to their DOFs like the point force.
   struct StationForce {
     double station = 0, axial = 0, transverse = 0;
+    // A force on a slider or block at this end of the link: the hinge force there carries it
+    // already, so its chord-x part does not change the link's tension (it loads a sliding DOF).
+    bool carried = false;
   };
   std::vector<StationForce> station_forces{};
 };

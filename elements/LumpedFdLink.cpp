@@ -74,16 +74,19 @@ void LumpedFdGeometry::rigid_loads(const LinkMotion& motion, const LinkCoupling&
   for (int p = 0; p < n_; ++p) {
     ay_[p] = acc_y + x_[p] * motion.alpha;
     dx_[p] = -point_mass_ * (acc_x - x_[p] * omega2_);
-    axial_[p + 1] = axial_[p] + dx_[p];
   }
   station_forces_ = coupling.station_forces;
-  // An applied force's chord-x part at station a acts on every segment right of it: N_k, k >= the
-  // number of mass points at or left of a (a force at the far hinge on none).
+  // An applied force's chord-x part at station a acts on every segment right of it: it joins the
+  // chord force of the last mass point at or left of a (or the start's Q_O before x_1), so that
+  // N_k, k >= the number of mass points at or left of a, carries it in both forms (a force at the
+  // far hinge: none; on a slider or block at an end: the hinge force has it already).
   for (const LinkCoupling::StationForce& f : station_forces_) {
-    if (!(f.station >= 0 && f.station < length_) || f.axial == 0) continue;
+    if (!(f.station >= 0 && f.station < length_) || f.axial == 0 || f.carried) continue;
     const int k = static_cast<int>(std::upper_bound(x_.data(), x_.data() + n_, f.station) - x_.data());
-    for (int j = k; j <= n_; ++j) axial_[j] += f.axial;
+    if (k == 0) axial_[0] += f.axial;
+    else dx_[k - 1] += f.axial;
   }
+  for (int p = 0; p < n_; ++p) axial_[p + 1] = axial_[p] + dx_[p];
 }
 
 LumpedFdGeometry::PointShare LumpedFdGeometry::point_share() const { return share(point_station_, point_force_); }

@@ -128,7 +128,7 @@ void LoadSet::evaluate(const std::vector<BodyMotion>& motion, double theta, doub
     into[p.body].moment += cross(arm, F);
     const LoadBodies::Body& b = bodies_.bodies[p.body];
     if (b.link >= 0) out.stations.push_back({b.link, p.local.x(), F});
-    if (b.carrier_link >= 0) out.stations.push_back({b.carrier_link, b.carrier_station, F});
+    if (b.carrier_link >= 0) out.stations.push_back({b.carrier_link, b.carrier_station, F, true});
   };
   for (const ProcessLoad& l : loads_) {
     if (l.torque) {

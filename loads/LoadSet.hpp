@@ -106,6 +106,7 @@ struct StationLoad {
   int link = 0;
   double station = 0;  // m from the start hinge, 0..L
   Eigen::Vector2d force = Eigen::Vector2d::Zero();
+  bool carried = false;  // on a slider or block at the link's end (LinkCoupling::StationForce)
 };
 
 struct AppliedLoads {

@@ -66,7 +66,7 @@ void Mechanism::couple_loads(RigidState& out) const {
   if (!loads_) return;
   for (const StationLoad& s : out.applied.stations) {
     const Eigen::Vector2d ex = unit(out.motion[s.link].theta), ey = perp(ex);
-    out.coupling[s.link].station_forces.push_back({s.station, s.force.dot(ex), s.force.dot(ey)});
+    out.coupling[s.link].station_forces.push_back({s.station, s.force.dot(ex), s.force.dot(ey), s.carried});
   }
   for (std::size_t k = 0; k < out.applied.link_torque.size(); ++k) out.coupling[k].start_moment -= out.applied.link_torque[k];
 }

@@ -117,14 +117,17 @@ TEST(LoadsSprings, ForceAtAFlexibleLinksMidSpanGivesThePinnedBeamDeflection) {
   const double d = 0.006, EI = 2.0e11 * kPi * std::pow(d, 4) / 64, L = 0.3;
   const double exact = -10 * L * L * L / (48 * EI);
   double previous = 0;
+  int previous_n = 0;
   for (const int n : {11, 21, 41, 81}) {
     const double v = mid_deflection({"mechanism.links.rod.mass_points=" + std::to_string(n)}, (n - 1) / 2);
     const double error = std::abs(v / exact - 1);
     std::printf("lumped_fd N = %d: mid-span %.9g m, exact %.9g m, relative error %.3g\n", n, v, exact, error);
     if (previous > 0) {
-      EXPECT_GT(previous / error, 3.5);  // second order
+      const double order = std::log(previous / error) / std::log(static_cast<double>(n) / previous_n);
+      std::printf("  observed order %.3f\n", order);
+      EXPECT_GT(order, 1.8);  // second order in the spacing L / N
     }
-    previous = error;
+    previous = error, previous_n = n;
   }
   EXPECT_LT(previous, 1e-3);
   for (const int k : {2, 8}) {

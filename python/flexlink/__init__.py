@@ -105,9 +105,12 @@ class Result:
     hinge) and torque (n,), each None when the scene's output.fields leaves the field out. The
     arrays are read-only views on the run's memory (torque and reactions share reactions.csv's
     block); columns[field] names them as the CSV header does. summary holds summary.json's keys.
+    loads (n, loads.csv's columns): the drive torque and its parts, the process loads, the springs
+    and their energy, when the mechanism has loads or springs (None otherwise).
     """
 
-    __slots__ = ("_data", "time", "deflection", "moment", "stress", "reactions", "torque", "columns", "summary")
+    __slots__ = ("_data", "time", "deflection", "moment", "stress", "reactions", "torque", "loads", "columns",
+                 "summary")
 
     def __init__(self, data: _flexlink.RunData):
         self._data = data
@@ -118,6 +121,7 @@ class Result:
         self.deflection = arrays.get("deflection")
         self.moment = arrays.get("moment")
         self.stress = arrays.get("stress")
+        self.loads = arrays.get("loads")
         block = arrays.get("reactions")
         self.torque = None if block is None else block[:, 0]
         self.reactions = None if block is None else block[:, 1:]
@@ -125,12 +129,12 @@ class Result:
             self.columns["reactions"] = self.columns["reactions"][1:]
 
     def to_pandas(self, field: str | None = None):
-        """field "deflection", "moment", "stress" or "reactions": that CSV file as a DataFrame (same
+        """field "deflection", "moment", "stress", "reactions" or "loads": that CSV file as a DataFrame (same
         columns, "t" first; reactions has "T" after "t"). Without a field: one frame indexed by t
         with two column levels (field, column)."""
         import pandas as pd
 
-        fields = [f for f in ("deflection", "moment", "stress", "reactions") if f in self.columns]
+        fields = [f for f in ("deflection", "moment", "stress", "reactions", "loads") if f in self.columns]
         if field is None:
             frames = {f: self.to_pandas(f).set_index("t") for f in fields}
             return pd.concat(frames, axis=1, names=["field", "column"])

@@ -25,7 +25,7 @@ mechanism:
       damping: 5
 model: {form: load, initial_acceleration: consistent}
 damping: {rayleigh_mass: 20.0, rayleigh_stiffness: 0.0}
-time: {revolutions: 2, steps_per_revolution: 360}
+time: {end: 0.20943951023931953, steps: 720}
 integrator: {type: newmark, beta: 0.25, gamma: 0.5}
 solver: {type: auto}
 output: {fields: [deflection, moment, stress, reactions], every: 1}

@@ -68,6 +68,8 @@ def test_bad_input_raises_the_cli_message(cli, tmp_path, scene):
                            jobs=int(option.get("--jobs", 0)))
         elif h["command"] == "fatigue":
             flexlink.fatigue(s)
+        elif h["command"] == "modes":
+            flexlink.modes(s, angles=int(option.get("--angles", 72)))
         else:
             s.validate()
     assert str(e.value) == expected
