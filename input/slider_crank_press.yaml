@@ -5,7 +5,8 @@
 # return spring-damper pulls the ram towards the frame at x = -0.1 m: 2000 N/m, 50 N of tension at
 # its free length 0.3 m, 5 N s/m. loads.csv holds the drive torque with its parts (inertia, process
 # load, spring), the press force, the spring's length and tension, and its potential energy.
-# Two crank turns (4 pi / 60 s), 360 steps a turn; light mass damping so that the steady state settles.
+# Two crank turns (4 pi / 60 s), 720 steps a turn (the rod's first mode, 2495 rad/s, takes 10 steps a
+# period); light mass damping so that the steady state settles.
 schema: 1
 mechanism:
   type: slider_crank
@@ -31,7 +32,7 @@ mechanism:
       damping: 5
 model: {form: load, initial_acceleration: consistent}
 damping: {rayleigh_mass: 20.0, rayleigh_stiffness: 0.0}
-time: {end: 0.20943951023931953, steps: 720}
+time: {end: 0.20943951023931953, steps: 1440}
 integrator: {type: newmark, beta: 0.25, gamma: 0.5}
 solver: {type: auto}
 output: {fields: [deflection, moment, stress, reactions], every: 1}
