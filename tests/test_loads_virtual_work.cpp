@@ -11,6 +11,7 @@
 #include <functional>
 #include <numbers>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "TestSupport.hpp"
@@ -39,7 +40,9 @@ RigidState state(const Model& m, double theta, double omega, double alpha = 0.0)
 // d f / d theta at theta: fourth-order central difference (error ~ h^4 f^(5)).
 template <class F>
 auto derivative(F f, double theta, double h = 1e-3) {
-  return (-f(theta + 2 * h) + 8.0 * f(theta + h) - 8.0 * f(theta - h) + f(theta - 2 * h)) / (12 * h);
+  using Value = std::decay_t<decltype(f(theta))>;  // a plain value, not an expression on temporaries
+  const Value d = (-f(theta + 2 * h) + 8.0 * f(theta + h) - 8.0 * f(theta - h) + f(theta - 2 * h)) / (12 * h);
+  return d;
 }
 
 // The press force's table (angle_deg, values) as the tests give it, evaluated independently.
