@@ -15,6 +15,8 @@
 #include "analyses/SteadyRun.hpp"
 #include "core/Error.hpp"
 #include "core/Scene.hpp"
+#include "elements/HermiteFeBeam.hpp"
+#include "elements/LumpedFdLink.hpp"
 #include "loads/LoadSet.hpp"
 
 namespace flexlink {
@@ -157,6 +159,116 @@ TEST(LoadsSprings, AnAxialForceInsideALinkChangesItsTensionBeyondTheStation) {
       EXPECT_NEAR(out.axial_force[p], 0, 1e-9) << p;
     }
   }
+}
+
+// hermite_fe: a station force's consistent load does the work W v(a) + f u(a) on any DOF vector,
+// and its axial part f lowers the tension by f beyond a, so that q^T K_g q changes by
+// -f int_a^L v'(x)^2 dx; both evaluated here independently from the Hermite interpolant, through
+// apply() and through values().
+TEST(LoadsSprings, FiniteElementStationForceWorkAndTensionStep) {
+  HermiteFeProperties p;
+  p.length = 0.8, p.E = 2e11, p.area = 1e-4, p.I = 1e-9, p.mass = 0.6, p.elements = 5;
+  HermiteFeBeam with(p), without(p);
+  const double a = 0.37, W = -30, f = 250;  // a inside element 2 (h = 0.16)
+  LinkMotion rest;
+  LinkCoupling c0, c1;
+  c1.station_forces.push_back({a, f, W, false});
+  without.update(rest, c0);
+  with.update(rest, c1);
+  const int n = with.dofs();
+  Eigen::VectorXd q(n);
+  for (int i = 0; i < n; ++i) q[i] = std::sin(1.3 * i + 0.4) * (i % 3 == 2 ? 0.5 : 1e-3);
+  const double h = p.length / p.elements;
+  auto field = [&](double x, bool slope) {  // v(x) or v'(x) of the Hermite interpolant
+    const int e = std::min(static_cast<int>(x / h), p.elements - 1);
+    const double xi = (x - e * h) / h;
+    const double v1 = q[3 * e + 1], f1 = q[3 * e + 2], v2 = q[3 * e + 4], f2 = q[3 * e + 5];
+    if (slope)
+      return (-6 * xi + 6 * xi * xi) / h * v1 + (1 - 4 * xi + 3 * xi * xi) * f1 + (6 * xi - 6 * xi * xi) / h * v2 +
+             (-2 * xi + 3 * xi * xi) * f2;
+    return (1 - 3 * xi * xi + 2 * xi * xi * xi) * v1 + h * (xi - 2 * xi * xi + xi * xi * xi) * f1 +
+           (3 * xi * xi - 2 * xi * xi * xi) * v2 + h * (xi * xi * xi - xi * xi) * f2;
+  };
+  // Work of the load.
+  Eigen::VectorXd F1(n), F0(n);
+  with.load(F1);
+  without.load(F0);
+  const int e = static_cast<int>(a / h);
+  const double xi = (a - e * h) / h, u = (1 - xi) * q[3 * e] + xi * q[3 * e + 3];
+  EXPECT_NEAR((F1 - F0).dot(q), W * field(a, false) + f * u, 1e-12 * (std::abs(W) + std::abs(f)) * 1e-3);
+  // The tension step in K_g.
+  // v'^2 is a quartic on each element: 3-point Gauss-Legendre on [a, x_e+1] and on every element
+  // beyond is exact.
+  double integral = 0;
+  const double gx[3] = {-std::sqrt(0.6), 0.0, std::sqrt(0.6)}, gw[3] = {5.0 / 9, 8.0 / 9, 5.0 / 9};
+  for (int k = e; k < p.elements; ++k) {
+    const double lo = k == e ? a : k * h, hi = (k + 1) * h;
+    for (int g = 0; g < 3; ++g) {
+      const double x = 0.5 * (lo + hi) + 0.5 * (hi - lo) * gx[g], d = field(x, true);
+      integral += 0.5 * (hi - lo) * gw[g] * d * d;
+    }
+  }
+  Eigen::VectorXd y1(n), y0(n);
+  with.apply(0, 0, 1, q, y1);
+  without.apply(0, 0, 1, q, y0);
+  const double change = q.dot(y1 - y0), expected = -f * integral;
+  EXPECT_NEAR(change, expected, 1e-9 * std::abs(expected));
+  std::vector<double> v1(with.pattern().size()), v0(v1.size());
+  with.values(0, 0, 1, v1.data());
+  without.values(0, 0, 1, v0.data());
+  double from_values = 0;
+  for (std::size_t k = 0; k < v1.size(); ++k) {
+    const auto [r, col] = with.pattern()[k];
+    from_values += q[r] * (v1[k] - v0[k]) * q[col];
+  }
+  EXPECT_NEAR(from_values, expected, 1e-9 * std::abs(expected));
+  std::printf("hermite_fe tension step: q^T dK q = %.12g (apply), %.12g (values), -f int v'^2 = %.12g\n", change,
+              from_values, expected);
+}
+
+// lumped_fd: with station forces (transverse and axial, between mass points, at a mass point's
+// neighbourhood and at both hinges) the production load form is still the seed's moment form
+// left-multiplied by the second difference B: H_load = B H_moment, F_load = B F_moment.
+TEST(LoadsSprings, LumpedFdStationForcesKeepTheLoadFormTheMomentFormTimesB) {
+  LinkSpec spec;
+  spec.name = "rod", spec.length = 0.8, spec.mass = 0.314, spec.mass_points = 9, spec.E = 200e9, spec.I = 2e-10;
+  LumpedFdLink load(spec);
+  LumpedFdMomentLink moment(spec);
+  LinkMotion m;
+  m.theta = 0.7, m.omega = 3.1, m.alpha = -4.2;
+  m.origin_acc = Eigen::Vector2d(1.5, -2.5);
+  LinkCoupling c{0.37, -0.021};
+  c.station_forces = {{0.23, 40, -12, false}, {0.0, -15, 3, false}, {0.8, 22, 9, false}, {0.5, 5, 7, false}};
+  load.update(m, c);
+  moment.update(m, c);
+  const int n = spec.mass_points;
+  const double l = spec.length / (2 * n);
+  Eigen::MatrixXd B = Eigen::MatrixXd::Zero(n, n);
+  auto h = [&](int k) { return (k == 1 || k == n + 1) ? l : 2 * l; };
+  for (int p = 0; p < n; ++p) {
+    B(p, p) = -(1 / h(p + 1) + 1 / h(p + 2));
+    if (p + 1 < n) B(p, p + 1) = B(p + 1, p) = 1 / h(p + 2);
+  }
+  auto dense = [&](const LinkElement& e) {
+    std::vector<double> v(e.pattern().size());
+    e.values(0.0, 0.0, 1.0, v.data());
+    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(n, n);
+    for (std::size_t k = 0; k < v.size(); ++k) H(e.pattern()[k].first, e.pattern()[k].second) = v[k];
+    return H;
+  };
+  auto force = [&](const LinkElement& e) {
+    Eigen::VectorXd f(n);
+    e.load(f);
+    return f;
+  };
+  const Eigen::MatrixXd Hl = dense(load), Hm = dense(moment);
+  EXPECT_LE((Hl - B * Hm).norm(), 1e-12 * Hl.norm());
+  EXPECT_LE((force(load) - B * force(moment)).norm(), 1e-12 * force(load).norm());
+  // The forces changed both: without them the load and the stiffness differ.
+  LumpedFdLink plain(spec);
+  plain.update(m, LinkCoupling{0.37, -0.021});
+  EXPECT_GT((force(plain) - force(load)).norm(), 1e-3 * force(load).norm());
+  EXPECT_GT((dense(plain) - Hl).norm(), 0.0);
 }
 
 TEST(LoadsSprings, SteadyAndModesRunWithAngleLoadsAndRefuseTimeTables) {
