@@ -74,10 +74,16 @@ Model build_model(const Scene& scene) {
   for (int k = 0; k < m.system->element_count(); ++k) per_field += m.system->element(k).station_count();
   const OutputSpec& o = scene.output;
   const MechanismTopology top = m.mechanism->topology();
-  const double columns = per_field * ((o.deflection ? 1 : 0) + (o.moment ? 1 : 0) + (o.stress ? 1 : 0) + (o.slope ? 1 : 0) +
+  double columns = per_field * ((o.deflection ? 1 : 0) + (o.moment ? 1 : 0) + (o.stress ? 1 : 0) + (o.slope ? 1 : 0) +
                                       (o.axial ? 1 : 0) + (o.axial_stress ? 1 : 0) + (o.combined ? 2 : 0)) +
                          (o.hinges ? 2.0 * static_cast<double>(top.revolute.size() + top.slides.size()) : 0) +
                          (scene.output.reactions ? 2.0 * static_cast<double>(m.mechanism->hinge_names().size()) + 1 : 0);
+  double load_columns = 0;  // loads.csv (output/Recorder: RecordRows::load_columns)
+  if (const LoadSet* loads = m.mechanism->loads(); loads && scene.output.reactions) {
+    load_columns = 5 + 2.0 * static_cast<double>(loads->springs().size());
+    for (const ProcessLoad& l : loads->loads()) load_columns += l.torque ? 1 : 2;
+  }
+  columns += load_columns;
   const double bytes = rows * (columns + 1) * 24.0;
   if (bytes > kMaxOutputBytes) {
     const SceneNode time = scene.root.at("time");
