@@ -213,6 +213,16 @@ void print_info(const std::string& scene_file, const Scene& scene, bool quiet) {
   }
   Model model = build_model(scene);
   check_interrupt("while setting up the model");
+  if (const LoadSet* loads = model.mechanism->loads()) {  // mechanism.loads, mechanism.springs
+    std::vector<std::string> items;
+    for (const ProcessLoad& l : loads->loads())
+      items.push_back(fmt::format("{} ({} on {})", l.name, l.torque ? "torque" : "force",
+                                  loads->bodies().bodies[l.at.body].name));
+    for (const SpringDamper& sp : loads->springs()) items.push_back(sp.name + " (spring-damper)");
+    std::string text;
+    for (const std::string& i : items) text += (text.empty() ? "" : ", ") + i;
+    fmt::print("loads        {}\n", printable(text, 1000));
+  }
   check_outputs(scene, *model.system);  // the report's options, output.links / output.points
   const MotionCheck motion = check_motion(scene, model);
   if (!motion.failure.empty())
