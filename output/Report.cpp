@@ -77,6 +77,8 @@ struct Report::Impl {
   // and chosen point, and the drive torque.
   std::vector<std::vector<MinMaxEnvelope>> point_series;
   MinMaxEnvelope torque_series{kMaxFrames};
+  // With process loads or springs: the torque's parts (inertia and gravity, loads, springs).
+  std::vector<MinMaxEnvelope> torque_parts;
   mutable Eigen::VectorXd local;
   mutable StationOutput values;
   ReportOptions options;
@@ -127,6 +129,12 @@ struct Report::Impl {
     for (std::size_t k = 0; k < links.size(); ++k)
       for (std::size_t p = 0; p < links[k].points.size(); ++p) point_series[k][p].add(rigid.t, last.links[k].points[p]);
     torque_series.add(rigid.t, rigid.drive_torque);
+    if (mech.mechanism().loads()) {
+      torque_parts.resize(3, MinMaxEnvelope{kMaxFrames});
+      const AppliedLoads& a = rigid.applied;
+      const double parts[3] = {a.torque_inertia, a.torque_loads, a.torque_springs};
+      for (int k = 0; k < 3; ++k) torque_parts[k].add(rigid.t, parts[k]);
+    }
     if (observed % stride == 0) {
       frames.push_back(last);
       if (frames.size() > kMaxFrames) {
@@ -354,10 +362,14 @@ struct Report::Impl {
 
     // Drive torque.
     {
-      Series se{.name = "T", .x = {}, .y = {}};
-      torque_series.points(se.x, se.y);
+      std::vector<Series> se{{.name = "T", .x = {}, .y = {}}};
+      torque_series.points(se[0].x, se[0].y);
+      for (std::size_t k = 0; k < torque_parts.size(); ++k) {  // loads.csv's parts
+        se.push_back({.name = k == 0 ? "inertia" : k == 1 ? "loads" : "springs", .x = {}, .y = {}});
+        torque_parts[k].points(se.back().x, se.back().y);
+      }
       fmt::format_to(out, "<section id=\"torque\"><h2>Drive torque (rigid-body)</h2><div class=\"plots\">\n");
-      b.append(svg_plot("torque", "drive torque against time", "time (s)", "torque (N m)", {se}));
+      b.append(svg_plot("torque", "drive torque against time", "time (s)", "torque (N m)", se));
       fmt::format_to(out, "</div></section>\n");
     }
 

@@ -5,7 +5,7 @@
 //  - each link's deflected shape along its chord at chosen instants,
 //  - bending stress (or moment, when the section gives no outer-fibre distance) along each link
 //    at the instant of its largest value,
-//  - the drive torque against time,
+//  - the drive torque against time (with its parts when the mechanism has process loads or springs),
 //  - an animation of the mechanism with the deflection exaggerated by a stated factor.
 //
 // Use: construct before the run (the output file is opened then, so an unwritable directory fails
