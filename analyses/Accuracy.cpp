@@ -109,8 +109,6 @@ PeakTracker::PeakTracker(const ElasticModel& model, std::vector<LinkCycle> links
   }
 }
 
-namespace {
-
 // The largest |p(s)| over s in [0, 1] of the cubic Hermite interpolant with p(0) = f0, p(1) = f1,
 // p'(0) = d0, p'(1) = d1 (rates times the step), and where it is.
 std::pair<double, double> hermite_peak(double f0, double f1, double d0, double d1) {
@@ -136,8 +134,6 @@ std::pair<double, double> hermite_peak(double f0, double f1, double d0, double d
   }
   return {best, at};
 }
-
-}  // namespace
 
 void PeakTracker::take(LinkCycle& l, bool stress, const Field& before, const Field& now, double t0, double t1) {
   const double h = t1 - t0;
@@ -188,16 +184,9 @@ double CycleErrors::worst() const {
 
 namespace {
 
-// One value at steps N/4, N/2, N (c4, c2, f; c4 NaN: two levels only): the estimated error of f,
-// |f - c2| / (2^p - 1), with p the observed order log2(|c2 - c4| / |f - c2|) clamped to
-// [1, order] (a first-order stretch, as when rho is set by modes the step barely resolves, is then
-// not taken for the scheme's second order; a non-monotone sequence counts as first order), or the
-// scheme's order with two levels; and the error predicted at the next halving, estimate / 2^p.
-// Absolute: the caller divides by |f|.
-struct Estimate {
-  double error = kNaN, next = kNaN;
-};
-Estimate estimate_of(double c4, double c2, double f, int order) {
+}  // namespace
+
+Estimate estimate_of(double c4, double c2, double f, int order, double ratio) {
   Estimate e;
   if (!std::isfinite(c2) || !std::isfinite(f)) return e;
   const double d2 = f - c2;
@@ -205,12 +194,15 @@ Estimate estimate_of(double c4, double c2, double f, int order) {
   double p = order;
   if (std::isfinite(c4)) {
     const double d1 = c2 - c4;
-    p = (d1 == 0 || (d1 > 0) != (d2 > 0)) ? 1.0 : std::clamp(std::log2(std::abs(d1 / d2)), 1.0, double(order));
+    p = (d1 == 0 || (d1 > 0) != (d2 > 0)) ? 1.0
+                                          : std::clamp(std::log(std::abs(d1 / d2)) / std::log(ratio), 1.0, double(order));
   }
-  e.error = std::abs(d2) / (std::pow(2.0, p) - 1);
-  e.next = e.error / std::pow(2.0, p);
+  e.error = std::abs(d2) / (std::pow(ratio, p) - 1);
+  e.next = e.error / std::pow(ratio, p);
   return e;
 }
+
+namespace {
 
 double relative(double error, double value) {
   if (!std::isfinite(error)) return kNaN;

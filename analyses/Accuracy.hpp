@@ -85,6 +85,21 @@ struct CycleValues {
   std::vector<LinkCycle> links;
 };
 
+// The largest |p(s)| over s in [0, 1] of the cubic Hermite interpolant with p(0) = f0, p(1) = f1,
+// p'(0) = d0, p'(1) = d1 (rates times the step), and where (s).
+std::pair<double, double> hermite_peak(double f0, double f1, double d0, double d1);
+
+// One value at steps N/r^2, N/r, N (c4, c2, f; c4 NaN: two levels only; r = `ratio`, 2 by
+// default): the estimated error of f, |f - c2| / (r^p - 1), with p the observed order
+// log_r(|c2 - c4| / |f - c2|) clamped to [1, order] (a first-order stretch, as when rho is set by
+// modes the step barely resolves, is then not taken for the scheme's second order; a non-monotone
+// sequence counts as first order), or the scheme's order with two levels; and the error predicted
+// at the next refinement by r, estimate / r^p. Absolute: the caller divides by |f|.
+struct Estimate {
+  double error = std::numeric_limits<double>::quiet_NaN(), next = std::numeric_limits<double>::quiet_NaN();
+};
+Estimate estimate_of(double c4, double c2, double f, int order, double ratio = 2);
+
 // Relative estimated errors of the finer of two cycles (NaN: not estimated).
 struct CycleErrors {
   double rho = std::numeric_limits<double>::quiet_NaN();

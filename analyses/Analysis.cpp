@@ -62,12 +62,23 @@ class Modes final : public Analysis {
   std::string help() const override { return "natural frequencies frozen at crank angles over one revolution"; }
   bool shooting() const override { return false; }
   AnalysisResult run(AnalysisContext& c) const override {
-    const CycleSummary r = modes_scene(c.scene, c.out_dir, with_cancel(c, "modes"));
-    AnalysisResult out{.files = r.files, .lines = {head_line(c, r)}};
+    CycleOptions o = with_cancel(c, "modes");
+    // The frequencies' estimated errors: the scene read again at 2 and 4 times its points.
+    o.refined = [&c](int factor) {
+      std::vector<std::string> set = c.overrides;
+      for (std::string& x : refined_overrides(c.scene, factor)) set.push_back(std::move(x));
+      return load_scene(c.scene_file, set);
+    };
+    const CycleSummary r = modes_scene(c.scene, c.out_dir, o);
+    AnalysisResult out{.files = r.files, .lines = {head_line(c, r)}, .warnings = {}};
     // The first frequency's range of every link, or of the coupled system of links that share hinges.
+    auto est = [](const std::vector<double>& e) { return estimate_text(e.empty() ? std::nan("") : e[0]); };
     for (const ModeSet& set : r.modes)
       if (!set.omega_min.empty())
-        out.lines.push_back(fmt::format("  {:<8} omega1 {:.6g}..{:.6g} rad/s", set.name, set.omega_min[0], set.omega_max[0]));
+        out.lines.push_back(fmt::format("  {:<8} omega1 {:.6g}..{:.6g} rad/s (est. error {} .. {})", set.name, set.omega_min[0],
+                                        set.omega_max[0], est(set.omega_min_estimated_error), est(set.omega_max_estimated_error)));
+    if (!r.frequencies_not_estimated.empty())
+      out.warnings.push_back("the frequencies have no estimated error: " + r.frequencies_not_estimated);
     out.lines.push_back(fmt::format("  wrote {}", c.out_dir.string()));
     return out;
   }

@@ -122,6 +122,10 @@ void no_peaks(CycleSummary& s) {
 void frequency_lists(ResultDoc& x, const ModeSet& set) {
   x["omega_min"] = set.omega_min;
   x["omega_max"] = set.omega_max;
+  if (!set.omega_min_estimated_error.empty()) {  // modes (analyses/ModesAccuracy)
+    x["omega_min_estimated_error"] = set.omega_min_estimated_error;
+    x["omega_max_estimated_error"] = set.omega_max_estimated_error;
+  }
 }
 
 ReportLines cycle_lines(const Scene& scene, const CycleSummary& s) {
@@ -248,6 +252,11 @@ ResultDoc cycle_document(const std::string& scene_file, const CycleSummary& s, c
     frequency_lists(x, set);
   }
   if (!coupled.members().empty()) d["coupled"] = std::move(coupled);
+  if (analysis == "modes") {  // the frequencies' estimate (analyses/ModesAccuracy)
+    ResultDoc& a = d["accuracy"] = ResultDoc::object();
+    a["frequencies"] = s.frequencies_not_estimated.empty() ? "estimated from 2 and 4 times the mass points (elements)"
+                                                           : "not estimated: " + s.frequencies_not_estimated;
+  }
   return d;
 }
 

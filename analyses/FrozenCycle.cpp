@@ -65,7 +65,9 @@ ModesTable frozen_cycle(Model& model, double omega, const CycleOptions& o, std::
         ModeSet set{.name = m.elements_name(b.block.offset, b.block.size),
                     .links = m.elements_in(b.block.offset, b.block.size),
                     .omega_min = std::vector<double>(b.omega.size(), std::numeric_limits<double>::infinity()),
-                    .omega_max = std::vector<double>(b.omega.size(), -std::numeric_limits<double>::infinity())};
+                    .omega_max = std::vector<double>(b.omega.size(), -std::numeric_limits<double>::infinity()),
+                    .omega_min_estimated_error = {},
+                    .omega_max_estimated_error = {}};
         require_resolved(m, b, set.name);
         sets.push_back(std::move(set));
       }
@@ -96,9 +98,16 @@ CycleSummary modes_cycle(const Scene& scene, const CycleOptions& o, ModesTable& 
   s.mechanism = model.mechanism->describe();
   s.dofs = model.system->size();
   table = frozen_cycle(model, omega, o, s.modes);
+  s.frequencies_not_estimated = estimate_frequencies(scene, o, omega, s.modes);
   s.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return s;
 }
+
+namespace {
+std::string estimate_text(const std::vector<double>& e, std::size_t i) {
+  return i < e.size() && std::isfinite(e[i]) ? fmt::format("{:.2g}", e[i]) : std::string("n/a");
+}
+}  // namespace
 
 CycleSummary modes_scene(const Scene& scene, const fs::path& out_dir, const CycleOptions& o) {
   const auto start = std::chrono::steady_clock::now();
@@ -139,8 +148,11 @@ CycleSummary modes_scene(const Scene& scene, const fs::path& out_dir, const Cycl
         for (std::size_t j = 0; j < table.t.size(); ++j) w.push_back(i < table.omega[j][k].size() ? table.omega[j][k][i] : NAN);
         rl.omega.push_back(std::move(w));
       }
-      rep.summary.emplace_back(set.name, fmt::format("omega1 {:.6g} .. {:.6g} rad/s over the revolution{}", set.omega_min[0],
-                                                     set.omega_max[0], set.coupled() ? " (the coupled links)" : ""));
+      rep.summary.emplace_back(set.name, fmt::format("omega1 {:.6g} .. {:.6g} rad/s over the revolution{} (est. error {} .. {})",
+                                                     set.omega_min[0], set.omega_max[0],
+                                                     set.coupled() ? " (the coupled links)" : "",
+                                                     estimate_text(set.omega_min_estimated_error, 0),
+                                                     estimate_text(set.omega_max_estimated_error, 0)));
       rep.links.push_back(std::move(rl));
     }
     files.add({"report.html", write_modes_report(dir.staging(), rep), -1});

@@ -16,6 +16,7 @@
 #include "output/OutputDirectory.hpp"
 #include "output/Report.hpp"
 #include "analyses/Accuracy.hpp"
+#include "analyses/RunAccuracy.hpp"
 #include "integrators/IntegratorRegistry.hpp"
 #include "mechanisms/MechanismRegistry.hpp"
 #include "model/HingeCoupling.hpp"
@@ -144,18 +145,24 @@ void check_rigid(const RigidState& r, long step) {
 // The shortest text that reads back as exactly x; -0 as 0 (the report's time line).
 std::string num(double x) { return fmt::format("{}", x == 0 ? 0.0 : x); }
 
+// An estimated relative error as the report prints it (as the CLI's, analyses/Analysis.cpp).
+std::string estimate_text(double e) { return std::isfinite(e) ? fmt::format("{:.2g}", e) : std::string("n/a"); }
+
 // The extremes of one set as members of `l`: value, 1-based point and time per field.
 void extremes_doc(ResultDoc& l, const ExtremeSet& x, const LinkExtremes& link) {
   l["max_abs_deflection"] = x.max_deflection;
   l["point"] = x.max_deflection_point;
   l["t"] = x.max_deflection_t;
+  l["max_abs_deflection_estimated_error"] = x.max_deflection_estimated_error;
   if (link.has_moment) {
     l["max_abs_moment"] = x.max_moment;
+    l["max_abs_moment_estimated_error"] = x.max_moment_estimated_error;
     l["moment_point"] = x.max_moment_point;
     l["moment_t"] = x.max_moment_t;
   }
   if (link.has_stress) {
     l["max_abs_stress"] = x.max_stress;
+    l["max_abs_stress_estimated_error"] = x.max_stress_estimated_error;
     l["stress_point"] = x.max_stress_point;
     l["stress_t"] = x.max_stress_t;
   }
@@ -198,6 +205,19 @@ ResultDoc run_document(const RunSummary& r) {
   d["factorizations"] = r.factorizations;
   d["wall_seconds"] = std::stod(fmt::format("{:.6g}", r.wall_seconds));
   if (r.extremes_after) d["extremes_after"] = *r.extremes_after;
+  if (r.accuracy) {  // analyses/RunAccuracy
+    ResultDoc& a = d["accuracy"] = ResultDoc::object();
+    a["target"] = r.accuracy->target;
+    a["steps"] = r.accuracy->automatic ? "automatic" : "given";
+    if (r.accuracy->automatic) a["first_guess_steps"] = r.accuracy->first_guess;
+    std::vector<double> runs;
+    for (const auto& [steps, peaks] : r.accuracy->runs) runs.push_back(static_cast<double>(steps));
+    a["estimate_runs_steps"] = runs;
+    a["scheme_order"] = r.accuracy->scheme.order;
+    a["highest_first_omega"] = r.accuracy->omega_first;
+    a["highest_first_omega_dt"] = r.accuracy->omega_first * r.dt;
+    if (!r.accuracy->not_estimated.empty()) a["not_estimated"] = r.accuracy->not_estimated;
+  }
   ResultDoc& links = d["links"] = ResultDoc::object();
   for (const LinkExtremes& x : r.links) {
     ResultDoc& l = links[x.name] = ResultDoc::object();
@@ -229,6 +249,8 @@ std::vector<std::string> run_warnings(const Scene& scene, Model& model, const st
 
 void simulate(const Scene& scene, Model& model,
               const std::function<void(const State&, const RigidState&)>& visit) {
+  if (scene.steps <= 0)  // time.steps: auto, which only `run` chooses (analyses/RunAccuracy)
+    scene.root.at("time").fail("time.steps: auto (or no count) is chosen by `flexlink run`; give time.steps here");
   State s;
   const Eigen::Index n = model.system->size();
   s.t = 0;
@@ -263,8 +285,25 @@ RunSummary run_scene(const Scene& scene, const fs::path& out_dir, const std::fun
   return run_scene(scene, model, out_dir, on_step, report);
 }
 
+namespace {
+RunSummary run_accurately(const Scene& scene, Model& model, const fs::path& out_dir,
+                          const std::function<void(long)>& on_step, bool report);
+}
+
 RunSummary run_scene(const Scene& scene, Model& model, const fs::path& out_dir,
                      const std::function<void(long)>& on_step, bool report) {
+  if (model.accuracy) return run_accurately(scene, model, out_dir, on_step, report);
+  // The accuracy's coarser runs (and, for an automatic count, the choice of the step) first.
+  Scene chosen = scene;
+  prepare_run_accuracy(chosen, model);
+  return run_accurately(chosen, model, out_dir, on_step, report);
+}
+
+namespace {
+
+RunSummary run_accurately(const Scene& scene, Model& model, const fs::path& out_dir,
+                          const std::function<void(long)>& on_step, bool report) {
+  if (scene.steps <= 0) throw InputError(scene.file, "time.steps: auto: the step was not chosen (prepare_run_accuracy)");
   const auto start = std::chrono::steady_clock::now();
   // Everything is written into a staging directory and published as one set at the end
   // (output/OutputDirectory): a failure anywhere leaves the previous run's files as they were.
@@ -285,7 +324,10 @@ RunSummary run_scene(const Scene& scene, Model& model, const fs::path& out_dir,
   model_warnings(scene, model);
   r.extremes_after = scene.output.extremes_after;
   long step = 0;
+  RunPeakTracker peaks(scene, *model.system);  // for the estimated errors (analyses/RunAccuracy)
+  const long factorizations_before = model.solver->factorizations();
   simulate(scene, model, [&](const State& s, const RigidState& rigid) {
+    peaks.observe(s);
     recorder.observe(rigid.t, s.u);  // the extremes see every computed step
     if (recorded_step(step, scene.steps, scene.output.every)) {
       recorder.record(rigid, s.u);
@@ -297,11 +339,13 @@ RunSummary run_scene(const Scene& scene, Model& model, const fs::path& out_dir,
   });
   recorder.commit();
   r.solver = model.solver->used_name();
-  r.factorizations = model.solver->factorizations();
+  r.factorizations = model.solver->factorizations() - factorizations_before;  // of this run, not the estimate's
   r.integrator_steps = model.integrator->statistics().steps;
   r.rejected_steps = model.integrator->statistics().rejected;
   r.links = recorder.extremes();
   r.warnings = run_warnings(scene, model, r.links);
+  apply_run_accuracy(scene, model, peaks.peaks(), r.links, r.warnings);
+  r.accuracy = model.accuracy;
   OutputSet files(dir);
   for (const std::string& path : recorder.files())
     files.add({fs::path(path).filename().string(), static_cast<std::size_t>(fs::file_size(path)), r.recorded});
@@ -316,10 +360,12 @@ RunSummary run_scene(const Scene& scene, Model& model, const fs::path& out_dir,
         {"solver", r.solver}};
     for (const auto& l : r.links)
       lines.emplace_back(l.name, l.rigid ? std::string("rigid")
-                                         : fmt::format("max |v| = {:.4e} m at point {} (t = {:.4g} s){}", l.max_deflection,
+                                         : fmt::format("max |v| = {:.4e} m (est. error {}) at point {} (t = {:.4g} s){}", l.max_deflection,
+                                                       estimate_text(l.max_deflection_estimated_error),
                                                        l.max_deflection_point, l.max_deflection_t,
-                                                       l.has_stress ? fmt::format(", max |stress| = {:.4g} MPa (t = {:.4g} s)",
-                                                                                  l.max_stress * 1e-6, l.max_stress_t)
+                                                       l.has_stress ? fmt::format(", max |stress| = {:.4g} MPa (est. error {}, t = {:.4g} s)",
+                                                                                  l.max_stress * 1e-6,
+                                                                                  estimate_text(l.max_stress_estimated_error), l.max_stress_t)
                                                                     : ""));
     html->commit(lines);
     files.add({"report.html", static_cast<std::size_t>(fs::file_size(dir.staging() / "report.html")), -1});
@@ -328,5 +374,7 @@ RunSummary run_scene(const Scene& scene, Model& model, const fs::path& out_dir,
   for (const std::string& p : published) r.files.push_back((out_dir / fs::path(p).filename()).string());
   return r;
 }
+
+}  // namespace
 
 }  // namespace flexlink

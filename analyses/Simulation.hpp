@@ -11,6 +11,7 @@
 #include "model/ElasticModel.hpp"
 #include "core/LinearSolver.hpp"
 #include "analyses/Stability.hpp"
+#include "analyses/Warnings.hpp"
 #include "output/Recorder.hpp"
 #include "output/ResultDoc.hpp"
 #include "core/Scene.hpp"
@@ -18,6 +19,8 @@
 #include "mechanisms/Mechanism.hpp"
 
 namespace flexlink {
+
+struct RunAccuracy;
 
 struct RunSummary {
   std::string scene, mechanism, integrator, solver;
@@ -29,6 +32,7 @@ struct RunSummary {
   std::optional<double> extremes_after;  // s: output.extremes_after
   std::vector<std::string> files;
   std::vector<std::string> warnings;  // analyses/Warnings.hpp: one line each, also in summary.json
+  std::shared_ptr<const RunAccuracy> accuracy;  // analyses/RunAccuracy: what the estimate ran
 };
 
 // Everything built from a scene, ready to step. Exposed for tests and benchmarks.
@@ -42,6 +46,9 @@ struct Model {
   // analyses/Warnings). A check and the run after it then walk the motion once.
   std::optional<StabilityReport> stability;
   std::optional<std::vector<std::string>> warnings;
+  std::optional<StepResolution> step_resolution;  // the steps-per-period part of `warnings`
+  // run's accuracy (analyses/RunAccuracy): the coarser runs of the estimate, found before the run.
+  std::shared_ptr<const RunAccuracy> accuracy;
 };
 // Checks what needs the built model (stress output needs a fibre distance; the CSV output must
 // stay below kMaxOutputBytes) and throws InputError naming the scene key.

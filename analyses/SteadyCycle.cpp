@@ -148,14 +148,21 @@ CycleSummary steady_scene(const Scene& scene, const fs::path& out_dir, const Cyc
     rep.scene_name = scene.name;
     rep.summary = cycle_lines(scene, s);
     rep.summary.emplace_back("steps per revolution", fmt::format("{} ({} recorded)", s.steps, recording.recorded()));
-    rep.summary.emplace_back("Floquet", fmt::format("rho = {:.8g}, {}; closing residual {:.2e}", s.rho, s.verdict, s.residual));
+    auto est = [](double e) { return std::isfinite(e) ? fmt::format("{:.2g}", e) : std::string("n/a"); };
+    rep.summary.emplace_back("accuracy", fmt::format("target {:g}; {} steps per revolution ({}), estimated errors from the "
+                                                     "cycles at {} and fewer steps; scheme {}",
+                                                     s.accuracy_target, s.steps, s.steps_automatic ? "chosen" : "given",
+                                                     s.refinement_steps, s.floquet_scheme));
+    rep.summary.emplace_back("Floquet", fmt::format("rho = {:.8g} (est. error {}), {}; closing residual {:.2e}", s.rho,
+                                                    est(s.rho_estimated_error), s.verdict, s.residual));
     for (const LinkCycle& l : s.links)
       if (!l.rigid && !resonant)
         rep.summary.emplace_back(
-            l.name, fmt::format("max |v| = {:.4e} m at point {} ({:.1f} deg){}", l.peak_deflection, l.peak_deflection_point,
-                                l.peak_deflection_deg,
-                                l.has_stress ? fmt::format(", max |stress| = {:.4g} MPa at point {} ({:.1f} deg)",
-                                                           l.peak_stress * 1e-6, l.peak_stress_point, l.peak_stress_deg)
+            l.name, fmt::format("max |v| = {:.4e} m (est. error {}) at point {} ({:.1f} deg){}", l.peak_deflection,
+                                est(l.peak_deflection_estimated_error), l.peak_deflection_point, l.peak_deflection_deg,
+                                l.has_stress ? fmt::format(", max |stress| = {:.4g} MPa (est. error {}) at point {} ({:.1f} deg)",
+                                                           l.peak_stress * 1e-6, est(l.peak_stress_estimated_error),
+                                                           l.peak_stress_point, l.peak_stress_deg)
                                              : ""));
     rep.verdict = s.verdict;
     rep.rho = s.rho;

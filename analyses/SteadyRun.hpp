@@ -30,6 +30,10 @@ struct CycleOptions {
   // Called before every time step of the steady and sweep analyses, in both revolutions (the
   // replicated one too); it may throw to abandon the analysis (the Python module's Ctrl-C).
   std::function<void()> between_steps;
+  // `modes`: the scene with every flexible link's mass_points (or elements) times `factor` (2, 4),
+  // for the frequencies' estimated errors (analyses/ModesAccuracy); empty: not estimated. The CLI
+  // reads the scene again with the overrides that refined_overrides() gives.
+  std::function<Scene(int factor)> refined;
 };
 
 // The crank speed of a constant_speed scene (rad/s, Scene::drive: omega or omega_rpm); InputError
@@ -64,6 +68,9 @@ struct ModeSet {
   std::string name;        // the link's name, or the coupled links' names joined by '+'
   std::vector<int> links;  // the links in the block (indices into CycleSummary::links)
   std::vector<double> omega_min, omega_max;  // per mode over the revolution (rad/s)
+  // `modes`: their estimated relative errors from the discretisation (analyses/ModesAccuracy; empty
+  // or NaN: not estimated).
+  std::vector<double> omega_min_estimated_error, omega_max_estimated_error;
   bool coupled() const { return links.size() != 1; }
 };
 // Per link, the mode set that is its own (a single-link block), or -1 (rigid, or coupled).
@@ -98,6 +105,8 @@ struct CycleSummary {
   std::string floquet_scheme;
   double resolved_omega = 0, omega_matters = 0, omega_highest = 0;
   std::vector<std::string> warnings;
+  // `modes`: why the frequencies have no estimated errors (empty: they have).
+  std::string frequencies_not_estimated;
 };
 
 // Frequencies of every diagonal block at `angles` crank angles over one revolution (theta0 + 360 k/angles):
@@ -146,6 +155,16 @@ std::string resonance_message(double omega);
 // The frozen frequencies of `flexlink modes` in memory: the table (the rows of modes.csv) and the
 // summary with each link's min/max per mode.
 CycleSummary modes_cycle(const Scene& scene, const CycleOptions& options, ModesTable& table);
+
+// The --set overrides that put every flexible link of the scene at `factor` times its mass_points
+// (lumped_fd) or elements (hermite_fe); InputError when one passes its cap.
+std::vector<std::string> refined_overrides(const Scene& scene, int factor);
+// The frequencies' estimated errors (analyses/ModesAccuracy): the frozen cycle of options.refined(2)
+// and options.refined(4) at the same angles; per mode the error of omega_min and omega_max at the
+// scene's discretisation, |w_4N - w_N| + the Richardson estimate of w_4N with the observed order
+// (clamped to [1, the discretisation's order: 2 for lumped_fd and lumped-mass hermite_fe, 4 for
+// consistent-mass hermite_fe]), relative. Returns why there is none (empty: estimated).
+std::string estimate_frequencies(const Scene& scene, const CycleOptions& options, double omega, std::vector<ModeSet>& sets);
 
 
 // Every writer below works as `run` does (output/OutputDirectory): out_dir is locked for the run,

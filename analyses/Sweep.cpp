@@ -160,11 +160,20 @@ std::vector<CycleSummary> sweep_scene(const std::string& scene_file, const std::
   const std::vector<CampbellCrossing> crossings = campbell_crossings(results, o.harmonics);
   const std::vector<std::pair<double, double>> zones = unstable_zones(results);
   int unstable = 0, resonant = 0;
-  double rho_max = 0, rho_max_at = 0;
+  double rho_max = 0, rho_max_at = 0, rho_max_error = NAN;
+  // The accuracy over the speeds: the largest estimated errors (NaN-free), the steps' range.
+  double worst_rho = 0, worst_peak = 0;
+  long steps_min = 0, steps_max = 0;
   for (const CycleSummary& r : results) {
     unstable += r.verdict == "parametrically unstable";
     resonant += r.verdict == "resonant";
-    if (r.rho > rho_max) rho_max = r.rho, rho_max_at = r.omega;
+    if (r.rho > rho_max) rho_max = r.rho, rho_max_at = r.omega, rho_max_error = r.rho_estimated_error;
+    if (std::isfinite(r.rho_estimated_error)) worst_rho = std::max(worst_rho, r.rho_estimated_error);
+    for (const LinkCycle& l : r.links)
+      for (double e : {l.peak_deflection_estimated_error, l.peak_stress_estimated_error})
+        if (std::isfinite(e)) worst_peak = std::max(worst_peak, e);
+    steps_min = steps_min ? std::min(steps_min, r.steps) : r.steps;
+    steps_max = std::max(steps_max, r.steps);
   }
   if (o.cycle.report) {
     SweepReport rep;
@@ -174,7 +183,10 @@ std::vector<CycleSummary> sweep_scene(const std::string& scene_file, const std::
                                           o.speeds.back(), o.speeds.front() * 30 / kPi, o.speeds.back() * 30 / kPi)},
                    {"stability", fmt::format("{} parametrically unstable, {} resonant; max rho = {:.8g} at {:.6g} rad/s",
                                              unstable, resonant, rho_max, rho_max_at)},
-                   {"Campbell", fmt::format("{} crossings of k omega, k = 1..{}", crossings.size(), o.harmonics)}};
+                   {"Campbell", fmt::format("{} crossings of k omega, k = 1..{}", crossings.size(), o.harmonics)},
+                   {"accuracy", fmt::format("target {:g}; {}..{} steps per revolution; largest estimated error of rho {:.2g} "
+                                            "(relative), of the peaks {:.2g} (sweep.csv has each speed's)",
+                                            results.front().accuracy_target, steps_min, steps_max, worst_rho, worst_peak)}};
     for (const CycleSummary& r : results) rep.omega.push_back(r.omega), rep.rho.push_back(r.rho);
     // Shaded half a speed step beyond the unstable speeds, so a single one shows.
     const double half = n > 1 ? 0.5 * (o.speeds.back() - o.speeds.front()) / (n - 1) : 0.5;
@@ -216,6 +228,15 @@ std::vector<CycleSummary> sweep_scene(const std::string& scene_file, const std::
   d["resonant_speeds"] = resonant;
   d["rho_max"] = rho_max;
   d["rho_max_omega"] = rho_max_at;
+  d["rho_max_estimated_error"] = rho_max_error;
+  {
+    ResultDoc& a = d["accuracy"] = ResultDoc::object();  // analyses/Accuracy, per speed in sweep.csv
+    a["target"] = results.front().accuracy_target;
+    a["steps_per_revolution_min"] = steps_min;
+    a["steps_per_revolution_max"] = steps_max;
+    a["rho_estimated_error_max"] = worst_rho;
+    a["peaks_estimated_error_max"] = worst_peak;
+  }
   ResultDoc& z = d["unstable_zones"] = ResultDoc::array();
   for (const auto& [from, to] : zones) {
     ResultDoc& e = z.push(ResultDoc::object());
@@ -241,13 +262,16 @@ std::vector<CycleSummary> sweep_scene(const std::string& scene_file, const std::
   for (std::size_t k = 0; k < links.size(); ++k) {
     if (links[k].rigid) continue;
     // NaN (written null) when no speed has a steady peak: every one resonant.
-    double peak = NAN, at = NAN;
+    double peak = NAN, at = NAN, error = NAN;
     for (const CycleSummary& r : results) {
       const double v = links[k].has_stress ? r.links[k].peak_stress : r.links[k].peak_deflection;
-      if (std::isfinite(v) && !(v <= peak)) peak = v, at = r.omega;
+      if (std::isfinite(v) && !(v <= peak))
+        peak = v, at = r.omega,
+        error = links[k].has_stress ? r.links[k].peak_stress_estimated_error : r.links[k].peak_deflection_estimated_error;
     }
     ResultDoc& l = worst[links[k].name] = ResultDoc::object();
     l[links[k].has_stress ? "max_abs_stress" : "max_abs_deflection"] = peak;
+    l[links[k].has_stress ? "max_abs_stress_estimated_error" : "max_abs_deflection_estimated_error"] = error;
     l["omega"] = at;
   }
   files.publish(std::move(d));

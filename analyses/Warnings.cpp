@@ -104,6 +104,12 @@ std::vector<std::string> input_warnings(const Scene& scene) {
 }
 
 std::vector<std::string> resolution_warnings(const Scene& scene, Model& model, const std::function<void()>& interrupt) {
+  StepResolution r = step_resolution(scene, model, interrupt);
+  if (r.text.empty()) return {};
+  return {r.text};
+}
+
+StepResolution step_resolution(const Scene& scene, Model& model, const std::function<void()>& interrupt) {
   ElasticModel& sys = *model.system;
   const long samples = std::min<long>(scene.steps, 8);
   ModesOptions first;
@@ -156,10 +162,14 @@ std::vector<std::string> resolution_warnings(const Scene& scene, Model& model, c
     parts.push_back(fmt::format("the {}: {:.6g} rad/s ({:.3g} Hz, at t = {:.6g} s), {:.3g} steps", u.names, u.omega,
                                 u.omega / (2 * std::numbers::pi), u.at, u.per_period));
   const double needed = std::ceil(kMinStepsPerPeriod * scene.t_end * omega_needed / (2 * std::numbers::pi));
-  return {fmt::format("dt = {:.6g} s takes fewer than {:g} steps per period of a link's lowest natural frequency, "
-                      "so the link's vibration is not resolved and its peaks can be missed ({}){}",
-                      dt, kMinStepsPerPeriod, fmt::join(parts, "; "),
-                      needed <= 2e9 ? fmt::format("; use time.steps >= {:.0f}", needed) : std::string())};
+  StepResolution out;
+  out.parts = fmt::format("{}", fmt::join(parts, "; "));
+  out.needed_steps = needed;
+  out.text = fmt::format("dt = {:.6g} s takes fewer than {:g} steps per period of a link's lowest natural frequency, "
+                         "so the link's vibration is not resolved and its peaks can be missed ({}){}",
+                         dt, kMinStepsPerPeriod, out.parts,
+                         needed <= 2e9 ? fmt::format("; use time.steps >= {:.0f}", needed) : std::string());
+  return out;
 }
 
 std::vector<std::string> forced_warnings(const Scene& scene, Model& model) {
@@ -173,7 +183,8 @@ std::vector<std::string> forced_warnings(const Scene& scene, Model& model) {
 const std::vector<std::string>& model_warnings(const Scene& scene, Model& model, const std::function<void()>& interrupt) {
   if (model.warnings) return *model.warnings;
   std::vector<std::string> out = forced_warnings(scene, model);
-  for (std::string& w : resolution_warnings(scene, model, interrupt)) out.push_back(std::move(w));
+  model.step_resolution = step_resolution(scene, model, interrupt);
+  if (!model.step_resolution->text.empty()) out.push_back(model.step_resolution->text);
   for (std::string& w : rounding_warnings(scene, model, interrupt)) out.push_back(std::move(w));
   model.warnings = std::move(out);
   return *model.warnings;

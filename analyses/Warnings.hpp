@@ -51,6 +51,14 @@ struct Model;
 // throw to abandon the check (the CLI's Ctrl-C).
 std::vector<std::string> resolution_warnings(const Scene& scene, Model& model,
                                              const std::function<void()>& interrupt = {});
+// What resolution_warnings() found: its warning (empty: none), the links' part of it and the steps
+// it asks for. model_warnings() keeps it in the model, so that run's accuracy warning
+// (analyses/RunAccuracy) can take it in rather than repeat it.
+struct StepResolution {
+  std::string text, parts;
+  double needed_steps = 0;
+};
+StepResolution step_resolution(const Scene& scene, Model& model, const std::function<void()>& interrupt = {});
 
 // The forced-step warning when the scene's scheme is conditionally stable and dt exceeds the stable
 // step of stability_of() (which only a forced run reaches); empty otherwise.

@@ -30,6 +30,8 @@
 #include "analyses/LowestModes.hpp"
 #include "analyses/Stability.hpp"
 #include "analyses/Warnings.hpp"
+#include "analyses/Accuracy.hpp"
+#include "analyses/RunAccuracy.hpp"
 #include "analyses/Analysis.hpp"
 #include "analyses/SteadyRun.hpp"
 #include "analyses/Fatigue.hpp"
@@ -181,8 +183,7 @@ MotionCheck check_motion(const Scene& scene, Model& model) {
 // `flexlink info`: describes the scene, also a linkage that cannot start or cannot make its whole
 // motion (then with the crank's reachable range and where the motion stops). Exit 0 whenever the
 // scene could be read; what run would refuse is said in the lines "start" and "motion".
-void print_info(const std::string& scene_file, const Scene& scene, bool quiet) {
-  const double dt = scene.dt();
+void print_info(const std::string& scene_file, Scene scene, bool quiet) {
   std::unique_ptr<MechanismParts> parts = build_mechanism(scene);
   const Mechanism& m = *parts->mechanism;
   fmt::print("scene        {}\n", scene_file);
@@ -213,6 +214,8 @@ void print_info(const std::string& scene_file, const Scene& scene, bool quiet) {
   }
   Model model = build_model(scene);
   check_interrupt("while setting up the model");
+  provisional_steps(scene, model);  // time.steps: auto: the first guess (run refines it)
+  const double dt = scene.dt();
   check_outputs(scene, *model.system);  // the report's options, output.links / output.points
   const MotionCheck motion = check_motion(scene, model);
   if (!motion.failure.empty())
@@ -226,7 +229,10 @@ void print_info(const std::string& scene_file, const Scene& scene, bool quiet) {
   for (int k = 0; k < model.system->element_count(); ++k)
     per_link += fmt::format("{}{} {}", k ? ", " : "", model.system->element(k).name(), model.system->element(k).dofs());
   fmt::print("dofs         {} ({})\n", model.system->size(), per_link);
-  fmt::print("time         {} s in {} steps (dt = {:.6g} s)\n", scene.t_end, scene.steps, dt);
+  fmt::print("time         {} s in {} steps (dt = {:.6g} s){}\n", scene.t_end, scene.steps, dt,
+             scene.steps_automatic ? fmt::format(", automatic: the first guess for accuracy {:g}, which run refines",
+                                                 accuracy_spec(scene).target)
+                                   : std::string());
   fmt::print("integrator   {}\n", model.integrator->name());
   model.solver->analyze(model.system->pattern());  // auto decides from the pattern
   fmt::print("solver       {}\n", model.solver->name());
@@ -441,8 +447,11 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*validate) {
-      Model model = build_model(scene);
+      Scene chosen = scene;
+      Model model = build_model(chosen);
       check_interrupt("while setting up the model");
+      provisional_steps(chosen, model);  // time.steps: auto: the first guess (run refines it)
+      const Scene& scene = chosen;
       check_outputs(scene, *model.system);  // the report's options, output.links / output.points
       walk_motion(scene, model);
       // As run: an explicit step above the stable one is refused (unless --force).
@@ -458,20 +467,26 @@ int main(int argc, char** argv) {
     }
     const std::filesystem::path dir =
         out_dir.empty() ? std::filesystem::path("out") / scene.name : std::filesystem::path(out_dir);
-    Model model = build_model(scene);  // once: the stability check and the run share it
+    Scene chosen = scene;  // with the steps run chooses for time.steps: auto (analyses/RunAccuracy)
+    Model model = build_model(chosen);  // once: the stability check and the run share it
     check_interrupt("while setting up the model");
-    if (!force) require_stable_step(scene, model, stability_interrupt(scene));
-    // Warnings about the input and a forced step come before the run: a scene in millimetres, or a
+    provisional_steps(chosen, model);
+    if (!force) require_stable_step(chosen, model, stability_interrupt(chosen));
+    // The step chosen for the accuracy target, and the coarser runs of the estimated errors.
+    prepare_run_accuracy(chosen, model, [] {
+      if (g_stop_signal) check_interrupt("during the accuracy's coarser runs");
+    });
+    // Warnings about the input and a forced step come before the run: a chosen in millimetres, or a
     // forced step, that then explodes shows why next to the error; the others after it.
-    std::vector<std::string> before = input_warnings(scene);
-    for (const std::string& w : forced_warnings(scene, model)) before.push_back(w);
-    model_warnings(scene, model, resolution_interrupt());  // kept in the model for run_scene
+    std::vector<std::string> before = input_warnings(chosen);
+    for (const std::string& w : forced_warnings(chosen, model)) before.push_back(w);
+    model_warnings(chosen, model, resolution_interrupt());  // kept in the model for run_scene
     if (!quiet)
       for (const std::string& w : before) std::fprintf(stderr, "flexlink: warning: %s\n", printable(w, w.size()).c_str());
-    Progress progress(scene.steps, scene.t_end, !quiet);
-    const double dt = scene.dt();
+    Progress progress(chosen.steps, chosen.t_end, !quiet);
+    const double dt = chosen.dt();
     const RunSummary r = run_scene(
-        scene, model, dir,
+        chosen, model, dir,
         [&](long step) {
           check_interrupt(step, dt * static_cast<double>(step));
           progress.update(step);
@@ -479,13 +494,17 @@ int main(int argc, char** argv) {
         write_report);
     progress.clear();
     if (!quiet) {
-      fmt::print("{}: {} steps of {:.6g} s, {} DOFs, {}, solver {}, {:.3f} s\n", scene_file, r.steps, r.dt, r.dofs,
-                 r.integrator, r.solver, r.wall_seconds);
-      auto extremes = [](const ExtremeSet& x, const LinkExtremes& l) {
-        return fmt::format("max |v| = {:.6e} m at point {} (t = {:.6g} s){}", x.max_deflection, x.max_deflection_point,
-                           x.max_deflection_t,
-                           l.has_stress ? fmt::format(", max |stress| = {:.6e} Pa at point {} (t = {:.6g} s)",
-                                                      x.max_stress, x.max_stress_point, x.max_stress_t)
+      fmt::print("{}: {} steps of {:.6g} s ({}), {} DOFs, {}, solver {}, {:.3f} s\n", scene_file, r.steps, r.dt,
+                 chosen.steps_automatic ? fmt::format("chosen for accuracy {:g}", r.accuracy ? r.accuracy->target : 0.0)
+                                       : std::string("given"),
+                 r.dofs, r.integrator, r.solver, r.wall_seconds);
+      auto est = [](double e) { return std::isfinite(e) ? fmt::format("{:.2g}", e) : std::string("n/a"); };
+      auto extremes = [&est](const ExtremeSet& x, const LinkExtremes& l) {
+        return fmt::format("max |v| = {:.6e} m (est. error {}) at point {} (t = {:.6g} s){}", x.max_deflection,
+                           est(x.max_deflection_estimated_error), x.max_deflection_point, x.max_deflection_t,
+                           l.has_stress ? fmt::format(", max |stress| = {:.6e} Pa (est. error {}) at point {} (t = {:.6g} s)",
+                                                      x.max_stress, est(x.max_stress_estimated_error), x.max_stress_point,
+                                                      x.max_stress_t)
                                         : "");
       };
       for (const auto& l : r.links)

@@ -80,6 +80,15 @@ void read_drive_keys(const SceneNode& drive_node, DriveSpec& d) {
   }
 }
 
+// A scalar `auto` (a count the analysis chooses).
+bool is_auto_word(const SceneNode& n) {
+  try {
+    return !n.is_map() && !n.is_sequence() && n.text() == "auto";
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
 // |omega| (rad/s) of a constant-speed drive, for time given in revolutions; `asker` names the key
 // that needs it.
 double constant_drive_speed(const DriveSpec& drive, const SceneNode& asker,
@@ -290,19 +299,24 @@ Scene load_scene(const SceneNode& root, const std::string& file) {
       time.fail("give either end and steps, or revolutions and steps_per_revolution");
     const SceneNode revolutions = time.at("revolutions");
     const double revs = revolutions.positive();
-    const long per = time.at("steps_per_revolution").integer(1, 2000000000L);
+    const std::optional<SceneNode> per_node = time.find("steps_per_revolution");
     const double omega = constant_drive_speed(s.drive, revolutions);
     s.t_end = revs * 2 * std::numbers::pi / omega;
+    // No count, or `auto`: `run` chooses the step for the accuracy target (analyses/RunAccuracy).
+    s.steps_automatic = !per_node || is_auto_word(*per_node);
+    const long per = s.steps_automatic ? 1 : per_node->integer(1, 2000000000L);
     const double steps = revs * static_cast<double>(per);
     if (std::abs(steps - std::round(steps)) > 1e-9 * steps)
       revolutions.fail(fmt::format("revolutions x steps_per_revolution = {} is not a whole number of steps", steps));
     if (std::round(steps) > 2e9) revolutions.fail("more than 2000000000 steps in all");
-    s.steps = static_cast<long>(std::round(steps));
+    s.steps = s.steps_automatic ? 0 : static_cast<long>(std::round(steps));
   } else {
     s.t_end = time.at("end").positive();
-    s.steps = time.at("steps").integer(1, 2000000000L);
+    const std::optional<SceneNode> steps = time.find("steps");
+    s.steps_automatic = !steps || is_auto_word(*steps);
+    s.steps = s.steps_automatic ? 0 : steps->integer(1, 2000000000L);
   }
-  s.dt_ = s.t_end / static_cast<double>(s.steps);
+  s.dt_ = s.steps > 0 ? s.t_end / static_cast<double>(s.steps) : 0.0;
 
   if (auto sol = root.find("solver")) {
     sol->allow({"type"});

@@ -83,6 +83,10 @@ struct Scene {
   DampingSpec damping;
   double t_end = 0;
   long steps = 0;
+  // time.steps (or time.steps_per_revolution) absent or `auto`: steps is 0 after load_scene, and
+  // the analysis that runs the scene chooses it for the accuracy target (analyses/RunAccuracy:
+  // resolve_steps, choose_run_steps) and sets steps and dt_.
+  bool steps_automatic = false;
   // The step t_end / steps, computed once when the scene is read (every analysis uses this value).
   double dt() const { return dt_; }
   double dt_ = 0;  // set by load_scene()

@@ -3,6 +3,7 @@
 // says which fields a link reports; the largest |value| wins, strictly, so a tie keeps the
 // earliest step and station) for run's summary (against time), steady's peaks and each speed of a
 // sweep (against crank angle, from the time of the peak).
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,10 @@ struct ExtremeSet {
   int max_moment_point = 0;
   double max_stress = 0, max_stress_t = 0;
   int max_stress_point = 0;
+  // run's estimated relative errors of the three (analyses/RunAccuracy; NaN: not estimated).
+  double max_deflection_estimated_error = std::numeric_limits<double>::quiet_NaN();
+  double max_moment_estimated_error = std::numeric_limits<double>::quiet_NaN();
+  double max_stress_estimated_error = std::numeric_limits<double>::quiet_NaN();
 };
 
 // Per-link extremes over every computed step, whatever output.every, output.links or
