@@ -195,7 +195,9 @@ Estimate estimate_of(double c4, double c2, double f, int order, double ratio) {
   if (std::isfinite(c4)) {
     const double d1 = c2 - c4;
     p = (d1 == 0 || (d1 > 0) != (d2 > 0)) ? 1.0
-                                          : std::clamp(std::log(std::abs(d1 / d2)) / std::log(ratio), 1.0, double(order));
+                                          : std::clamp(ratio == 2 ? std::log2(std::abs(d1 / d2))  // as before the ratio
+                                                                  : std::log(std::abs(d1 / d2)) / std::log(ratio),
+                                                       1.0, double(order));
   }
   e.error = std::abs(d2) / (std::pow(ratio, p) - 1);
   e.next = e.error / std::pow(ratio, p);
