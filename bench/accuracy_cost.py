@@ -8,7 +8,12 @@ side by side in one run (docs/analyses.md, "Accuracy"): alternating repetitions 
 and the 100-speed sweep of the seed with estimates (B only, --jobs 2). Prints the medians of the
 process CPU time (user + sys of the child) and of the wall time, and their ratios.
 
-usage: accuracy_cost.py BASE_FLEXLINK NEW_FLEXLINK SCENE [REPETITIONS]
+With --run-modes, BASE_FLEXLINK is a build without run's and modes' estimates, and the script also
+times `run` on shipped scenes (as given, and the seed at 30000 steps) and `modes` (72 angles) with
+both builds, alternately: the cost of the estimate (runs at half and a quarter of the steps; the
+frozen cycle at 2 and 4 times the points).
+
+usage: accuracy_cost.py BASE_FLEXLINK NEW_FLEXLINK SCENE [REPETITIONS] [--run-modes]
 """
 import os
 import resource
@@ -29,9 +34,32 @@ def timed(cmd):
     return cpu, wall
 
 
+def run_modes(base, new, reps, out):
+    src = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    cs = "mechanism.drive={law: constant_speed, theta0_deg: 30, omega: 20}"
+    cases = [("run: seed, 30000 steps", ["run", "input/vesal_fourbar.yaml", "--set", "time.steps=30000"]),
+             ("run: FE seed, 3000 steps", ["run", "input/vesal_fourbar_fe.yaml"]),
+             ("run: Ellenbroek rod, 2160 steps", ["run", "input/slider_crank_ellenbroek.yaml"]),
+             ("run: Stephenson six-bar, 5000 steps", ["run", "input/stephenson_sixbar.yaml"]),
+             ("modes: seed, 72 angles", ["modes", "input/vesal_fourbar.yaml", "--set", cs]),
+             ("modes: FE seed, 72 angles", ["modes", "input/vesal_fourbar_fe.yaml", "--set", cs])]
+    med = statistics.median
+    print("| case | CPU before | CPU with the estimate | ratio |")
+    print("|---|---|---|---|")
+    for title, args in cases:
+        a, b = [], []
+        for _ in range(reps):
+            a.append(timed([base, *args, "-o", os.path.join(out, "ra"), "-q"])[0])
+            b.append(timed([new, *args, "-o", os.path.join(out, "rb"), "-q"])[0])
+        print(f"| {title} | {med(a)*1e3:.0f} ms | {med(b)*1e3:.0f} ms | {med(b)/med(a):.2f} |")
+
+
 def main():
-    base, new, scene = sys.argv[1:4]
-    reps = int(sys.argv[4]) if len(sys.argv) > 4 else 11
+    base, new, scene = (os.path.abspath(x) for x in sys.argv[1:4])
+    reps = int(sys.argv[4]) if len(sys.argv) > 4 and sys.argv[4].isdigit() else 11
+    if "--run-modes" in sys.argv:
+        os.chdir(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+        run_modes(base, new, reps, tempfile.mkdtemp())
     out = tempfile.mkdtemp()
     a_cpu, a_wall, b_cpu, b_wall = [], [], [], []
     for _ in range(reps):

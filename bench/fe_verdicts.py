@@ -13,9 +13,11 @@ frequency bands of A's sweep.csv (w_i from its min to its max over the revolutio
 k = 1..20): whether the unstable speeds are those where the coupled structure's frequencies meet
 such a condition. Exit 1 when a verdict differs.
 
-usage: fe_verdicts.py FLEXLINK [SPEEDS] [JOBS]      (SPEEDS default 100:900:20rpm, JOBS 2)
+usage: fe_verdicts.py FLEXLINK [SPEEDS] [JOBS] [SCENES]
+       (SPEEDS default 100:900:20rpm, JOBS 2, SCENES: "seed", "sixbar" or "both", the default)
 """
 import csv
+import json
 import os
 import subprocess
 import sys
@@ -57,6 +59,18 @@ def sweep(flexlink, scene, drive, extra, speeds, jobs, out):
     return rows, wall
 
 
+def frozen_first(flexlink, scene, drive, rpm, tmp):
+    """The first frozen frequency's range over the revolution at rpm (modes, 72 angles): negative
+    where the frozen stiffness K(t), with the axial-force and centrifugal terms, is not definite."""
+    out = os.path.join(tmp, f"m{rpm:g}")
+    at = drive.replace("omega: 20", f"omega_rpm: {rpm:.17g}")
+    subprocess.run([flexlink, "modes", scene, "--set", at, *DAMPING, "--angles", "72", "--modes", "1", "-o", out, "-q"],
+                   check=True)
+    d = json.load(open(os.path.join(out, "summary.json")))
+    sets = list(d.get("coupled", {}).values()) or [l for l in d["links"].values() if "omega_min" in l]
+    return min(x["omega_min"][0] for x in sets), min(x["omega_max"][0] for x in sets)
+
+
 def conditions(row, omega, kmax=20):
     """The conditions (w_i + w_j) / k = omega met by the frequency bands of one sweep.csv row."""
     bands = []
@@ -80,9 +94,12 @@ def main():
     flexlink = os.path.abspath(sys.argv[1])
     speeds = sys.argv[2] if len(sys.argv) > 2 else "100:900:20rpm"
     jobs = int(sys.argv[3]) if len(sys.argv) > 3 else 2
+    which = sys.argv[4] if len(sys.argv) > 4 else "both"
     tmp = tempfile.mkdtemp()
     differ = 0
-    for title, scene, drive, elements in SCENES:
+    for n, (title, scene, drive, elements) in enumerate(SCENES):
+        if which != "both" and which != ("seed", "sixbar")[n]:
+            continue
         scene = scene or sixbar_fe(tmp)
         refined = []
         for link, n in elements.items():
@@ -91,8 +108,9 @@ def main():
         b, wb = sweep(flexlink, scene, drive, ["--set", "accuracy=1e-4"], speeds, jobs, os.path.join(tmp, "b"))
         c, wc = sweep(flexlink, scene, drive, refined, speeds, jobs, os.path.join(tmp, "c"))
         print(f"## {title}: {len(a)} speeds {speeds}; wall A {wa:.1f} s, B {wb:.1f} s, C {wc:.1f} s")
-        print("| rpm | A rho (est. error) | A steps | B rho (1e-4) | C rho (2x elements) | verdict A / B / C | conditions met |")
-        print("|---|---|---|---|---|---|---|")
+        print("| rpm | A rho (est. error) | A steps | B rho (1e-4) | C rho (2x elements) | verdict A / B / C | "
+              "frozen w1 min..max (rad/s) | conditions met |")
+        print("|---|---|---|---|---|---|---|---|")
         unstable = with_condition = stable_with_condition = 0
         for ra, rb, rc in zip(a, b, c):
             va, vb, vc = ra["verdict"], rb["verdict"], rc["verdict"]
@@ -104,9 +122,11 @@ def main():
                 with_condition += bool(met)
             else:
                 stable_with_condition += bool(met)
+            w1 = frozen_first(flexlink, scene, drive, float(ra["rpm"]), tmp)
             print(f"| {float(ra['rpm']):.0f} | {float(ra['rho']):.6g} ({ra['rho_estimated_error']}) | "
                   f"{ra['steps_per_revolution']} | {float(rb['rho']):.6g} | {float(rc['rho']):.6g} | "
-                  f"{va} / {vb} / {vc}{'' if same else ' DIFFER'} | {', '.join(met[:4])}{' ...' if len(met) > 4 else ''} |")
+                  f"{va} / {vb} / {vc}{'' if same else ' DIFFER'} | {w1[0]:.1f}..{w1[1]:.1f} | "
+                  f"{', '.join(met[:4])}{' ...' if len(met) > 4 else ''} |")
         print(f"\n{unstable} speeds not stable, {with_condition} of them meet a condition; "
               f"{stable_with_condition} of {len(a) - unstable} stable speeds meet one too\n")
     print("verdicts differ at", differ, "speeds")
