@@ -29,6 +29,7 @@
 #include "analyses/MotionWatch.hpp"
 #include "analyses/SceneChecks.hpp"
 #include "analyses/Simulation.hpp"
+#include "analyses/RunAccuracy.hpp"
 #include "analyses/Stability.hpp"
 #include "analyses/CycleChecks.hpp"
 #include "analyses/SteadyRun.hpp"
@@ -271,11 +272,17 @@ void append_rows(const RecordRows& rows, RunData& out) {
   ++out.rows;
 }
 
-RunSummary run_in_memory(const PyScene& ps, const Scene& scene, bool force, bool record, RunData& out,
+RunSummary run_in_memory(const PyScene& ps, const Scene& given, bool force, bool record, RunData& out,
                          SignalCheck& signals) {
-  // As `flexlink run`: one model for the stability check and the run; the run's clock starts after both.
+  // As `flexlink run`: one model for the stability check, the accuracy's coarser runs (and the step
+  // of time.steps: auto, analyses/RunAccuracy) and the run; the run's clock starts after them.
+  Scene scene = given;
   Model model = build_model(scene);
+  provisional_steps(scene, model);
   if (!force) require_stable_step(scene, model);
+  prepare_run_accuracy(scene, model, [&signals] { signals(); });
+  RunPeakTracker peaks(scene, *model.system);
+  const long factorizations_before = model.solver->factorizations();
   const auto start = std::chrono::steady_clock::now();
   RecordRows rows(scene, *model.system);
   RunSummary r;
@@ -290,6 +297,7 @@ RunSummary run_in_memory(const PyScene& ps, const Scene& scene, bool force, bool
   start_rows(rows, record ? scene.steps / spec.every + 2 : 0, out);
   long step = 0;
   simulate(scene, model, [&](const State& s, const RigidState& rigid) {
+    peaks.observe(s);
     rows.observe(rigid.t, s.u);  // the extremes see every computed step, as run's
     if (recorded_step(step, scene.steps, spec.every)) {
       rows.compute(rigid, s.u);
@@ -300,12 +308,14 @@ RunSummary run_in_memory(const PyScene& ps, const Scene& scene, bool force, bool
     ++step;
   });
   r.solver = model.solver->used_name();
-  r.factorizations = model.solver->factorizations();
+  r.factorizations = model.solver->factorizations() - factorizations_before;  // as run's: the reported run's
   r.integrator_steps = model.integrator->statistics().steps;
   r.rejected_steps = model.integrator->statistics().rejected;
   r.links = rows.extremes();
   r.extremes_after = scene.output.extremes_after;
   r.warnings = run_warnings(scene, model, r.links);  // as run's summary.json
+  apply_run_accuracy(scene, model, peaks.peaks(), r.links, r.warnings);
+  r.accuracy = model.accuracy;
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
 }
@@ -525,9 +535,12 @@ py::dict modes(const PyScene& ps, int modes, int angles) {
   const Scene scene = ps.scene();
   CycleSummary s;
   ModesTable t;
+  CycleOptions o = cycle_options(0, modes, angles);
+  // The frequencies' estimated errors, as the CLI's: the scene at 2 and 4 times its points.
+  o.refined = [&ps, &scene](int factor) { return ps.scene_with(refined_overrides(scene, factor)); };
   {
     py::gil_scoped_release release;
-    s = modes_cycle(scene, cycle_options(0, modes, angles), t);
+    s = modes_cycle(scene, o, t);
   }
   std::vector<std::string> names{"crank_deg", "t"};
   for (const ModeSet& set : s.modes)
