@@ -108,6 +108,9 @@ struct LevelErrors {
   std::vector<std::array<double, 3>> all, settled;  // deflection, moment, stress
   double worst = 0, worst_next = 0;
   std::string worst_name;
+  // The worst value's difference grew as the step halved (|f - c| > |c - q|): more steps do not
+  // help there (rounding at a very small step, or a peak that moves between instants).
+  bool worst_diverges = false;
 };
 LevelErrors level_errors(const RunPeaks* quarter, const RunPeaks& half, const RunPeaks& fine, int order, double ratio,
                          const std::vector<std::string>& names, bool of_coarse = false) {
@@ -130,8 +133,10 @@ LevelErrors level_errors(const RunPeaks* quarter, const RunPeaks& half, const Ru
         }
         to[k][i] = relative(error, own.sampled[i]);
         const double rel_next = relative(next, own.sampled[i]);
-        if (std::isfinite(to[k][i]) && to[k][i] > out.worst)
+        if (std::isfinite(to[k][i]) && to[k][i] > out.worst) {
           out.worst = to[k][i], out.worst_name = fmt::format("the {}'s {}{}", k < names.size() ? names[k] : "link", kField[i], part);
+          out.worst_diverges = !of_coarse && q && std::abs(f[k].peak[i] - c[k].peak[i]) > std::abs(c[k].peak[i] - (*q)[k].peak[i]);
+        }
         if (std::isfinite(rel_next)) out.worst_next = std::max(out.worst_next, rel_next);
       }
   };
@@ -366,8 +371,14 @@ void apply_run_accuracy(const Scene& scene, const Model& model, const RunPeaks& 
     needed = std::max(needed, r.needed_steps);
     warnings.erase(std::remove(warnings.begin(), warnings.end(), r.text), warnings.end());
   }
+  // Differences that grow as the step halves, where the step resolves every link's lowest frequency:
+  // rounding (a step below unresolved ones makes differences grow too, and there more steps help).
+  const bool unresolved = model.step_resolution && !model.step_resolution->text.empty();
   const std::string advice =
-      acc.automatic ? std::string("the values carry their estimate")
+      e->worst_diverges && !unresolved
+          ? std::string("the peaks' differences grow as the step halves (at so small a step rounding takes over, or a "
+                        "peak moves between instants): more steps do not help; time.steps: auto chooses for the target")
+      : acc.automatic ? std::string("the values carry their estimate")
                     : (needed <= static_cast<double>(kMaxSteps) ? fmt::format("use time.steps >= {:.0f}, or time.steps: auto", needed)
                                                                  : std::string("use a finer step, or time.steps: auto"));
   warnings.push_back(fmt::format(

@@ -7,7 +7,9 @@ set -uo pipefail
 bin=$(realpath "$1") scene=$(realpath "$2") steps=${3:-1500000}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-args="run $scene --out $work/out --set time.steps=$steps --set output.every=10000"
+# accuracy 0.1: at 1 500 000 steps the undamped seed's crank peaks differ by 3 % from those at half the
+# steps (rounding at dt = 2e-6 s), and run warns on stderr; this check is about the progress line only.
+args="run $scene --out $work/out --set time.steps=$steps --set output.every=10000 --set accuracy=0.1"
 fail=0
 script -qec "$bin $args" "$work/tty.log" >/dev/null 2>&1 || { echo "FAIL: run on a terminal"; fail=1; }
 grep -aq $'\r\[#*\.*\] step [0-9]*/'"$steps"'  t = .* s  ETA [0-9]* s' "$work/tty.log" ||
