@@ -372,12 +372,13 @@ void apply_run_accuracy(const Scene& scene, const Model& model, const RunPeaks& 
     warnings.erase(std::remove(warnings.begin(), warnings.end(), r.text), warnings.end());
   }
   // Differences that grow as the step halves, where the step resolves every link's lowest frequency:
-  // rounding (a step below unresolved ones makes differences grow too, and there more steps help).
+  // no count follows from the order (below the resolution the count of the steps-per-period check does).
   const bool unresolved = model.step_resolution && !model.step_resolution->text.empty();
   const std::string advice =
       e->worst_diverges && !unresolved
-          ? std::string("the peaks' differences grow as the step halves (at so small a step rounding takes over, or a "
-                        "peak moves between instants): more steps do not help; time.steps: auto chooses for the target")
+          ? std::string("the peaks' differences grow as the step halves (not yet in the scheme's asymptotic range: an "
+                        "undamped vibration whose peak depends on its phase over the run, or rounding at a very small step), "
+                        "so these runs do not say how many steps would meet it; time.steps: auto refines the step")
       : acc.automatic ? std::string("the values carry their estimate")
                     : (needed <= static_cast<double>(kMaxSteps) ? fmt::format("use time.steps >= {:.0f}, or time.steps: auto", needed)
                                                                  : std::string("use a finer step, or time.steps: auto"));

@@ -109,10 +109,14 @@ check "forced: in summary.json" grep -q "forced past the stable step" "$work/for
   --set mechanism.links.rocker.length=600 --set mechanism.ground_length=700 >/dev/null 2>"$work/err_mm"
 check "millimetres: warned before the error" grep -q "^flexlink: warning: the coupler is 800 m long" "$work/err_mm"
 # 6000 steps: 12 steps per period of the crank's lowest frequency (1080 rad/s); its 30 steps warn.
-"$bin" run "$scene" --out "$work/plain" --set time.steps=6000 --set output.every=100 >/dev/null 2>"$work/err_plain"
+# accuracy 0.05: the undamped seed's peaks at 6000 steps carry estimated errors up to 1.8e-2, which
+# the default target (1e-3) warns about (analyses/RunAccuracy); this check is about the list itself.
+"$bin" run "$scene" --out "$work/plain" --set time.steps=6000 --set output.every=100 --set accuracy=0.05 >/dev/null 2>"$work/err_plain"
 check "no warning for the seed scene" test ! -s "$work/err_plain"
 "$bin" run "$scene" --out "$work/coarse" --set time.steps=30 >/dev/null 2>"$work/err_coarse"
-check "coarse step: one warning line" test "$(grep -c "^flexlink: warning: dt = 0.1 s takes fewer than 10 steps per period" "$work/err_coarse")" -eq 1
+# One line for the step: the accuracy target missed, with the steps-per-period reason in it.
+check "coarse step: one warning line" test "$(grep -c "^flexlink: warning: dt = 0.1 s (30 steps): .*fewer than 10 steps per period" "$work/err_coarse")" -eq 1
+check "coarse step: no second step line" test "$(grep -c "steps per period" "$work/err_coarse")" -eq 1
 check "coarse step: in summary.json" grep -q "fewer than 10 steps per period" "$work/coarse/summary.json"
 check "forced: warned once" test "$(grep -c "forced past the stable step" "$work/err_forced")" -eq 1
 check "summary.json: empty warnings" grep -q '"warnings": \[\]' "$work/plain/summary.json"
