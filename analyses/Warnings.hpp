@@ -51,6 +51,14 @@ struct Model;
 // throw to abandon the check (the CLI's Ctrl-C).
 std::vector<std::string> resolution_warnings(const Scene& scene, Model& model,
                                              const std::function<void()>& interrupt = {});
+// What resolution_warnings() found: its warning (empty: none), the links' part of it and the steps
+// it asks for. model_warnings() keeps it in the model, so that run's accuracy warning
+// (analyses/RunAccuracy) can take it in rather than repeat it.
+struct StepResolution {
+  std::string text, parts;
+  double needed_steps = 0;
+};
+StepResolution step_resolution(const Scene& scene, Model& model, const std::function<void()>& interrupt = {});
 
 // A `type: linkage` whose assembly at the drawing's crank angle moved a drawn point more than 5 %
 // of its longest member away (mechanisms/Linkage moved_points): the link lengths do not fit the
