@@ -117,7 +117,7 @@ def test_modes_equals_modes_csv(cli, tmp_path):
             assert limits.loc[column, "omega_min"] == summary["links"][link]["omega_min"][i] == frame[column].min()
             assert limits.loc[column, "omega_max"] == summary["links"][link]["omega_max"][i] == frame[column].max()
     assert frame.attrs["summary"]["links"] == summary["links"]
-    assert frame.attrs["summary"]["steps_per_revolution"] == summary["steps_per_revolution"] == 36
+    assert frame.attrs["summary"]["angles"] == summary["angles"] == 36
 
 
 def test_modes_and_sweep_of_coupled_links_equal_the_cli(cli, tmp_path):
