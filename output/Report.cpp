@@ -13,6 +13,7 @@
 #include "mechanisms/QuickReturn.hpp"
 #include "output/MinMaxEnvelope.hpp"
 #include "output/ReportAssets.hpp"
+#include "output/ReportLoads.hpp"
 #include "output/ReportOptions.hpp"
 #include "output/ReportPlates.hpp"
 #include "output/ReportSvg.hpp"
@@ -51,6 +52,7 @@ struct Report::Impl {
   struct Frame {
     double t = 0, angle = 0, torque = 0;
     std::vector<LinkFrame> links;
+    std::vector<double> loads;  // springs' ends, loads' points and values (output/ReportLoads)
   };
   struct Shape {
     double target = 0, t = 0;
@@ -112,7 +114,8 @@ struct Report::Impl {
   }
 
   Frame make_frame(const RigidState& rigid, const Vector& u) const {
-    Frame f{.t = rigid.t, .angle = rigid.drive_angle, .torque = rigid.drive_torque, .links = {}};
+    Frame f{.t = rigid.t, .angle = rigid.drive_angle, .torque = rigid.drive_torque, .links = {},
+            .loads = load_frame(mech.mechanism().loads(), rigid)};
     for (int k = 0; k < mech.element_count(); ++k) {
       const LinkMotion& mo = rigid.motion[k];
       LinkFrame lf{.ox = mo.origin.x(), .oy = mo.origin.y(), .theta = mo.theta, .v = {}, .points = {}};
@@ -388,6 +391,10 @@ struct Report::Impl {
     for (const Frame& f : frames) at.emplace_back(f.t, f.angle);
     const ReportPlates plates = report_plates(mech.mechanism(), at);
     plate_extents(plates, xmin, xmax, ymin, ymax);
+    std::vector<std::vector<double>> at_loads;  // springs, dampers and process loads
+    for (const Frame& f : frames) at_loads.push_back(f.loads);
+    LoadDrawing loads = load_drawing(mech.mechanism().loads(), std::move(at_loads));
+    load_extents(loads, xmin, xmax, ymin, ymax);
     if (!std::isfinite(xmin)) xmin = ymin = 0, xmax = ymax = 1;
     double span = std::max({xmax - xmin, ymax - ymin, 1e-9});
     const Decorations deco = decorations(0.08 * span);
@@ -397,6 +404,7 @@ struct Report::Impl {
       for (const Eigen::Vector2d& p : {a, c})
         xmin = std::min(xmin, p.x()), xmax = std::max(xmax, p.x()), ymin = std::min(ymin, p.y()), ymax = std::max(ymax, p.y());
     span = std::max({xmax - xmin, ymax - ymin, 1e-9});
+    scale_forces(loads, span, xmin, xmax, ymin, ymax);
     const double pad = 0.12 * span;
     xmin -= pad, xmax += pad, ymin -= pad, ymax += pad;
     fmt::format_to(out,
@@ -416,34 +424,7 @@ struct Report::Impl {
                    "viewBox=\"{:.6g} {:.6g} {:.6g} {:.6g}\"><g transform=\"scale(1,-1)\" id=\"anim-links\" "
                    "stroke-linecap=\"round\">\n",
                    900.0, 900.0 * vh / vw, xmin, -ymax, vw, vh);
-    // Ground: the guides (a line and a hatched band under it), then the pivots (a triangle on a
-    // hatched base), all fixed.
-    for (const auto& [a, c] : deco.guides) {
-      const Eigen::Vector2d u = (c - a).normalized(), nrm(-u.y(), u.x());
-      const Eigen::Vector2d a2 = a - 3.5 * sw * nrm, c2 = c - 3.5 * sw * nrm;
-      fmt::format_to(out,
-                     "<line class=\"guide\" x1=\"{:.6g}\" y1=\"{:.6g}\" x2=\"{:.6g}\" y2=\"{:.6g}\" stroke=\"#666\" "
-                     "stroke-width=\"{:.4g}\"/>\n",
-                     a2.x(), a2.y(), c2.x(), c2.y(), 0.8 * sw);
-      const double length = (c - a).norm();
-      for (double s = 0; s <= length; s += 4 * sw) {
-        const Eigen::Vector2d p = a2 + s * u, q = p - 2.5 * sw * (nrm + u);
-        fmt::format_to(out, "<line class=\"hatch\" x1=\"{:.6g}\" y1=\"{:.6g}\" x2=\"{:.6g}\" y2=\"{:.6g}\" "
-                            "stroke=\"#999\" stroke-width=\"{:.4g}\"/>\n", p.x(), p.y(), q.x(), q.y(), 0.5 * sw);
-      }
-    }
-    for (const Eigen::Vector2d& p : deco.pivots) {
-      const double h = 6 * sw;
-      fmt::format_to(out,
-                     "<path class=\"ground\" d=\"M{0:.6g} {1:.6g} L{2:.6g} {3:.6g} L{4:.6g} {3:.6g} Z M{5:.6g} {3:.6g} "
-                     "L{6:.6g} {3:.6g}\" fill=\"#eee\" stroke=\"#444\" stroke-width=\"{7:.4g}\"/>\n",
-                     p.x(), p.y(), p.x() - 0.6 * h, p.y() - h, p.x() + 0.6 * h, p.x() - 0.9 * h, p.x() + 0.9 * h, 0.8 * sw);
-      for (int i = 0; i < 5; ++i) {
-        const double x = p.x() - 0.9 * h + 0.45 * h * i;
-        fmt::format_to(out, "<line class=\"hatch\" x1=\"{:.6g}\" y1=\"{:.6g}\" x2=\"{:.6g}\" y2=\"{:.6g}\" "
-                            "stroke=\"#999\" stroke-width=\"{:.4g}\"/>\n", x, p.y() - h, x - 0.35 * h, p.y() - 1.35 * h, 0.5 * sw);
-      }
-    }
+    b.append(ground_svg(deco.guides, deco.pivots, sw));
     b.append(plates_svg(plates, sw));
     for (std::size_t k = 0; k < links.size(); ++k)
       fmt::format_to(out,
@@ -457,7 +438,9 @@ struct Report::Impl {
     for (std::size_t k = 0; k < 2 * links.size(); ++k)
       fmt::format_to(out, "<circle class=\"hinge\" r=\"{:.4g}\" fill=\"#fff\" stroke=\"#333\" stroke-width=\"{:.4g}\"/>\n",
                      2.5 * sw, 0.8 * sw);
+    b.append(loads_svg(loads, sw));
     fmt::format_to(out, "</g></svg>\n");
+    b.append(loads_legend(loads, 900.0 / vw));
     // Data: numbers only (names escaped for a script context).
     fmt::format_to(out, "<script>\nconst FLEXLINK = {{\"factor\": {:.6g}, \"seconds\": 8, \"links\": [", factor);
     for (std::size_t k = 0; k < links.size(); ++k) {
@@ -471,7 +454,7 @@ struct Report::Impl {
     for (std::size_t k = 0; k < deco.blocks.size(); ++k)
       fmt::format_to(out, "{}[{},{},{},{:.9g}]", k ? "," : "", deco.blocks[k].link, deco.blocks[k].end,
                      deco.blocks[k].along, deco.blocks[k].angle);
-    fmt::format_to(out, "],\n\"plates\": [{}],\n\"frames\": [\n", plates_outline_json(plates));
+    fmt::format_to(out, "],\n\"plates\": [{}]{},\n\"frames\": [\n", plates_outline_json(plates), loads_json(loads, sw));
     for (std::size_t i = 0; i < frames.size(); ++i) {
       const Frame& f = frames[i];
       fmt::format_to(out, "{}[{:.6g},{:.6g}", i ? ",\n" : "", f.t, wrapped_degrees(f.angle));
@@ -482,10 +465,11 @@ struct Report::Impl {
       }
       if (!plates.pose.empty())  // after the links: each plate's x, y, phi
         for (const auto& q : plates.pose[i]) fmt::format_to(out, ",[{:.7g},{:.7g},{:.7g}]", q[0], q[1], q[2]);
+      b.append(loads_frame_json(f.loads));  // last: the springs' and loads' numbers, if any
       fmt::format_to(out, "]");
     }
     fmt::format_to(out, "]}};\n");
-    b.append(std::string_view(report_script()));
+    b.append(report_script(loads.set ? loads_script() : ""));
     file.buffer().append(b.data(), b.data() + b.size());
     file.commit();
   }

@@ -6,7 +6,8 @@
 //  - bending stress (or moment, when the section gives no outer-fibre distance) along each link
 //    at the instant of its largest value,
 //  - the drive torque against time (with its parts when the mechanism has process loads or springs),
-//  - an animation of the mechanism with the deflection exaggerated by a stated factor.
+//  - an animation of the mechanism with the deflection exaggerated by a stated factor, with its
+//    springs, dampers and process loads when it has any (output/ReportLoads.hpp).
 //
 // Use: construct before the run (the output file is opened then, so an unwritable directory fails
 // before any step), observe() every recorded step in time order, commit() once at the end. A

@@ -1,5 +1,7 @@
 #include "output/ReportAssets.hpp"
 
+#include <string>
+
 namespace flexlink {
 
 const char* report_page_head() {
@@ -24,8 +26,8 @@ svg .tick, svg .legend {{ font-size: 11px; }} svg .label {{ font-size: 12px; }} 
 )";
 }
 
-const char* report_script() {
-  return R"JS(
+std::string report_script(std::string_view draw_more) {
+  std::string script = R"JS(
 (function () {
   const D = FLEXLINK, n = D.frames.length;
   const chords = document.querySelectorAll('#anim-links line.chord');
@@ -68,7 +70,9 @@ const char* report_script() {
         pts.push((x + c * outline[j] - s * outline[j + 1]) + ',' + (y + s * outline[j] + c * outline[j + 1]));
       plates[i].setAttribute('points', pts.join(' '));
     });
-    let angle = (f[1] % 360 + 360) % 360;  // written in [0, 360); shown to 0.1 deg, 359.96 as 0.0
+)JS";
+  script += draw_more;
+  script += R"JS(    let angle = (f[1] % 360 + 360) % 360;  // written in [0, 360); shown to 0.1 deg, 359.96 as 0.0
     if (angle >= 359.95) angle = 0;
     clock.textContent = 't = ' + f[0].toFixed(3) + ' s, crank angle ' + angle.toFixed(1) + ' deg';
     scrub.value = i;
@@ -104,6 +108,7 @@ const char* report_script() {
 </section>
 </body></html>
 )JS";
+  return script;
 }
 
 }  // namespace flexlink

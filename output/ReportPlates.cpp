@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 
 #include "mechanisms/Linkage.hpp"
 #include "output/ReportSvg.hpp"
@@ -63,6 +64,39 @@ std::string plates_outline_json(const ReportPlates& plates) {
     out += "]";
   }
   return out;
+}
+
+std::string ground_svg(const std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>>& guides,
+                       const std::vector<Eigen::Vector2d>& pivots, double sw) {
+  fmt::memory_buffer b;
+  auto out = std::back_inserter(b);
+  for (const auto& [a, c] : guides) {
+    const Eigen::Vector2d u = (c - a).normalized(), nrm(-u.y(), u.x());
+    const Eigen::Vector2d a2 = a - 3.5 * sw * nrm, c2 = c - 3.5 * sw * nrm;
+    fmt::format_to(out,
+                   "<line class=\"guide\" x1=\"{:.6g}\" y1=\"{:.6g}\" x2=\"{:.6g}\" y2=\"{:.6g}\" stroke=\"#666\" "
+                   "stroke-width=\"{:.4g}\"/>\n",
+                   a2.x(), a2.y(), c2.x(), c2.y(), 0.8 * sw);
+    const double length = (c - a).norm();
+    for (double s = 0; s <= length; s += 4 * sw) {
+      const Eigen::Vector2d p = a2 + s * u, q = p - 2.5 * sw * (nrm + u);
+      fmt::format_to(out, "<line class=\"hatch\" x1=\"{:.6g}\" y1=\"{:.6g}\" x2=\"{:.6g}\" y2=\"{:.6g}\" "
+                          "stroke=\"#999\" stroke-width=\"{:.4g}\"/>\n", p.x(), p.y(), q.x(), q.y(), 0.5 * sw);
+    }
+  }
+  for (const Eigen::Vector2d& p : pivots) {
+    const double h = 6 * sw;
+    fmt::format_to(out,
+                   "<path class=\"ground\" d=\"M{0:.6g} {1:.6g} L{2:.6g} {3:.6g} L{4:.6g} {3:.6g} Z M{5:.6g} {3:.6g} "
+                   "L{6:.6g} {3:.6g}\" fill=\"#eee\" stroke=\"#444\" stroke-width=\"{7:.4g}\"/>\n",
+                   p.x(), p.y(), p.x() - 0.6 * h, p.y() - h, p.x() + 0.6 * h, p.x() - 0.9 * h, p.x() + 0.9 * h, 0.8 * sw);
+    for (int i = 0; i < 5; ++i) {
+      const double x = p.x() - 0.9 * h + 0.45 * h * i;
+      fmt::format_to(out, "<line class=\"hatch\" x1=\"{:.6g}\" y1=\"{:.6g}\" x2=\"{:.6g}\" y2=\"{:.6g}\" "
+                          "stroke=\"#999\" stroke-width=\"{:.4g}\"/>\n", x, p.y() - h, x - 0.35 * h, p.y() - 1.35 * h, 0.5 * sw);
+    }
+  }
+  return fmt::to_string(b);
 }
 
 }  // namespace flexlink

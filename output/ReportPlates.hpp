@@ -30,4 +30,9 @@ std::string plates_svg(const ReportPlates& plates, double sw);
 // The outlines for the script: [x0,y0,x1,y1,...] per plate, comma-separated.
 std::string plates_outline_json(const ReportPlates& plates);
 
+// The ground, fixed in the animation: each guide (a line and a hatched band under it, from the
+// guide's two ends) and each pivot (a triangle on a hatched base), stroke width sw.
+std::string ground_svg(const std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>>& guides,
+                       const std::vector<Eigen::Vector2d>& pivots, double sw);
+
 }  // namespace flexlink

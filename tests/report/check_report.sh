@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Renders report.html in headless Chromium and checks that it is complete and alive: every plot
 # is present with its data lines, the animation script ran (the deflected links have points, a
-# linkage's rigid body its polygon), the page logged no console error and fetched nothing. Saves a screenshot of the page and one of
+# linkage's rigid body its polygon, a spring its zig-zag and a force its arrow), the page logged no console error and fetched nothing. Saves a screenshot of the page and one of
 # the animation at t = 2.1 s into OUTDIR.
 #   tests/report/check_report.sh build/flexlink input/vesal_fourbar.yaml OUTDIR [chromium]
 set -uo pipefail
@@ -81,5 +81,22 @@ timeout 120 "$chromium" "${flags[@]}" --window-size=960,1100 --screenshot="$outd
 check "six-bar: the plate drawn with its three points" \
   grep -Eq '<polygon class="plate"[^>]*points="[-0-9.e]+,[-0-9.e]+ [-0-9.e]+,[-0-9.e]+ [-0-9.e]+,[-0-9.e]+"' "$outdir/plate_dom.html"
 check "six-bar: no console message" bash -c "! grep -E 'CONSOLE|Uncaught' '$outdir/plate_console.log'"
+# A scene with a spring-damper and a process force (the press): the script draws the spring as a
+# zig-zag of 15 points between the ram and its ground point, and the press force as an arrow (a
+# line and its head) at the frame shown (crank angle 320 deg of the second turn: -1000 N).
+press_scene=$(realpath "$(dirname "$0")/../../input/slider_crank_press.yaml")
+rm -rf "$outdir/press"
+"$bin" run "$press_scene" --out "$outdir/press" --report --quiet --set time.steps=360
+check "press with --report" test $? -eq 0
+timeout 120 "$chromium" "${flags[@]}" --dump-dom "file://$outdir/press/report.html#t=0.1978" >"$outdir/press_dom.html" \
+  2>"$outdir/press_console.log"
+timeout 120 "$chromium" "${flags[@]}" --window-size=960,900 --screenshot="$outdir/press.png" \
+  "file://$outdir/press/report.html#t=0.1978&animation-only" >/dev/null 2>>"$outdir/press_console.log"
+check "press: the spring drawn as a zig-zag" \
+  grep -Eq '<polyline class="spring"[^>]*points="([-0-9.e]+,[-0-9.e]+ ){14}[-0-9.e]+,[-0-9.e]+"' "$outdir/press_dom.html"
+check "press: the force drawn as an arrow" \
+  grep -Eq '<path class="force"[^>]*d="M[-0-9.e]+ [-0-9.e]+ L[-0-9.e]+ [-0-9.e]+ M[-0-9.e]+ [-0-9.e]+ L' "$outdir/press_dom.html"
+check "press: the force legend" grep -q 'id="loads-legend"' "$outdir/press_dom.html"
+check "press: no console message" bash -c "! grep -E 'CONSOLE|Uncaught' '$outdir/press_console.log'"
 echo "report: $passed passed, $failed failed"
 [ "$failed" -eq 0 ]
