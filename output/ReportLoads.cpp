@@ -177,7 +177,8 @@ const char* loads_script() {
         const len = Math.hypot(dx, dy) || 1, nx = -dy / len, ny = dx / len, pts = [ax + ',' + ay];
         j += 4;
         for (let m = 0; zig && m <= 12; ++m) {  // 12 half-coils over the middle 70 %
-          const s = 0.15 + 0.7 * m / 12, o = m === 0 || m === 12 ? 0 : (m % 2 ? 1 : -1) * D.spring_width;
+          const s = 0.15 + 0.7 * m / 12, w = Math.min(D.spring_width, 0.2 * len);
+          const o = m === 0 || m === 12 ? 0 : (m % 2 ? 1 : -1) * w;
           pts.push((ax + s * dx + o * nx) + ',' + (ay + s * dy + o * ny));
         }
         pts.push(bx + ',' + by);
