@@ -378,7 +378,9 @@ void apply_run_accuracy(const Scene& scene, const Model& model, const RunPeaks& 
       e->worst_diverges && !unresolved
           ? std::string("the peaks' differences grow as the step halves (not yet in the scheme's asymptotic range: an "
                         "undamped vibration whose peak depends on its phase over the run, or rounding at a very small step), "
-                        "so these runs do not say how many steps would meet it; time.steps: auto refines the step")
+                        "so these runs do not say how many steps would meet it; " +
+                        std::string(acc.automatic ? "a start-up transient is left out of the peaks by output.extremes_after"
+                                                  : "time.steps: auto refines the step"))
       : acc.automatic ? std::string("the values carry their estimate")
                     : (needed <= static_cast<double>(kMaxSteps) ? fmt::format("use time.steps >= {:.0f}, or time.steps: auto", needed)
                                                                  : std::string("use a finer step, or time.steps: auto"));

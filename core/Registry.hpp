@@ -14,6 +14,18 @@
 
 namespace flexlink {
 
+// Refuses the `type` node's value, listing the valid keys and the closest one: the words of every
+// registry's unknown type (this one's and integrators/IntegratorParse's).
+[[noreturn]] inline void fail_unknown_type(const SceneNode& type, const std::vector<std::string>& keys) {
+  const std::string key = type.text();
+  std::string valid;
+  for (const auto& k : keys) valid += (valid.empty() ? "" : ", ") + k;
+  std::string msg = "unknown type '" + key + "'";
+  const std::string near = closest_match(key, keys);
+  if (!near.empty()) msg += " (did you mean '" + near + "'?)";
+  type.fail(msg + "; valid: " + valid);
+}
+
 template <class Base, class... Args>
 class Registry {
  public:
@@ -39,14 +51,7 @@ class Registry {
     const SceneNode type = node.at("type");
     const std::string key = type.text();
     const auto it = entries_.find(key);
-    if (it == entries_.end()) {
-      std::string valid;
-      for (const auto& k : keys()) valid += (valid.empty() ? "" : ", ") + k;
-      std::string msg = "unknown type '" + key + "'";
-      const std::string near = closest_match(key, keys());
-      if (!near.empty()) msg += " (did you mean '" + near + "'?)";
-      type.fail(msg + "; valid: " + valid);
-    }
+    if (it == entries_.end()) fail_unknown_type(type, keys());
     return it->second.make(node, args...);
   }
 

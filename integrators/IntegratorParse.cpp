@@ -1,5 +1,6 @@
 #include "integrators/IntegratorParse.hpp"
 
+#include "core/Registry.hpp"
 #include "core/SceneReader.hpp"
 #include "integrators/IntegratorRegistry.hpp"
 
@@ -81,14 +82,7 @@ IntegratorParams IntegratorRegistry::parse(const SceneNode& node) const {
   const SceneNode type = node.at("type");
   const std::string key = type.text();
   const auto it = entries_.find(key);
-  if (it == entries_.end()) {  // the words of core/Registry's unknown type
-    std::string valid;
-    for (const auto& k : keys()) valid += (valid.empty() ? "" : ", ") + k;
-    std::string msg = "unknown type '" + key + "'";
-    const std::string near = closest_match(key, keys());
-    if (!near.empty()) msg += " (did you mean '" + near + "'?)";
-    type.fail(msg + "; valid: " + valid);
-  }
+  if (it == entries_.end()) fail_unknown_type(type, keys());
   return it->second.parse(node);
 }
 
