@@ -11,7 +11,7 @@ trap 'rm -rf "$work"' EXIT
   >"$work/stdout" 2>"$work/stderr" &
 pid=$!
 # Wait until the run has opened its partial files (in its staging directory), then interrupt.
-for _ in $(seq 400); do  # the runs of the accuracy estimate come first (analyses/RunAccuracy)
+for _ in $(seq 2400); do  # the runs of the accuracy estimate come first (analyses/RunAccuracy): tens of seconds under the sanitizers
   compgen -G "$work/out/.flexlink-run-*/.*.partial" >/dev/null && break
   sleep 0.05
 done

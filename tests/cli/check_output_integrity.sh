@@ -87,7 +87,7 @@ check "failed write: no hidden file" no_hidden "$out"
 gone=$work/gone
 "$bin" run "$scene" -q --out "$gone" --set time.steps=400000 --set output.every=1000 >/dev/null 2>"$work/err_gone" &
 pid=$!
-for _ in $(seq 200); do compgen -G "$gone/.flexlink-run-*/.*.partial" >/dev/null && break; sleep 0.05; done
+for _ in $(seq 2400); do compgen -G "$gone/.flexlink-run-*/.*.partial" >/dev/null && break; sleep 0.05; done
 rm -rf "$gone"
 wait "$pid"
 code=$?
