@@ -85,7 +85,9 @@ double LoadFunction::at(double theta, double t) const {
 }
 
 LoadSet::LoadSet(LoadBodies bodies, std::vector<ProcessLoad> loads, std::vector<SpringDamper> springs)
-    : bodies_(std::move(bodies)), loads_(std::move(loads)), springs_(std::move(springs)) {}
+    : bodies_(std::move(bodies)), loads_(std::move(loads)), springs_(std::move(springs)) {
+  for (const auto& b : bodies_.bodies) link_count_ = std::max(link_count_, b.link + 1);
+}
 
 const LoadFunction* LoadSet::time_function() const {
   for (const ProcessLoad& l : loads_)
@@ -111,9 +113,7 @@ void LoadSet::evaluate(const std::vector<BodyMotion>& motion, double theta, doub
   out.loads.assign(n, BodyLoad{});
   out.springs.assign(n, BodyLoad{});
   out.stations.clear();
-  int links = 0;
-  for (const auto& b : bodies_.bodies) links = std::max(links, b.link + 1);
-  out.link_torque.assign(static_cast<std::size_t>(links), 0.0);
+  out.link_torque.assign(static_cast<std::size_t>(link_count_), 0.0);
   out.spring_length.resize(springs_.size());
   out.spring_rate.resize(springs_.size());
   out.spring_tension.resize(springs_.size());

@@ -147,6 +147,7 @@ class LoadSet {
 
  private:
   LoadBodies bodies_;
+  int link_count_ = 0;  // 1 + the largest link index of a body (link_torque's size), found once
   std::vector<ProcessLoad> loads_;
   std::vector<SpringDamper> springs_;
 };
