@@ -88,7 +88,7 @@ class HermiteFeLink final : public LinkElement {
   bool update(const LinkMotion& motion, const LinkCoupling& coupling) override;
   // The mechanism's rigid hinge forces at the instant of the next update() (RigidState::hinge_force,
   // global, N): each end takes the sum of its hinge_loads. The elastic model calls it every step.
-  void set_hinge_forces(const std::vector<Eigen::Vector2d>& hinge_force);
+  void set_hinge_forces(const std::vector<Eigen::Vector2d>& hinge_force) override;
   // The rigid hinge force on the end (global, N) of the last set_hinge_forces(): zero without.
   const Eigen::Vector2d& end_force(int which) const { return end_force_[which]; }
   const std::vector<std::pair<int, int>>& pattern() const override { return pattern_; }

@@ -122,6 +122,11 @@ class LinkElement {
     return false;
   }
 
+  // The mechanism's rigid hinge forces (global, N; RigidState::hinge_force) before each update():
+  // an element whose end is freed where it meets a rigid member (a finite-element link, see
+  // model/HingeCoupling) loads that end with its share; every other element ignores them.
+  virtual void set_hinge_forces(const std::vector<Eigen::Vector2d>& hinge_force) { (void)hinge_force; }
+
   // Rayleigh damping C = a M + b K_e, with K_e the constant elastic stiffness. Set once.
   virtual void set_damping(double a, double b) = 0;
   virtual bool is_symmetric() const = 0;  // its H block is symmetric for any coefficients

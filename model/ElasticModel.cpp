@@ -5,7 +5,6 @@
 #include <algorithm>
 
 #include "core/Error.hpp"
-#include "elements/HermiteFeLink.hpp"
 
 namespace flexlink {
 
@@ -100,7 +99,7 @@ void ElasticModel::update_elements() {
   bool changed = false;
   for (int k = 0; k < element_count(); ++k) {
     // A finite-element link whose end meets a rigid member takes that member's hinge force there.
-    if (auto* fe = dynamic_cast<HermiteFeLink*>(elements_[k].get())) fe->set_hinge_forces(rigid_.hinge_force);
+    elements_[k]->set_hinge_forces(rigid_.hinge_force);
     changed = elements_[k]->update(rigid_.motion[k], rigid_.coupling[k]) || changed;
   }
   if (changed) ++revision_;
